@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.25)
+# PCL's CMake package needs the C language enabled.
+project(pileplan VERSION 0.1.0 DESCRIPTION "Support relations and safe bimanual planning for piles"
+        LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PILEPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PILEPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(PILEPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PILEPLAN_WERROR "Treat warnings as errors" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+include(cmake/PileplanWarnings.cmake)
+
+# Third-party libraries, all from Debian 12 packages.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fcl REQUIRED)  # its CMake package, not pkg-config (which adds -std=c++11)
+find_package(CGAL REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS graph)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+include(GNUInstallDirs)
+
+add_subdirectory(planner)
+add_subdirectory(grounding)
+add_subdirectory(src)
+
+if(PILEPLAN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(PILEPLAN_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tests/benchmarks)
+endif()
+
+# Installed package: find_package(pileplan) gives pileplan::planner and pileplan::grounding.
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/pileplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY domains/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pileplan/domains)
+install(EXPORT pileplanTargets NAMESPACE pileplan:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pileplan)
+configure_package_config_file(cmake/pileplanConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/pileplanConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pileplan)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pileplanConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pileplanConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/pileplanConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pileplan)

@@ -1,0 +1,48 @@
+// The scene model: objects with a primitive shape and a pose, in the world frame (z up, SI units).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pileplan::grounding {
+
+enum class ShapeType { kBox, kCylinder, kSphere };
+
+const char* to_string(ShapeType t);
+
+struct Object {
+  std::string id;
+  ShapeType shape = ShapeType::kBox;
+  Eigen::Vector3d extents = Eigen::Vector3d::Zero();  // box: full sizes along local x, y, z
+  double radius = 0;                                  // cylinder, sphere
+  double height = 0;                                  // cylinder: full length along local z
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // unit
+  bool is_static = false;  // a surface (table, shelf): never moved, never falls
+
+  Eigen::Isometry3d pose() const;
+};
+
+struct Pose {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+};
+
+struct Scene {
+  std::vector<Object> objects;
+  std::optional<Pose> camera_pose;  // set by perception: the camera's pose in the world
+  std::string description;
+
+  // Index of the object with this id, or -1.
+  int find(const std::string& id) const;
+};
+
+// Parses a scene document. `source` names it in error messages (usually the file path).
+// Throws pileplan::Error naming the file and the field, e.g. `objects[2] "can": radius: ...`.
+Scene parse_scene(const std::string& json_text, const std::string& source);
+Scene load_scene(const std::string& path);
+std::string scene_to_json(const Scene& scene);
+
+}  // namespace pileplan::grounding

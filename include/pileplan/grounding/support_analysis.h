@@ -1,0 +1,51 @@
+// Support analysis (paper Sec. III-B, III-C): contacts, separating planes, act relations,
+// the α_max strategies and uncertainty detection (UD), giving a support graph.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "pileplan/grounding/scene.h"
+#include "pileplan/grounding/support_graph.h"
+
+namespace pileplan::grounding {
+
+// α0: α_max = 0, nothing is unknown. α10N: near-vertical pairs get no edge.
+// α10S: near-vertical pairs get edges both ways, labelled unknown.
+enum class SupportStrategy { kAlpha0, kAlphaNoSupport, kAlphaSupport };
+
+const char* to_string(SupportStrategy s);  // "a0", "a10n", "a10s"
+
+struct SupportParams {
+  SupportStrategy strategy = SupportStrategy::kAlphaNoSupport;
+  double alpha_max_deg = 10.0;     // ignored by α0
+  bool uncertainty_detection = true;
+  double contact_margin = 0.01;    // δc [m]: every shape is inflated by it for contact detection
+  double min_support_ratio = 0.7;  // r_s,min
+  int polygon_sides = 32;          // sides of the polygon that approximates a circle
+
+  // Throws pileplan::Error if a value is out of range (names the parameter).
+  void validate() const;
+  double effective_alpha_max_deg() const {
+    return strategy == SupportStrategy::kAlpha0 ? 0.0 : alpha_max_deg;
+  }
+};
+
+// A pair of objects in contact and what their separating plane says.
+struct ContactPair {
+  int a = 0, b = 0;  // object indices, a < b
+  std::vector<Eigen::Vector3d> points;
+  Eigen::Vector3d plane_point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d plane_normal = Eigen::Vector3d::UnitZ();  // unit, oriented upwards (z >= 0)
+  double plane_angle_deg = 90;  // angle between the plane and the gravity vector
+};
+
+struct SupportResult {
+  SupportGraph graph;                 // vertices in scene order, named by object id
+  std::vector<ContactPair> contacts;  // sorted by (a, b)
+};
+
+SupportResult analyse_support(const Scene& scene, const SupportParams& params = {});
+
+}  // namespace pileplan::grounding

@@ -1,0 +1,14 @@
+# The planner library: PDDL front end, ground task, search. No geometry library here.
+add_library(pileplan_planner
+  error.cpp
+  task.cpp
+)
+add_library(pileplan::planner ALIAS pileplan_planner)
+set_target_properties(pileplan_planner PROPERTIES EXPORT_NAME planner)
+target_include_directories(pileplan_planner PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(pileplan_planner PUBLIC cxx_std_20)
+pileplan_target_options(pileplan_planner)
+install(TARGETS pileplan_planner EXPORT pileplanTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,0 +1,26 @@
+// The subcommands of the pileplan program. Each one lives in its own cmd_*.cpp file, registers
+// its options on the CLI11 app and hands back the function that runs it.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <utility>
+#include <vector>
+
+namespace pileplan::cli {
+
+using CommandRun = std::function<int()>;
+
+class CommandTable {
+ public:
+  void add(CLI::App* sub, CommandRun run) { entries_.emplace_back(sub, std::move(run)); }
+  const std::vector<std::pair<CLI::App*, CommandRun>>& entries() const { return entries_; }
+
+ private:
+  std::vector<std::pair<CLI::App*, CommandRun>> entries_;
+};
+
+void register_support(CLI::App& app, CommandTable& table);
+void register_eval(CLI::App& app, CommandTable& table);
+
+}  // namespace pileplan::cli

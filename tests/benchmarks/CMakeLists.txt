@@ -1,0 +1,1 @@
+# Google Benchmark programs (not tests): run them by hand, see README "Measured figures".
