@@ -2,6 +2,11 @@
 add_library(pileplan_grounding
   json_util.cpp
   scene.cpp
+  contacts.cpp
+  separating_plane.cpp
+  support_polygon.cpp
+  support_graph.cpp
+  support_analysis.cpp
 )
 add_library(pileplan::grounding ALIAS pileplan_grounding)
 set_target_properties(pileplan_grounding PROPERTIES EXPORT_NAME grounding)

@@ -46,7 +46,9 @@ json JsonReader::parse(const std::string& text) const {
   auto cb = [&](int depth, json::parse_event_t ev, json& parsed) {
     if (depth > kMaxDepth) too_deep = true;
     switch (ev) {
-      case json::parse_event_t::object_start: keys.emplace_back(); break;
+      case json::parse_event_t::object_start:
+        keys.emplace_back();
+        break;
       case json::parse_event_t::object_end:
         if (!keys.empty()) keys.pop_back();
         break;
@@ -55,7 +57,8 @@ json JsonReader::parse(const std::string& text) const {
             duplicate.empty())
           duplicate = parsed.get<std::string>();
         break;
-      default: break;
+      default:
+        break;
     }
     return !too_deep;
   };
@@ -137,10 +140,9 @@ Eigen::Vector3d JsonReader::vector3(const json& j, const std::string& field) con
 Eigen::Quaterniond JsonReader::quaternion(const json& j, const std::string& field) const {
   require_object(j, field);
   allow_keys(j, field, {"w", "x", "y", "z"});
-  Eigen::Quaterniond q(number(at(j, "w", field), field + ".w"),
-                       number(at(j, "x", field), field + ".x"),
-                       number(at(j, "y", field), field + ".y"),
-                       number(at(j, "z", field), field + ".z"));
+  Eigen::Quaterniond q(
+      number(at(j, "w", field), field + ".w"), number(at(j, "x", field), field + ".x"),
+      number(at(j, "y", field), field + ".y"), number(at(j, "z", field), field + ".z"));
   const double n = q.norm();
   if (!(n > 1e-9) || !std::isfinite(n)) fail(field, "the quaternion must not be zero");
   q.coeffs() /= n;

@@ -18,9 +18,12 @@ using nlohmann::json;
 
 const char* to_string(ShapeType t) {
   switch (t) {
-    case ShapeType::kBox: return "box";
-    case ShapeType::kCylinder: return "cylinder";
-    case ShapeType::kSphere: return "sphere";
+    case ShapeType::kBox:
+      return "box";
+    case ShapeType::kCylinder:
+      return "cylinder";
+    case ShapeType::kSphere:
+      return "sphere";
   }
   return "?";
 }
@@ -91,7 +94,8 @@ Object read_object(const JsonReader& r, const json& j, const std::string& field)
     r.fail(f + ".shape", "unknown shape \"" + shape + "\" (expected box, cylinder or sphere)");
   }
   o.position = r.vector3(r.at(j, "position", f), f + ".position");
-  if (j.contains("orientation")) o.orientation = r.quaternion(j.at("orientation"), f + ".orientation");
+  if (j.contains("orientation"))
+    o.orientation = r.quaternion(j.at("orientation"), f + ".orientation");
   if (j.contains("static")) o.is_static = r.boolean(j.at("static"), f + ".static");
   return o;
 }
@@ -116,8 +120,10 @@ Scene parse_scene(const std::string& json_text, const std::string& source) {
                  "]; ids are compared case-insensitively)");
     scene.objects.push_back(std::move(o));
   }
-  if (doc.contains("camera_pose")) scene.camera_pose = read_pose(r, doc.at("camera_pose"), "camera_pose");
-  if (doc.contains("description")) scene.description = r.string(doc.at("description"), "description");
+  if (doc.contains("camera_pose"))
+    scene.camera_pose = read_pose(r, doc.at("camera_pose"), "camera_pose");
+  if (doc.contains("description"))
+    scene.description = r.string(doc.at("description"), "description");
   return scene;
 }
 
@@ -132,12 +138,16 @@ std::string scene_to_json(const Scene& scene) {
     j["id"] = o.id;
     j["shape"] = to_string(o.shape);
     switch (o.shape) {
-      case ShapeType::kBox: j["extents"] = {o.extents.x(), o.extents.y(), o.extents.z()}; break;
+      case ShapeType::kBox:
+        j["extents"] = {o.extents.x(), o.extents.y(), o.extents.z()};
+        break;
       case ShapeType::kCylinder:
         j["radius"] = o.radius;
         j["height"] = o.height;
         break;
-      case ShapeType::kSphere: j["radius"] = o.radius; break;
+      case ShapeType::kSphere:
+        j["radius"] = o.radius;
+        break;
     }
     j["position"] = {o.position.x(), o.position.y(), o.position.z()};
     j["orientation"] = {{"w", o.orientation.w()},
@@ -152,11 +162,12 @@ std::string scene_to_json(const Scene& scene) {
   doc["objects"] = std::move(objs);
   if (scene.camera_pose) {
     const auto& p = *scene.camera_pose;
-    doc["camera_pose"] = {
-        {"position", {p.position.x(), p.position.y(), p.position.z()}},
-        {"orientation",
-         {{"w", p.orientation.w()}, {"x", p.orientation.x()}, {"y", p.orientation.y()},
-          {"z", p.orientation.z()}}}};
+    doc["camera_pose"] = {{"position", {p.position.x(), p.position.y(), p.position.z()}},
+                          {"orientation",
+                           {{"w", p.orientation.w()},
+                            {"x", p.orientation.x()},
+                            {"y", p.orientation.y()},
+                            {"z", p.orientation.z()}}}};
   }
   return doc.dump(2) + "\n";
 }

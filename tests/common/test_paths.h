@@ -11,6 +11,8 @@ inline std::string source_path(const std::string& rel) {
 inline std::string shared_path(const std::string& rel) {
   return std::string(PILEPLAN_SOURCE_DIR) + "/../shared/" + rel;
 }
-inline std::string pileplan_binary() { return PILEPLAN_BINARY; }
+inline std::string pileplan_binary() {
+  return PILEPLAN_BINARY;
+}
 
 }  // namespace pileplan::test

@@ -1,3 +1,3 @@
 pileplan_add_gtest(grounding_tests
-  SOURCES scene_test.cpp
+  SOURCES scene_test.cpp support_analysis_test.cpp support_graph_test.cpp
   LIBS pileplan::grounding)

@@ -19,11 +19,13 @@ const char* to_string(SupportStrategy s);  // "a0", "a10n", "a10s"
 
 struct SupportParams {
   SupportStrategy strategy = SupportStrategy::kAlphaNoSupport;
-  double alpha_max_deg = 10.0;     // ignored by α0
+  double alpha_max_deg = 10.0;  // ignored by α0
   bool uncertainty_detection = true;
   double contact_margin = 0.01;    // δc [m]: every shape is inflated by it for contact detection
   double min_support_ratio = 0.7;  // r_s,min
   int polygon_sides = 32;          // sides of the polygon that approximates a circle
+  // Candidate pairs from FCL's dynamic AABB tree; false tests all pairs (a baseline to compare).
+  bool use_broad_phase = true;
 
   // Throws pileplan::Error if a value is out of range (names the parameter).
   void validate() const;

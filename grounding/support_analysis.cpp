@@ -1,0 +1,100 @@
+#include "pileplan/grounding/support_analysis.h"
+
+#include <cmath>
+
+#include "contacts.h"
+#include "pileplan/error.h"
+#include "pileplan/grounding/support_polygon.h"
+#include "separating_plane.h"
+
+namespace pileplan::grounding {
+
+const char* to_string(SupportStrategy s) {
+  switch (s) {
+    case SupportStrategy::kAlpha0:
+      return "a0";
+    case SupportStrategy::kAlphaNoSupport:
+      return "a10n";
+    case SupportStrategy::kAlphaSupport:
+      return "a10s";
+  }
+  return "?";
+}
+
+void SupportParams::validate() const {
+  auto bad = [](const char* field, const std::string& why) {
+    throw Error(SourceLocation{"", 0, 0, field}, why);
+  };
+  if (!std::isfinite(alpha_max_deg) || alpha_max_deg < 0 || alpha_max_deg > 90)
+    bad("alpha_max", "must be between 0 and 90 degrees");
+  if (!std::isfinite(contact_margin) || contact_margin < 0) bad("margin", "must be >= 0 metres");
+  if (!std::isfinite(min_support_ratio) || min_support_ratio < 0 || min_support_ratio > 1)
+    bad("min_support_ratio", "must be between 0 and 1");
+  if (polygon_sides < 3 || polygon_sides > 1024) bad("polygon_sides", "must be between 3 and 1024");
+}
+
+namespace {
+
+std::vector<std::string> ids(const Scene& scene) {
+  std::vector<std::string> out;
+  out.reserve(scene.objects.size());
+  for (const auto& o : scene.objects) out.push_back(o.id);
+  return out;
+}
+
+// Uncertainty detection on the base graph: where A supports B but A's support area ratio r_s is
+// below r_s,min, A may be held up by B from above, so (B, A) is added as uncertain.
+void detect_uncertain_support(const Scene& scene, const SupportParams& params,
+                              SupportGraph& graph) {
+  const SupportGraph base = graph;
+  for (int a = 0; a < base.num_vertices(); ++a) {
+    const Object& obj = scene.objects[static_cast<std::size_t>(a)];
+    if (obj.is_static) continue;  // surfaces do not fall
+    const std::vector<int> above = base.supported(a);
+    if (above.empty()) continue;
+    std::vector<const Object*> below;
+    for (int c : base.supporters(a)) below.push_back(&scene.objects[static_cast<std::size_t>(c)]);
+    const double rs = support_area_ratio(obj, below, params.polygon_sides);
+    if (rs >= params.min_support_ratio) continue;
+    for (int b : above) graph.add_edge({b, a, SupportLabel::kUncertain, rs});
+  }
+}
+
+}  // namespace
+
+SupportResult analyse_support(const Scene& scene, const SupportParams& params) {
+  params.validate();
+  SupportResult result{SupportGraph(ids(scene)), {}};
+  const double alpha_max = params.effective_alpha_max_deg();
+  for (const ObjectContacts& c :
+       find_contacts(scene, params.contact_margin, params.use_broad_phase)) {
+    const SeparatingPlane plane = fit_separating_plane(c.points, c.normals);
+    ContactPair pair{c.a, c.b, c.points, plane.point, plane.normal, plane.angle_to_gravity_deg};
+    result.contacts.push_back(pair);
+    if (plane.angle_to_gravity_deg < alpha_max) {
+      // Near-vertical plane: the act relation is unknown.
+      if (params.strategy == SupportStrategy::kAlphaSupport) {
+        result.graph.add_edge({c.a, c.b, SupportLabel::kUnknown, {}});
+        result.graph.add_edge({c.b, c.a, SupportLabel::kUnknown, {}});
+      }
+      continue;
+    }
+    // SUPP(A, B) <=> ACT(B, A): the object above is supported by the one below.
+    const auto& oa = scene.objects[static_cast<std::size_t>(c.a)];
+    const auto& ob = scene.objects[static_cast<std::size_t>(c.b)];
+    switch (act_relation(plane, oa.position, ob.position)) {
+      case Act::kAOnB:
+        result.graph.add_edge({c.b, c.a, SupportLabel::kCertain, {}});
+        break;
+      case Act::kBOnA:
+        result.graph.add_edge({c.a, c.b, SupportLabel::kCertain, {}});
+        break;
+      case Act::kNone:
+        break;
+    }
+  }
+  if (params.uncertainty_detection) detect_uncertain_support(scene, params, result.graph);
+  return result;
+}
+
+}  // namespace pileplan::grounding
