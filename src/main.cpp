@@ -13,8 +13,6 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "pileplan 0.1.0");
   cli::CommandTable table;
 
-
-
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
