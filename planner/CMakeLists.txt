@@ -2,6 +2,9 @@
 add_library(pileplan_planner
   error.cpp
   task.cpp
+  sexpr.cpp
+  pddl_parser.cpp
+  pddl_ast.cpp
 )
 add_library(pileplan::planner ALIAS pileplan_planner)
 set_target_properties(pileplan_planner PROPERTIES EXPORT_NAME planner)
