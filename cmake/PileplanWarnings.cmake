@@ -1,6 +1,10 @@
 # Warnings and sanitizers applied to pileplan's own targets only.
 function(pileplan_target_options target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  # GCC 12 reports -Wrestrict falsely inside std::string's operator+ at -O2 (GCC bug 105329).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(PILEPLAN_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -7,6 +7,8 @@ add_library(pileplan_grounding
   support_polygon.cpp
   support_graph.cpp
   support_analysis.cpp
+  graph_export.cpp
+  evaluation.cpp
 )
 add_library(pileplan::grounding ALIAS pileplan_grounding)
 set_target_properties(pileplan_grounding PROPERTIES EXPORT_NAME grounding)
@@ -19,3 +21,4 @@ target_link_libraries(pileplan_grounding
 pileplan_target_options(pileplan_grounding)
 install(TARGETS pileplan_grounding EXPORT pileplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+add_subdirectory(kinematics)

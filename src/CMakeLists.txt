@@ -1,8 +1,11 @@
 add_executable(pileplan
   main.cpp
+  cli_util.cpp
+  cmd_support.cpp
+  cmd_eval.cpp
 
 
 )
-target_link_libraries(pileplan PRIVATE pileplan::grounding pileplan::planner CLI11::CLI11)
+target_link_libraries(pileplan PRIVATE pileplan::grounding pileplan::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
 pileplan_target_options(pileplan)
 install(TARGETS pileplan EXPORT pileplanTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

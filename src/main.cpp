@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "pileplan 0.1.0");
   cli::CommandTable table;
+  cli::register_support(app, table);
+  cli::register_eval(app, table);
 
   try {
     app.parse(argc, argv);
@@ -27,6 +29,9 @@ int main(int argc, char** argv) {
   } catch (const Error& e) {
     std::cerr << e.what() << "\n";
     return kExitInputError;
+  } catch (const CLI::Error& e) {  // a combination of options that parsing alone cannot reject
+    std::cerr << "pileplan: error: " << e.what() << "\n";
+    return kExitUsage;
   } catch (const std::bad_alloc&) {
     std::cerr << "pileplan: error: out of memory\n";
     return kExitMemoryLimit;

@@ -1,0 +1,129 @@
+#include "pileplan/grounding/graph_export.h"
+
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "pileplan/error.h"
+
+namespace pileplan::grounding {
+
+std::string support_graph_to_json(const SupportGraph& g, const SupportParams* params) {
+  nlohmann::ordered_json doc;
+  doc["objects"] = nlohmann::ordered_json::array();
+  for (int v = 0; v < g.num_vertices(); ++v) doc["objects"].push_back(g.name(v));
+  if (params) {
+    doc["parameters"] = {{"strategy", to_string(params->strategy)},
+                         {"alpha_max_deg", params->effective_alpha_max_deg()},
+                         {"uncertainty_detection", params->uncertainty_detection},
+                         {"contact_margin", params->contact_margin},
+                         {"min_support_ratio", params->min_support_ratio},
+                         {"polygon_sides", params->polygon_sides}};
+  }
+  doc["edges"] = nlohmann::ordered_json::array();
+  for (const auto& e : g.edges()) {
+    nlohmann::ordered_json j = {
+        {"from", g.name(e.from)}, {"to", g.name(e.to)}, {"label", to_string(e.label)}};
+    if (e.support_ratio) j["support_ratio"] = *e.support_ratio;
+    doc["edges"].push_back(std::move(j));
+  }
+  return doc.dump(2) + "\n";
+}
+
+namespace {
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+}  // namespace
+
+std::string support_graph_to_dot(const SupportGraph& g) {
+  std::ostringstream out;
+  out << "digraph support {\n  rankdir=BT;\n  node [shape=box, fontname=\"Helvetica\"];\n";
+  for (int v = 0; v < g.num_vertices(); ++v) out << "  " << quoted(g.name(v)) << ";\n";
+  for (const auto& e : g.edges()) {
+    out << "  " << quoted(g.name(e.from)) << " -> " << quoted(g.name(e.to)) << " [";
+    switch (e.label) {
+      case SupportLabel::kCertain:
+        out << "color=black";
+        break;
+      case SupportLabel::kUnknown:
+        out << "color=blue, fontcolor=blue, label=\"unknown\"";
+        break;
+      case SupportLabel::kUncertain:
+        out << "color=red, fontcolor=red, style=dashed";
+        if (e.support_ratio)
+          out << ", label=\"r_s=" << std::fixed << std::setprecision(2) << *e.support_ratio << "\"";
+        break;
+    }
+    out << "];\n";
+  }
+  out << "}\n";
+  return out.str();
+}
+
+std::string support_graph_to_text(const SupportGraph& g) {
+  std::ostringstream out;
+  out << g.num_vertices() << " objects, " << g.edges().size() << " support edges\n";
+  for (const auto& e : g.edges()) {
+    out << g.name(e.from) << " -> " << g.name(e.to) << "  " << to_string(e.label);
+    if (e.support_ratio)
+      out << "  (r_s = " << std::fixed << std::setprecision(3) << *e.support_ratio << ")";
+    out << "\n";
+  }
+  return out.str();
+}
+
+namespace {
+bool dot_installed() {
+  const char* path = std::getenv("PATH");
+  std::string p = path ? path : "/usr/bin:/bin";
+  std::stringstream ss(p);
+  std::string dir;
+  while (std::getline(ss, dir, ':'))
+    if (!dir.empty() && ::access((dir + "/dot").c_str(), X_OK) == 0) return true;
+  return false;
+}
+}  // namespace
+
+std::string render_svg(const std::string& dot_text) {
+  if (!dot_installed())
+    throw ToolMissingError(
+        "Graphviz 'dot' was not found on PATH; install it (apt-get install graphviz) or use "
+        "--format dot");
+  // dot reads a temporary file, so no shell quoting of the graph is needed.
+  char in_name[] = "/tmp/pileplan-dot-XXXXXX";
+  const int fd = ::mkstemp(in_name);
+  if (fd < 0) throw Error("cannot create a temporary file for Graphviz");
+  ::close(fd);
+  {
+    std::ofstream f(in_name);
+    f << dot_text;
+  }
+  const std::string cmd = std::string("dot -Tsvg ") + in_name + " 2>/dev/null";
+  std::string svg;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) {
+    std::remove(in_name);
+    throw Error("cannot run Graphviz 'dot'");
+  }
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) svg.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  std::remove(in_name);
+  if (status != 0 || svg.empty()) throw Error("Graphviz 'dot' failed to render the graph");
+  return svg;
+}
+
+}  // namespace pileplan::grounding

@@ -1,0 +1,32 @@
+// Writing support graphs for people and programs: JSON, Graphviz DOT (the paper's colours), text.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "pileplan/grounding/support_analysis.h"
+#include "pileplan/grounding/support_graph.h"
+
+namespace pileplan::grounding {
+
+// {"objects": [ids], "parameters": {...}, "edges": [{"from", "to", "label", "support_ratio"?}]}
+// where `from` supports `to`. `params` may be null (then no "parameters").
+std::string support_graph_to_json(const SupportGraph& graph, const SupportParams* params = nullptr);
+
+// certain black, unknown blue, uncertain red (dashed, labelled with r_s); supporters drawn below.
+std::string support_graph_to_dot(const SupportGraph& graph);
+
+// One line per edge: "table -> box_1  certain".
+std::string support_graph_to_text(const SupportGraph& graph);
+
+// Renders DOT text to SVG with Graphviz's `dot`. Throws pileplan::Error when `dot` is not
+// installed (ToolMissing) or fails.
+std::string render_svg(const std::string& dot_text);
+
+// Thrown by render_svg when the `dot` program cannot be found.
+class ToolMissingError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace pileplan::grounding

@@ -1,0 +1,67 @@
+#include "cli_util.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include "pileplan/error.h"
+
+namespace pileplan::cli {
+
+void write_output(const std::string& path, const std::string& text) {
+  if (path.empty() || path == "-") {
+    std::cout << text << std::flush;
+    return;
+  }
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    if (!f) throw Error(SourceLocation{path, 0, 0, ""}, "cannot open file for writing");
+    f << text;
+    f.flush();
+    if (!f) {
+      std::remove(tmp.c_str());
+      throw Error(SourceLocation{path, 0, 0, ""}, "cannot write file");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw Error(SourceLocation{path, 0, 0, ""}, "cannot write file");
+  }
+}
+
+void add_support_options(CLI::App* sub, grounding::SupportParams& p, bool with_strategy) {
+  using grounding::SupportStrategy;
+  if (with_strategy) {
+    static const std::map<std::string, SupportStrategy> names{
+        {"a0", SupportStrategy::kAlpha0},
+        {"a10n", SupportStrategy::kAlphaNoSupport},
+        {"a10s", SupportStrategy::kAlphaSupport}};
+    sub->add_option("--strategy", p.strategy,
+                    "a0: no angle threshold; a10n: near-vertical contacts give no support; "
+                    "a10s: they give unknown support both ways")
+        ->transform(CLI::CheckedTransformer(names, CLI::ignore_case))
+        ->default_str("a10n");
+    sub->add_flag("--ud,!--no-ud", p.uncertainty_detection,
+                  "uncertainty detection: add potential top-down support (default on)");
+  }
+  sub->add_option("--alpha-max", p.alpha_max_deg,
+                  "angle between separating plane and gravity below which the act relation "
+                  "is unknown [deg] (a10n, a10s)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 90.0));
+  sub->add_option("--margin", p.contact_margin, "contact margin δc: shapes are inflated by it [m]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--min-support-ratio", p.min_support_ratio,
+                  "r_s,min: UD adds top-down support below this support area ratio")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--polygon-sides", p.polygon_sides,
+                  "sides of the polygons that approximate round outlines")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 1024));
+}
+
+}  // namespace pileplan::cli
