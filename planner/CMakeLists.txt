@@ -2,6 +2,20 @@
 add_library(pileplan_planner
   error.cpp
   task.cpp
+  planner.cpp
+  plan_writer.cpp
+  search_config.cpp
+  search/state_registry.cpp
+  search/search_task.cpp
+  search/successor_generator.cpp
+  search/relaxation_heuristic.cpp
+  search/ff_heuristic.cpp
+  search/lmcut_heuristic.cpp
+  search/blind_heuristic.cpp
+  search/heuristic_factory.cpp
+  search/search_engine.cpp
+  search/eager_search.cpp
+  search/lazy_search.cpp
   sexpr.cpp
   pddl_parser.cpp
   pddl_ast.cpp

@@ -14,3 +14,4 @@ function(pileplan_add_gtest name)
 endfunction()
 
 add_subdirectory(grounding)
+add_subdirectory(search)

@@ -1,0 +1,42 @@
+#include "ff_heuristic.h"
+
+#include <algorithm>
+
+namespace pileplan::planner::search {
+
+FFHeuristic::FFHeuristic(const SearchTask& task, CostType costs)
+    : RelaxationHeuristic(task, costs),
+      op_mark_(task.num_operators(), 0),
+      prop_mark_(task.num_facts(), 0) {}
+
+std::int64_t FFHeuristic::evaluate(const Word* s, std::vector<OpId>* preferred) {
+  relaxed_plan_.clear();
+  if (explore(s, Aggregation::kSum) == kInfinity) return kInfinity;
+  if (++epoch_ == 0) {  // wrapped: clear the marks once
+    std::fill(op_mark_.begin(), op_mark_.end(), 0);
+    std::fill(prop_mark_.begin(), prop_mark_.end(), 0);
+    epoch_ = 1;
+  }
+  std::int64_t h = 0;
+  stack_.assign(goal_facts_.begin(), goal_facts_.end());
+  while (!stack_.empty()) {
+    const FactId f = stack_.back();
+    stack_.pop_back();
+    if (prop_mark_[f] == epoch_) continue;
+    prop_mark_[f] = epoch_;
+    const std::int32_t su = supporter_[f];
+    if (su < 0) continue;  // true in the state
+    const UnaryOperator& u = unary_[su];
+    for (std::uint32_t k = u.pre_begin; k < u.pre_end; ++k) stack_.push_back(pre_facts_[k]);
+    if (op_mark_[u.op] != epoch_) {
+      op_mark_[u.op] = epoch_;
+      h += adjusted_cost(task_->cost(u.op), costs_);
+      relaxed_plan_.push_back(u.op);
+      // Checked on the real operator: negative preconditions were relaxed away.
+      if (preferred && task_->applicable(s, u.op)) preferred->push_back(u.op);
+    }
+  }
+  return h;
+}
+
+}  // namespace pileplan::planner::search

@@ -1,0 +1,51 @@
+// Search configuration names.
+#include <gtest/gtest.h>
+
+#include "pileplan/error.h"
+#include "pileplan/planner/planner.h"
+
+namespace pileplan::planner {
+namespace {
+
+using Engine = SearchConfig::Engine;
+
+TEST(SearchConfigNames, DefaultsPerEngine) {
+  const SearchConfig g = parse_search_config("gbfs-ff");
+  EXPECT_EQ(g.engine, Engine::kLazyGreedy);
+  EXPECT_EQ(g.heuristic, "ff");
+  EXPECT_TRUE(g.preferred);
+  const SearchConfig w = parse_search_config("wastar-ff");
+  EXPECT_EQ(w.engine, Engine::kWeightedAStar);
+  EXPECT_EQ(w.weight, 2);
+  EXPECT_EQ(parse_search_config("wastar-ff:w=5").weight, 5);
+  const SearchConfig a = parse_search_config("astar-hmax");
+  EXPECT_EQ(a.engine, Engine::kAStar);
+  EXPECT_EQ(a.heuristic, "max");
+  EXPECT_FALSE(a.preferred);
+  const SearchConfig b = parse_search_config("blind");
+  EXPECT_EQ(b.engine, Engine::kAStar);
+  EXPECT_EQ(b.heuristic, "blind");
+  EXPECT_EQ(parse_search_config("eager-gbfs-add").engine, Engine::kEagerGreedy);
+  EXPECT_FALSE(parse_search_config("gbfs-ff:pref=false").preferred);
+  EXPECT_EQ(parse_search_config("gbfs-ff:costs=one,boost=0").costs, "one");
+}
+
+TEST(SearchConfigNames, CanonicalFormParsesToTheSameConfiguration) {
+  for (const auto& name : search_config_examples()) {
+    const SearchConfig c = parse_search_config(name);
+    const SearchConfig d = parse_search_config(c.canonical);
+    EXPECT_EQ(d.canonical, c.canonical) << name;
+    EXPECT_EQ(d.engine, c.engine) << name;
+    EXPECT_EQ(d.weight, c.weight) << name;
+  }
+}
+
+TEST(SearchConfigNames, BadNamesAreRejected) {
+  for (const char* bad :
+       {"", "dfs-ff", "gbfs-foo", "astar-lmcut:w=2", "wastar-ff:w=0", "wastar-ff:w=x",
+        "gbfs-ff:pref", "gbfs-ff:pref=maybe", "gbfs-ff:costs=free", "gbfs-ff:colour=red"})
+    EXPECT_THROW(parse_search_config(bad), Error) << bad;
+}
+
+}  // namespace
+}  // namespace pileplan::planner
