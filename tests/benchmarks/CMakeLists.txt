@@ -1,1 +1,13 @@
 # Google Benchmark programs (not tests): run them by hand, see README "Measured figures".
+add_executable(support_bench support_bench.cpp)
+target_link_libraries(support_bench PRIVATE pileplan::grounding benchmark::benchmark)
+pileplan_target_options(support_bench)
+
+# Bimanual IK against KDL's ChainIkSolverPos_NR_JL per arm (orocos_kdl is linked here only).
+find_package(orocos_kdl REQUIRED)
+add_executable(ik_benchmark ik_benchmark.cpp)
+target_include_directories(ik_benchmark SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(ik_benchmark PRIVATE pileplan::grounding benchmark::benchmark
+  ${orocos_kdl_LIBRARIES})
+target_compile_definitions(ik_benchmark PRIVATE PILEPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+pileplan_target_options(ik_benchmark)

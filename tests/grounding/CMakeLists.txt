@@ -1,3 +1,5 @@
 pileplan_add_gtest(grounding_tests
-  SOURCES scene_test.cpp support_analysis_test.cpp support_graph_test.cpp
+  SOURCES scene_test.cpp support_analysis_test.cpp support_graph_test.cpp support_cli_test.cpp
   LIBS pileplan::grounding)
+target_link_libraries(grounding_tests PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(grounding_tests pileplan)

@@ -1,0 +1,42 @@
+// Support analysis (α10N + UD) on seeded random piles: FCL's broad phase against all pairs.
+// Run: build/tests/benchmarks/support_bench  (see README, "Measured figures").
+#include <benchmark/benchmark.h>
+
+#include "../common/random_pile.h"
+#include "pileplan/grounding/support_analysis.h"
+
+namespace {
+
+void run(benchmark::State& state, bool broad_phase) {
+  const auto scene = pileplan::test::random_pile(static_cast<int>(state.range(0)), 42);
+  pileplan::grounding::SupportParams params;  // α10N + UD, the defaults
+  params.use_broad_phase = broad_phase;
+  std::size_t edges = 0;
+  for (auto _ : state) {
+    auto result = pileplan::grounding::analyse_support(scene, params);
+    edges = result.graph.edges().size();
+    benchmark::DoNotOptimize(edges);
+  }
+  state.counters["objects"] = static_cast<double>(scene.objects.size());
+  state.counters["edges"] = static_cast<double>(edges);
+}
+
+void BM_SupportBroadPhase(benchmark::State& state) {
+  run(state, true);
+}
+void BM_SupportAllPairs(benchmark::State& state) {
+  run(state, false);
+}
+
+}  // namespace
+
+BENCHMARK(BM_SupportBroadPhase)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
+// All pairs at 10 000 objects would be 5·10⁷ narrow-phase tests (minutes): up to 1 000 only.
+BENCHMARK(BM_SupportAllPairs)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

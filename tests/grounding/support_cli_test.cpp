@@ -1,0 +1,161 @@
+// The support and eval subcommands as a user runs them: outputs, exit codes, error messages.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../common/run_cli.h"
+#include "pileplan/exit_codes.h"
+
+using pileplan::test::run_cli;
+
+namespace {
+
+// Fig. 3b of the paper: A rests with a small part on C, B lies on A and on D.
+const char* kFig3b = R"({"objects": [
+ {"id": "table", "shape": "box", "extents": [1.2, 0.8, 0.04], "position": [0, 0, -0.02], "static": true},
+ {"id": "C", "shape": "box", "extents": [0.15, 0.2, 0.1], "position": [-0.225, 0, 0.05]},
+ {"id": "A", "shape": "box", "extents": [0.4, 0.2, 0.05], "position": [0, 0, 0.125]},
+ {"id": "D", "shape": "box", "extents": [0.1, 0.2, 0.15], "position": [0.3, 0, 0.075]},
+ {"id": "B", "shape": "box", "extents": [0.2, 0.1, 0.05], "position": [0.2, 0, 0.175]}]})";
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace
+
+TEST(SupportCli, JsonListsEdgesWithLabels) {
+  const auto scene = write_temp("fig3b.json", kFig3b);
+  const auto r = run_cli("support " + scene + " --format json", "support_json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  std::set<std::tuple<std::string, std::string, std::string>> edges;
+  for (const auto& e : j["edges"]) edges.emplace(e["from"], e["to"], e["label"]);
+  EXPECT_TRUE(edges.count({"B", "A", "uncertain"}));
+  EXPECT_TRUE(edges.count({"C", "A", "certain"}));
+  EXPECT_EQ(edges.size(), 6u);
+  EXPECT_EQ(j["parameters"]["strategy"], "a10n");
+}
+
+TEST(SupportCli, OptionsReachTheAnalysis) {
+  const auto scene = write_temp("fig3b_opts.json", kFig3b);
+  const auto no_ud = run_cli("support " + scene + " --no-ud --format json", "support_noud");
+  ASSERT_EQ(no_ud.exit_code, 0) << no_ud.err;
+  EXPECT_EQ(nlohmann::json::parse(no_ud.out)["edges"].size(), 5u);
+  const auto low =
+      run_cli("support " + scene + " --min-support-ratio 0.1 --format json", "support_low");
+  EXPECT_EQ(nlohmann::json::parse(low.out)["edges"].size(), 5u);  // r_s = 0.125 >= 0.1
+  const auto far = run_cli("support " + scene + " --margin 0 --format json", "support_margin");
+  EXPECT_EQ(nlohmann::json::parse(far.out)["parameters"]["contact_margin"], 0.0);
+}
+
+TEST(SupportCli, DotUsesThePapersColours) {
+  const auto scene = write_temp("fig3b_dot.json", kFig3b);
+  const auto r = run_cli("support " + scene + " --format dot", "support_dot");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("\"B\" -> \"A\" [color=red"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"C\" -> \"A\" [color=black"), std::string::npos);
+}
+
+TEST(SupportCli, SvgNeedsGraphvizAndSaysSo) {
+  const auto scene = write_temp("fig3b_svg.json", kFig3b);
+  const std::string out = ::testing::TempDir() + "g.svg";
+  std::remove(out.c_str());
+  const auto missing = run_cli("support " + scene + " --format svg -o " + out, "svg_missing");
+  // Run again with an empty PATH, where dot cannot be found.
+  const std::string cmd = "PATH=/nonexistent " + pileplan::test::pileplan_binary() + " support " +
+                          scene + " --format svg -o " + out + ".2 2>" + ::testing::TempDir() +
+                          "svg.err";
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), pileplan::kExitToolMissing);
+  std::ifstream err(::testing::TempDir() + "svg.err");
+  std::string msg((std::istreambuf_iterator<char>(err)), {});
+  EXPECT_NE(msg.find("Graphviz 'dot' was not found"), std::string::npos) << msg;
+  EXPECT_FALSE(std::ifstream(out + ".2").good());
+  if (missing.exit_code == 0) {  // dot is installed here
+    std::ifstream svg(out);
+    std::string text((std::istreambuf_iterator<char>(svg)), {});
+    EXPECT_NE(text.find("<svg"), std::string::npos);
+  }
+}
+
+TEST(SupportCli, BadSceneNamesFileAndFieldAndExits3) {
+  const auto scene = write_temp(
+      "bad.json",
+      R"({"objects": [{"id": "b", "shape": "box", "extents": [1, -1, 1], "position": [0,0,0]}]})");
+  const auto r = run_cli("support " + scene, "support_bad");
+  EXPECT_EQ(r.exit_code, pileplan::kExitInputError);
+  EXPECT_NE(r.err.find(scene + ": error: objects[0] \"b\".extents: every extent must be positive"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST(SupportCli, BadOptionExits2) {
+  const auto scene = write_temp("fig3b_badopt.json", kFig3b);
+  EXPECT_EQ(run_cli("support " + scene + " --strategy a20", "badopt").exit_code,
+            pileplan::kExitUsage);
+  EXPECT_EQ(run_cli("support " + scene + " --min-support-ratio 2", "badopt2").exit_code,
+            pileplan::kExitUsage);
+  EXPECT_EQ(run_cli("support", "badopt3").exit_code, pileplan::kExitUsage);
+}
+
+TEST(SupportCli, FailedWriteLeavesNoFile) {
+  const auto scene = write_temp("fig3b_w.json", kFig3b);
+  const auto r = run_cli("support " + scene + " -o /nonexistent/dir/out.json", "write_fail");
+  EXPECT_EQ(r.exit_code, pileplan::kExitInputError);
+  EXPECT_NE(r.err.find("/nonexistent/dir/out.json"), std::string::npos);
+}
+
+TEST(EvalCli, PrecisionAndRecallAgainstReducedTruth) {
+  const auto scene = write_temp("fig3b_eval.json", kFig3b);
+  // The truth holds a redundant edge (table -> A through C): it is reduced away before comparing.
+  const auto truth = write_temp(
+      "fig3b_eval.truth.json",
+      R"({"why": "test", "support": [["table","C"],["C","A"],["table","A"],["table","D"],["D","B"],["A","B"],["B","A"]]})");
+  const auto r = run_cli("eval " + scene + " " + truth + " --format json", "eval_json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  // Reduced truth: table->C, C->A, table->D, D->B, A->B, B->A (table->A is implied): 6 edges.
+  EXPECT_EQ(j["truth_edges"], 6);
+  EXPECT_EQ(j["hypothesis_edges"], 6);
+  EXPECT_DOUBLE_EQ(j["precision"], 1.0);
+  EXPECT_DOUBLE_EQ(j["recall"], 1.0);
+  const auto no_ud = run_cli("eval " + scene + " " + truth + " --no-ud --format json", "eval_noud");
+  const auto k = nlohmann::json::parse(no_ud.out);
+  EXPECT_DOUBLE_EQ(k["recall"], 5.0 / 6.0);
+  EXPECT_EQ(k["missed"][0][0], "B");
+}
+
+TEST(EvalCli, UnknownIdInTruthIsNamed) {
+  const auto scene = write_temp("fig3b_eval2.json", kFig3b);
+  const auto truth = write_temp("bad.truth.json", R"({"support": [["table","C"],["C","Z"]]})");
+  const auto r = run_cli("eval " + scene + " " + truth, "eval_bad");
+  EXPECT_EQ(r.exit_code, pileplan::kExitInputError);
+  EXPECT_NE(r.err.find("support[1][1]: \"Z\" is not in the scene"), std::string::npos) << r.err;
+}
+
+TEST(EvalCli, TableCoversEveryStrategyAndScene) {
+  const std::string dir = ::testing::TempDir() + "evaltable";
+  std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
+  std::ofstream(dir + "/one.json") << kFig3b;
+  std::ofstream(dir + "/one.truth.json")
+      << R"({"support": [["table","C"],["C","A"],["table","D"],["D","B"],["A","B"],["B","A"]]})";
+  std::ofstream(dir + "/lonely.json") << kFig3b;  // no truth: not in the table
+  const auto r = run_cli("eval --table " + dir + " --format json", "eval_table");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["scenes"], nlohmann::json::array({"one"}));
+  EXPECT_EQ(j["strategies"].size(), 6u);
+  EXPECT_DOUBLE_EQ(j["strategies"]["a10N+UD"]["mean_recall"], 1.0);
+  EXPECT_DOUBLE_EQ(j["strategies"]["a10N"]["mean_recall"], 5.0 / 6.0);
+  const auto text = run_cli("eval --table " + dir, "eval_table_text");
+  EXPECT_NE(text.out.find("a10N+UD"), std::string::npos);
+  EXPECT_NE(text.out.find("S1 = one"), std::string::npos);
+  EXPECT_EQ(run_cli("eval --table /nonexistent", "eval_table_bad").exit_code,
+            pileplan::kExitInputError);
+  EXPECT_EQ(run_cli("eval", "eval_noargs").exit_code, pileplan::kExitUsage);
+}
