@@ -57,14 +57,23 @@ PlanResult plan(const GroundTask& task, const SearchOptions& options) {
     const CostType costs = config.costs == "one"       ? CostType::kOne
                            : config.costs == "plusone" ? CostType::kPlusOne
                                                        : CostType::kNormal;
-    const auto h = make_heuristic(config.heuristic, stask, costs);
+    std::vector<std::unique_ptr<Heuristic>> hs;
+    for (std::size_t pos = 0; pos <= config.heuristic.size();) {
+      std::size_t end = config.heuristic.find('+', pos);
+      if (end == std::string::npos) end = config.heuristic.size();
+      hs.push_back(make_heuristic(config.heuristic.substr(pos, end - pos), stask, costs));
+      pos = end + 1;
+    }
+    Heuristic& h = *hs.front();
     const double setup =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     limits.time_limit_seconds -= setup;
     std::unique_ptr<SearchEngine> engine;
     using Engine = SearchConfig::Engine;
     if (config.engine == Engine::kLazyGreedy) {
-      engine = std::make_unique<LazySearch>(stask, successors, *h, limits,
+      std::vector<Heuristic*> list;
+      for (const auto& x : hs) list.push_back(x.get());
+      engine = std::make_unique<LazySearch>(stask, successors, list, limits,
                                             LazyOptions{config.preferred, config.boost});
     } else {
       EagerOptions eo;
@@ -73,7 +82,7 @@ PlanResult plan(const GroundTask& task, const SearchOptions& options) {
       eo.reopen = config.reopen;
       eo.preferred = config.preferred;
       eo.boost = config.boost;
-      engine = std::make_unique<EagerSearch>(stask, successors, *h, limits, eo);
+      engine = std::make_unique<EagerSearch>(stask, successors, h, limits, eo);
     }
     result.status = setup >= options.time_limit_seconds ? PlanStatus::kTimeLimit : engine->run();
     result.stats = engine->stats();
@@ -81,7 +90,7 @@ PlanResult plan(const GroundTask& task, const SearchOptions& options) {
     if (result.status == PlanStatus::kSolved) {
       result.plan.assign(engine->plan().begin(), engine->plan().end());
       result.cost = engine->plan_cost();
-      result.optimal = config.engine == Engine::kAStar && h->admissible() && config.reopen;
+      result.optimal = config.engine == Engine::kAStar && h.admissible() && config.reopen;
     }
   } catch (const std::bad_alloc&) {
     result.status = PlanStatus::kMemoryLimit;

@@ -56,10 +56,21 @@ SearchConfig parse_search_config(const std::string& text) {
   for (const auto& [prefix, engine] : engines) {
     if (name.rfind(prefix, 0) != 0) continue;
     c.engine = engine;
-    c.heuristic = heuristic_name(name.substr(prefix.size()));
-    if (c.heuristic.empty())
-      throw Error("search '" + text + "': unknown heuristic '" + name.substr(prefix.size()) +
-                  "' (ff, add, max, lmcut, goalcount, blind)");
+    // "H1+H2": several heuristics, alternated (lazy greedy search only).
+    const std::string hs = name.substr(prefix.size());
+    c.heuristic.clear();
+    for (std::size_t pos = 0; pos <= hs.size();) {
+      std::size_t end = hs.find('+', pos);
+      if (end == std::string::npos) end = hs.size();
+      const std::string h = heuristic_name(hs.substr(pos, end - pos));
+      if (h.empty())
+        throw Error("search '" + text + "': unknown heuristic '" + hs.substr(pos, end - pos) +
+                    "' (ff, add, max, lmcut, goalcount, blind)");
+      c.heuristic += (c.heuristic.empty() ? "" : "+") + h;
+      pos = end + 1;
+    }
+    if (c.heuristic.find('+') != std::string::npos && engine != Engine::kLazyGreedy)
+      throw Error("search '" + text + "': only gbfs (lazy greedy) combines several heuristics");
     matched = true;
     break;
   }
@@ -68,7 +79,10 @@ SearchConfig parse_search_config(const std::string& text) {
                 "' (expected gbfs-H, eager-gbfs-H, wastar-H, astar-H or blind)");
   if (c.engine == Engine::kWeightedAStar) c.weight = 2;
   if (c.engine == Engine::kEagerGreedy) c.reopen = false;
-  c.preferred = c.heuristic == "ff" && c.engine != Engine::kAStar;
+  c.preferred = c.heuristic.find("ff") != std::string::npos && c.engine != Engine::kAStar;
+  // Greedy search ignores costs for guidance by default, as LAMA's first iteration does: on
+  // tasks with costs, cost-aware FF misleads it far more often than it helps.
+  if (c.engine == Engine::kLazyGreedy || c.engine == Engine::kEagerGreedy) c.costs = "one";
 
   std::size_t pos = 0;
   while (pos < opts.size()) {
@@ -111,8 +125,8 @@ SearchConfig parse_search_config(const std::string& text) {
 }
 
 std::vector<std::string> search_config_examples() {
-  return {"gbfs-ff",     "eager-gbfs-ff", "wastar-ff:w=2", "gbfs-add",
-          "astar-lmcut", "astar-hmax",    "blind"};
+  return {"gbfs-ff+goalcount", "gbfs-ff",     "eager-gbfs-ff", "wastar-ff:w=2",
+          "gbfs-add",          "astar-lmcut", "astar-hmax",    "blind"};
 }
 
 }  // namespace pileplan::planner

@@ -2,21 +2,26 @@
 
 namespace pileplan::planner::search {
 
-LazySearch::LazySearch(const SearchTask& task, const SuccessorGenerator& successors, Heuristic& h,
-                       const SearchLimits& limits, const LazyOptions& options)
+LazySearch::LazySearch(const SearchTask& task, const SuccessorGenerator& successors,
+                       std::vector<Heuristic*> heuristics, const SearchLimits& limits,
+                       const LazyOptions& options)
     : SearchEngine(task, successors, limits),
-      h_(&h),
+      h_(std::move(heuristics)),
       options_(options),
-      open_(options.preferred && h.supports_preferred() ? 2 : 1) {
-  options_.preferred = options.preferred && h.supports_preferred();
+      open_(2 * h_.size()) {
+  // Queue 2i holds heuristic i's successors, queue 2i+1 its preferred successors.
+  // As in LAMA, every heuristic gets a preferred queue once one of them recommends operators.
+  for (Heuristic* h : h_) has_preferred_.push_back(options.preferred && h->supports_preferred());
+  options_.preferred = false;
+  for (bool p : has_preferred_) options_.preferred = options_.preferred || p;
 }
 
 PlanStatus LazySearch::search() {
   std::vector<OpId> preferred_ops;
-  std::vector<OpId>* want = options_.preferred ? &preferred_ops : nullptr;
   std::vector<std::uint8_t> is_preferred(task_->num_operators(), 0);
   std::vector<OpId> ops;
-  std::int64_t best_h = kInfinity;
+  const std::size_t k = h_.size();
+  std::vector<std::int64_t> best_h(k, kInfinity), h(k, 0);
 
   // The current state: registered, closed, about to be evaluated and expanded.
   StateId cur = register_state(kNoState, kNoOp).first;
@@ -30,28 +35,39 @@ PlanStatus LazySearch::search() {
       return PlanStatus::kSolved;
     }
     preferred_ops.clear();
-    const std::int64_t h = h_->evaluate(s, want);
+    bool dead = false, progress = false;
+    for (std::size_t i = 0; i < k && !dead; ++i) {
+      h[i] = h_[i]->evaluate(s, has_preferred_[i] ? &preferred_ops : nullptr);
+      dead = h[i] == kInfinity;  // every heuristic here is safe: infinity proves a dead end
+    }
     ++stats_.evaluated;
-    if (first) stats_.initial_h = h == kInfinity ? -1 : h;
-    first = false;
-    if (h == kInfinity) {
+    if (first) stats_.initial_h = h[0] == kInfinity ? -1 : h[0];
+    if (dead) {
       info_[cur].status = Status::kDeadEnd;
       ++stats_.dead_ends;
     } else {
-      info_[cur].h = h;
-      if (h < best_h) {
-        if (best_h != kInfinity && options_.preferred) open_.boost(1, options_.boost);
-        best_h = h;
+      info_[cur].h = h[0];
+      for (std::size_t i = 0; i < k; ++i) {
+        if (h[i] < best_h[i]) {
+          progress = progress || !first;
+          best_h[i] = h[i];
+        }
       }
+      if (progress)
+        for (std::size_t i = 0; i < k; ++i)
+          if (options_.preferred) open_.boost(2 * i + 1, options_.boost);
       ++stats_.expanded;
       for (OpId op : preferred_ops) is_preferred[op] = 1;
       applicable(s, ops);
       for (OpId op : ops) {
-        open_.push(0, h, 0, Entry{cur, op});
-        if (is_preferred[op]) open_.push(1, h, 0, Entry{cur, op});
+        for (std::size_t i = 0; i < k; ++i) {
+          open_.push(2 * i, h[i], 0, Entry{cur, op});
+          if (is_preferred[op]) open_.push(2 * i + 1, h[i], 0, Entry{cur, op});
+        }
       }
       for (OpId op : preferred_ops) is_preferred[op] = 0;
     }
+    first = false;
     // Next: the first popped entry whose successor is not closed yet.
     for (;;) {
       if (open_.empty()) return PlanStatus::kUnsolvable;

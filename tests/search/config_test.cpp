@@ -27,7 +27,13 @@ TEST(SearchConfigNames, DefaultsPerEngine) {
   EXPECT_EQ(b.heuristic, "blind");
   EXPECT_EQ(parse_search_config("eager-gbfs-add").engine, Engine::kEagerGreedy);
   EXPECT_FALSE(parse_search_config("gbfs-ff:pref=false").preferred);
-  EXPECT_EQ(parse_search_config("gbfs-ff:costs=one,boost=0").costs, "one");
+  EXPECT_EQ(parse_search_config("gbfs-ff:costs=normal,boost=0").costs, "normal");
+  EXPECT_EQ(parse_search_config("gbfs-ff").costs, "one");  // greedy: guidance ignores costs
+  EXPECT_EQ(parse_search_config("wastar-ff").costs, "normal");
+  const SearchConfig multi = parse_search_config("gbfs-hff+goalcount");
+  EXPECT_EQ(multi.heuristic, "ff+goalcount");
+  EXPECT_TRUE(multi.preferred);
+  EXPECT_EQ(parse_search_config(SearchOptions{}.search).heuristic, "ff+goalcount");
 }
 
 TEST(SearchConfigNames, CanonicalFormParsesToTheSameConfiguration) {
@@ -43,7 +49,8 @@ TEST(SearchConfigNames, CanonicalFormParsesToTheSameConfiguration) {
 TEST(SearchConfigNames, BadNamesAreRejected) {
   for (const char* bad :
        {"", "dfs-ff", "gbfs-foo", "astar-lmcut:w=2", "wastar-ff:w=0", "wastar-ff:w=x",
-        "gbfs-ff:pref", "gbfs-ff:pref=maybe", "gbfs-ff:costs=free", "gbfs-ff:colour=red"})
+        "gbfs-ff:pref", "gbfs-ff:pref=maybe", "gbfs-ff:costs=free", "gbfs-ff:colour=red",
+        "astar-lmcut+max", "gbfs-ff+", "gbfs-ff+nope"})
     EXPECT_THROW(parse_search_config(bad), Error) << bad;
 }
 

@@ -20,10 +20,19 @@ PlanResult run(const GroundTask& t, const std::string& search, double time_limit
   return plan(t, o);
 }
 
-const std::vector<std::string> kAllConfigs = {"gbfs-ff",     "gbfs-ff:pref=false", "eager-gbfs-ff",
-                                              "gbfs-add",    "wastar-ff",          "wastar-add:w=3",
-                                              "astar-lmcut", "astar-hmax",         "astar-blind",
-                                              "blind",       "gbfs-goalcount"};
+const std::vector<std::string> kAllConfigs = {"gbfs-ff",
+                                              "gbfs-ff:pref=false",
+                                              "eager-gbfs-ff",
+                                              "gbfs-add",
+                                              "wastar-ff",
+                                              "wastar-add:w=3",
+                                              "astar-lmcut",
+                                              "astar-hmax",
+                                              "astar-blind",
+                                              "blind",
+                                              "gbfs-goalcount",
+                                              "gbfs-ff+goalcount",
+                                              "gbfs-add+goalcount:pref=false"};
 const std::vector<std::string> kOptimalConfigs = {"astar-lmcut", "astar-hmax", "blind"};
 
 // Direct route s->g costs 10; the detour through m1, m2 costs 3.
@@ -114,7 +123,8 @@ TEST(Search, AStarMatchesBlindOptimalCostOnRandomTasks) {
   for (unsigned seed = 100; seed < 160; ++seed) {
     const GroundTask t = test::random_task(seed, 9, 16, seed % 2 == 0, seed % 3 != 1);
     const PlanResult blind = run(t, "blind");
-    for (const auto& c : {"astar-lmcut", "astar-hmax", "wastar-ff:w=1", "gbfs-ff", "gbfs-add"}) {
+    for (const auto& c : {"astar-lmcut", "astar-hmax", "wastar-ff:w=1", "gbfs-ff", "gbfs-add",
+                          "gbfs-ff+goalcount"}) {
       const PlanResult r = run(t, c);
       ASSERT_EQ(r.status == PlanStatus::kSolved, blind.status == PlanStatus::kSolved)
           << c << " seed " << seed;
@@ -238,7 +248,8 @@ TEST(Search, SmallCounterIsExhaustedCompletely) {
 
 TEST(Search, DeterministicPlans) {
   const GroundTask t = blocks(6);
-  for (const auto& c : {"gbfs-ff", "eager-gbfs-ff", "wastar-ff", "astar-lmcut"}) {
+  for (const auto& c :
+       {"gbfs-ff", "gbfs-ff+goalcount", "eager-gbfs-ff", "wastar-ff", "astar-lmcut"}) {
     const PlanResult a = run(t, c);
     const GroundTask copy = t;
     const PlanResult b = run(copy, c);

@@ -29,9 +29,10 @@ const char* to_string(PlanStatus status);
 int exit_code(PlanStatus status);
 
 struct SearchOptions {
-  // A search configuration, see parse_search_config() and docs/planner.md: "gbfs-ff"
-  // (default, satisficing), "wastar-ff:w=2", "astar-lmcut", "astar-hmax", "blind", ...
-  std::string search = "gbfs-ff";
+  // A search configuration, see parse_search_config() and docs/planner.md:
+  // "gbfs-ff+goalcount" (default, satisficing), "gbfs-ff", "wastar-ff:w=2", "astar-lmcut",
+  // "astar-hmax", "blind", ...
+  std::string search = "gbfs-ff+goalcount";
   double time_limit_seconds = std::numeric_limits<double>::infinity();
   std::size_t memory_limit_mb = 0;  // 0: no limit
 };
@@ -40,7 +41,7 @@ struct SearchOptions {
 struct SearchConfig {
   enum class Engine { kLazyGreedy, kEagerGreedy, kWeightedAStar, kAStar };
   Engine engine = Engine::kLazyGreedy;
-  std::string heuristic = "ff";  // ff, add, max, lmcut, goalcount, blind
+  std::string heuristic = "ff";  // ff, add, max, lmcut, goalcount, blind; "ff+goalcount": several
   int weight = 1;                // weighted A*: f = g + weight * h
   bool preferred = true;         // use preferred operators if the heuristic has them
   std::string costs = "normal";  // heuristic's view of costs: normal, one, plusone
@@ -49,9 +50,9 @@ struct SearchConfig {
   std::string canonical;         // the configuration written back out in full
 };
 
-// Parses "ENGINE-HEURISTIC[:key=value,...]" or "blind". Engines: gbfs (lazy greedy), lazy-gbfs,
-// eager-gbfs, wastar, astar. Keys: w, pref, costs, boost, reopen. Throws pileplan::Error naming
-// the bad part.
+// Parses "ENGINE-HEURISTIC[+HEURISTIC...][:key=value,...]" or "blind". Engines: gbfs (lazy greedy),
+// lazy-gbfs, eager-gbfs, wastar, astar. Keys: w, pref, costs, boost, reopen. Throws pileplan::Error
+// naming the bad part.
 SearchConfig parse_search_config(const std::string& text);
 // The configuration names the program accepts, for help texts.
 std::vector<std::string> search_config_examples();

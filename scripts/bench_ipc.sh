@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Plans the first ten problems of each IPC domain in ../shared/data/pddl/ipc and prints a table:
+# domain, problem, solved, time, plan length, cost, expansions. Not a test: it takes minutes.
+#
+#   scripts/bench_ipc.sh [TIME_LIMIT_SECONDS] [SEARCH]     (defaults: 30, gbfs-ff)
+#
+# Environment: PILEPLAN (the program, default build/src/pileplan), IPC_DIR, MEMORY_LIMIT (MB).
+set -euo pipefail
+
+limit=${1:-30}
+search=${2:-gbfs-ff}
+root=$(cd "$(dirname "$0")/.." && pwd)
+bin=${PILEPLAN:-$root/build/src/pileplan}
+ipc=${IPC_DIR:-$root/../shared/data/pddl/ipc}
+mem=${MEMORY_LIMIT:-4096}
+domains="blocks depot elevators-sat08-strips gripper logistics00 miconic miconic-simpleadl mprime satellite visitall-sat11-strips"
+
+[ -x "$bin" ] || { echo "bench_ipc: $bin not found (set PILEPLAN)" >&2; exit 2; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# "First ten" in the collection's natural order (sort -V: s2 before s10, p01 before p10).
+first_problems() {
+  find "$1" -maxdepth 1 -name '*.pddl' ! -name 'domain*.pddl' -printf '%f\n' | sort -V | head -n 10
+}
+
+printf '%-24s %-22s %-7s %9s %6s %8s %10s\n' domain problem solved time_s length cost expanded
+solved=0
+total=0
+for d in $domains; do
+  for p in $(first_problems "$ipc/$d"); do
+    dom="$ipc/$d/domain.pddl"
+    [ -f "$ipc/$d/domain-$p" ] && dom="$ipc/$d/domain-$p"
+    start=$(date +%s.%N)
+    set +e
+    "$bin" plan --domain "$dom" --problem "$ipc/$d/$p" --search "$search" --time-limit "$limit" \
+      --memory-limit "$mem" --plan-file "$tmp/plan" --stats "$tmp/stats.json" >/dev/null 2>"$tmp/err"
+    rc=$?
+    set -e
+    end=$(date +%s.%N)
+    t=$(echo "$end - $start" | bc)
+    total=$((total + 1))
+    case $rc in
+      0) status=yes; solved=$((solved + 1)) ;;
+      10) status=unsolv ;;
+      12) status=time ;;
+      13) status=memory ;;
+      *) status="rc$rc" ;;
+    esac
+    len=-; cost=-; exp=-
+    if [ -f "$tmp/stats.json" ]; then
+      exp=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1])).get("expanded","-"))' "$tmp/stats.json")
+      if [ $rc -eq 0 ]; then
+        len=$(grep -c '^(' "$tmp/plan" || true)
+        cost=$(sed -n 's/^; cost = \([0-9]*\).*/\1/p' "$tmp/plan")
+      fi
+    fi
+    printf '%-24s %-22s %-7s %9.3f %6s %8s %10s\n' "$d" "$p" "$status" "$t" "$len" "$cost" "$exp"
+    rm -f "$tmp/plan" "$tmp/stats.json"
+  done
+done
+echo "solved $solved of $total (time limit ${limit} s, search $search)"
