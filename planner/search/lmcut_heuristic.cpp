@@ -90,16 +90,15 @@ void LMCutHeuristic::compute_hmax(const Word* s) {
   std::fill(hmax_.begin(), hmax_.end(), kInfinity);
   for (std::size_t o = 0; o < ops_.size(); ++o)
     unsat_[o] = static_cast<std::int32_t>(ops_[o].pre_end - ops_[o].pre_begin);
-  queue_ = {};
+  queue_.clear();
   stack_.clear();
   add_state_props(s, stack_);
   for (FactId p : stack_) {
     hmax_[p] = 0;
-    queue_.emplace(0, p);
+    queue_.push(0, p);
   }
   while (!queue_.empty()) {
-    const auto [c, p] = queue_.top();
-    queue_.pop();
+    const auto [c, p] = queue_.pop();
     if (c > hmax_[p]) continue;
     // No early stop at the goal: the cut needs every reachable operator's choice function.
     for (std::uint32_t k = pre_of_begin_[p]; k < pre_of_begin_[p + 1]; ++k) {
@@ -112,7 +111,7 @@ void LMCutHeuristic::compute_hmax(const Word* s) {
         const FactId q = facts_[e];
         if (nc < hmax_[q]) {
           hmax_[q] = nc;
-          queue_.emplace(nc, q);
+          queue_.push(nc, q);
         }
       }
     }

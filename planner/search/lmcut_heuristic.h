@@ -5,9 +5,9 @@
 // the estimate admissible; negative literals are ignored as in every relaxation here.
 #pragma once
 
-#include <queue>
 #include <vector>
 
+#include "bucket_queue.h"
 #include "heuristic.h"
 
 namespace pileplan::planner::search {
@@ -44,8 +44,7 @@ class LMCutHeuristic : public Heuristic {
   std::vector<std::uint8_t> goal_zone_, reached_, in_cut_;
   std::vector<FactId> stack_;
   std::vector<std::uint32_t> cut_;
-  using Entry = std::pair<std::int64_t, FactId>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue_;
+  BucketQueue<FactId> queue_;
 };
 
 }  // namespace pileplan::planner::search

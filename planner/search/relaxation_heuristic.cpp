@@ -63,7 +63,7 @@ std::int64_t RelaxationHeuristic::explore(const Word* s, Aggregation agg) {
   std::fill(op_cost_.begin(), op_cost_.end(), 0);
   for (std::size_t u = 0; u < unary_.size(); ++u)
     unsatisfied_[u] = static_cast<std::int32_t>(unary_[u].pre_end - unary_[u].pre_begin);
-  queue_ = {};
+  queue_.clear();
 
   const std::size_t n = prop_cost_.size();
   for (std::size_t w = 0; w < task_->num_words(); ++w) {
@@ -73,7 +73,7 @@ std::int64_t RelaxationHeuristic::explore(const Word* s, Aggregation agg) {
       bits &= bits - 1;
       if (f >= n) break;
       prop_cost_[f] = 0;
-      queue_.emplace(0, f);
+      queue_.push(0, f);
     }
   }
   auto reach = [&](std::uint32_t u, std::int64_t cost) {
@@ -81,15 +81,14 @@ std::int64_t RelaxationHeuristic::explore(const Word* s, Aggregation agg) {
     if (cost < prop_cost_[e]) {
       prop_cost_[e] = cost;
       supporter_[e] = static_cast<std::int32_t>(u);
-      queue_.emplace(cost, e);
+      queue_.push(cost, e);
     }
   };
   for (std::uint32_t u : no_pre_) reach(u, unary_[u].base_cost);
 
   std::size_t goals_left = goal_facts_.size();
   while (!queue_.empty() && goals_left > 0) {
-    const auto [c, f] = queue_.top();
-    queue_.pop();
+    const auto [c, f] = queue_.pop();
     if (c > prop_cost_[f]) continue;  // stale entry
     if (is_goal_[f] && --goals_left == 0) break;
     for (std::uint32_t k = pre_of_begin_[f]; k < pre_of_begin_[f + 1]; ++k) {

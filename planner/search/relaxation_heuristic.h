@@ -5,9 +5,9 @@
 // sum or max aggregation. Subclasses only aggregate the goal and, for FF, extract a plan.
 #pragma once
 
-#include <queue>
 #include <vector>
 
+#include "bucket_queue.h"
 #include "heuristic.h"
 
 namespace pileplan::planner::search {
@@ -52,8 +52,7 @@ class RelaxationHeuristic : public Heuristic {
   std::vector<std::uint8_t> is_goal_;
   std::vector<std::int32_t> unsatisfied_;
   std::vector<std::int64_t> op_cost_;
-  using Entry = std::pair<std::int64_t, FactId>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue_;
+  BucketQueue<FactId> queue_;
 };
 
 }  // namespace pileplan::planner::search
