@@ -19,6 +19,9 @@ add_library(pileplan_planner
   sexpr.cpp
   pddl_parser.cpp
   pddl_ast.cpp
+  normalise.cpp
+  instantiate.cpp
+  validate.cpp
 )
 add_library(pileplan::planner ALIAS pileplan_planner)
 set_target_properties(pileplan_planner PROPERTIES EXPORT_NAME planner)

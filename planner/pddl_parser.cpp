@@ -638,9 +638,9 @@ class ProblemParser : public ParserBase {
       else
         order.push_back(&sec);
     }
+    for (const SExpr* sec : order) (this->*(kSections.at(sec->items[0].symbol)))(*sec);
     if (!seen.count(":domain")) fail(def.pos, "problem has no '(:domain NAME)'");
     if (!seen.count(":goal")) fail(def.pos, "problem has no ':goal'");
-    for (const SExpr* sec : order) (this->*(kSections.at(sec->items[0].symbol)))(*sec);
     std::sort(p_.init.begin(), p_.init.end());
     p_.init.erase(std::unique(p_.init.begin(), p_.init.end()), p_.init.end());
     return std::move(p_);

@@ -15,3 +15,4 @@ endfunction()
 
 add_subdirectory(grounding)
 add_subdirectory(search)
+add_subdirectory(pddl)

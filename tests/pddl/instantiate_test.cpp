@@ -1,0 +1,314 @@
+// Instantiation tests: hand-counted operators on small IPC problems, static predicates gone,
+// conditional effects kept, disjunctions and quantifiers compiled, determinism.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "pddl_test_util.h"
+#include "pileplan/planner/instantiate.h"
+
+namespace pileplan::planner {
+namespace {
+
+GroundTask ground(const std::string& dir, const std::string& problem,
+                  InstantiateStats* stats = nullptr) {
+  const Domain d = load_domain(test::ipc(dir + "/domain.pddl"));
+  const Problem p = load_problem(test::ipc(dir + "/" + problem), d);
+  return instantiate(d, p, stats);
+}
+
+GroundTask ground_text(const std::string& domain, const std::string& problem) {
+  const Domain d = parse_domain(domain, "d.pddl");
+  const Problem p = parse_problem(problem, "p.pddl", d);
+  return instantiate(d, p);
+}
+
+std::size_t count_ops(const GroundTask& t, const std::string& name) {
+  return std::count_if(t.operators.begin(), t.operators.end(),
+                       [&](const Operator& o) { return o.name == name; });
+}
+
+const Operator* find_op(const GroundTask& t, const std::string& ipc) {
+  for (const Operator& o : t.operators)
+    if (o.ipc_string() == ipc) return &o;
+  return nullptr;
+}
+
+std::string lit(const GroundTask& t, const Literal& l) {
+  return (l.value ? "" : "not ") + t.fact_names[l.fact];
+}
+
+std::set<std::string> lits(const GroundTask& t, const std::vector<Literal>& ls) {
+  std::set<std::string> out;
+  for (const Literal& l : ls) out.insert(lit(t, l));
+  return out;
+}
+
+bool has_fact_with_prefix(const GroundTask& t, const std::string& prefix) {
+  return std::any_of(t.fact_names.begin(), t.fact_names.end(),
+                     [&](const std::string& f) { return f.rfind(prefix, 0) == 0; });
+}
+
+TEST(Instantiate, BlocksHandCount) {
+  // 4 blocks: pick-up 4, put-down 4, stack and unstack 4x4 each (the domain does not forbid
+  // ?x = ?y, and (on a a) is relaxed-reachable through (stack a a)).
+  InstantiateStats st;
+  const GroundTask t = ground("blocks", "probBLOCKS-4-0.pddl", &st);
+  EXPECT_EQ(count_ops(t, "pick-up"), 4u);
+  EXPECT_EQ(count_ops(t, "put-down"), 4u);
+  EXPECT_EQ(count_ops(t, "stack"), 16u);
+  EXPECT_EQ(count_ops(t, "unstack"), 16u);
+  EXPECT_EQ(t.operators.size(), 40u);
+  // on 16, ontable 4, clear 4, holding 4, handempty 1.
+  EXPECT_EQ(t.num_facts(), 29u);
+  EXPECT_EQ(st.operators, 40u);
+  EXPECT_EQ(st.facts, 29u);
+  EXPECT_EQ(t.initial.size(), 9u);
+  EXPECT_EQ(lits(t, t.goal), (std::set<std::string>{"(on d c)", "(on c b)", "(on b a)"}));
+  const Operator* op = find_op(t, "(unstack a b)");
+  ASSERT_NE(op, nullptr);
+  EXPECT_EQ(lits(t, op->precondition),
+            (std::set<std::string>{"(on a b)", "(clear a)", "(handempty)"}));
+  EXPECT_EQ(op->cost, 1);
+  EXPECT_FALSE(t.uses_action_costs);
+  for (const Operator& o : t.operators) EXPECT_FALSE(o.auxiliary);
+}
+
+TEST(Instantiate, GripperStaticPredicatesAreGone) {
+  // prob01: 2 rooms, 4 balls, 2 grippers: move 2x2, pick and drop 4x2x2 each.
+  InstantiateStats st;
+  const GroundTask t = ground("gripper", "prob01.pddl", &st);
+  EXPECT_EQ(count_ops(t, "move"), 4u);
+  EXPECT_EQ(count_ops(t, "pick"), 16u);
+  EXPECT_EQ(count_ops(t, "drop"), 16u);
+  EXPECT_EQ(st.static_predicates, 3u);
+  for (const char* p : {"(room", "(ball", "(gripper"}) EXPECT_FALSE(has_fact_with_prefix(t, p));
+  const Operator* op = find_op(t, "(pick ball1 rooma left)");
+  ASSERT_NE(op, nullptr);
+  EXPECT_EQ(lits(t, op->precondition),
+            (std::set<std::string>{"(at ball1 rooma)", "(at-robby rooma)", "(free left)"}));
+  // No operator picks a room up: its static (ball ?obj) is false.
+  EXPECT_EQ(find_op(t, "(pick rooma rooma left)"), nullptr);
+}
+
+TEST(Instantiate, MiconicAdlKeepsConditionalEffects) {
+  // s1-0: passenger p0 from f1 to f0, lift at f0, (above f0 f1).
+  const GroundTask t = ground("miconic-simpleadl", "s1-0.pddl");
+  ASSERT_EQ(t.operators.size(), 4u);  // stop f0, stop f1, up f0 f1, down f1 f0
+  const Operator* stop0 = find_op(t, "(stop f0)");
+  const Operator* stop1 = find_op(t, "(stop f1)");
+  ASSERT_NE(stop0, nullptr);
+  ASSERT_NE(stop1, nullptr);
+  ASSERT_NE(find_op(t, "(up f0 f1)"), nullptr);
+  ASSERT_NE(find_op(t, "(down f1 f0)"), nullptr);
+  EXPECT_EQ(find_op(t, "(up f1 f0)"), nullptr);  // (above f1 f0) is statically false
+  // At f0 (p0's destination) the lift lets boarded passengers out, conditionally.
+  ASSERT_EQ(stop0->effects.size(), 2u);
+  for (const Effect& e : stop0->effects)
+    EXPECT_EQ(lits(t, e.conditions), (std::set<std::string>{"(boarded p0)"}));
+  std::set<std::string> outcomes;
+  for (const Effect& e : stop0->effects) outcomes.insert(lit(t, e.literal));
+  EXPECT_EQ(outcomes, (std::set<std::string>{"not (boarded p0)", "(served p0)"}));
+  // At f1 (p0's origin) it boards p0 if not served; the static (origin p0 f1) is gone.
+  ASSERT_EQ(stop1->effects.size(), 1u);
+  EXPECT_EQ(lit(t, stop1->effects[0].literal), "(boarded p0)");
+  EXPECT_EQ(lits(t, stop1->effects[0].conditions), (std::set<std::string>{"not (served p0)"}));
+  EXPECT_FALSE(has_fact_with_prefix(t, "(origin"));
+  EXPECT_FALSE(has_fact_with_prefix(t, "(destin"));
+  EXPECT_FALSE(has_fact_with_prefix(t, "(above"));
+}
+
+TEST(Instantiate, MprimeEqualityEvaluated) {
+  const GroundTask t = ground("mprime", "prob01.pddl");
+  ASSERT_GT(count_ops(t, "drink"), 0u);
+  for (const Operator& o : t.operators) {
+    if (o.name == "drink") {
+      EXPECT_NE(o.args[0], o.args[1]) << o.ipc_string();
+    }
+  }
+}
+
+TEST(Instantiate, ElevatorsActionCosts) {
+  const Domain d = load_domain(test::ipc("elevators-sat08-strips/domain.pddl"));
+  const Problem p = load_problem(test::ipc("elevators-sat08-strips/p01.pddl"), d);
+  const GroundTask t = instantiate(d, p);
+  EXPECT_TRUE(t.uses_action_costs);
+  // (travel-slow n3 n4) = 6, (travel-fast n0 n8) = 25 in p01's :init.
+  const Operator* down = find_op(t, "(move-down-slow slow0-0 n4 n3)");
+  ASSERT_NE(down, nullptr);
+  EXPECT_EQ(down->cost, 6);
+  const Operator* fast = find_op(t, "(move-down-fast fast0 n8 n0)");
+  ASSERT_NE(fast, nullptr);
+  EXPECT_EQ(fast->cost, 25);
+  // Boarding has no cost effect: 0 under the metric.
+  const Operator* board = find_op(t, "(board p0 slow0-0 n3 n0 n1)");
+  ASSERT_NE(board, nullptr);
+  EXPECT_EQ(board->cost, 0);
+  // Every move's cost is the fluent of its two floors.
+  const int slow = d.find_function("travel-slow");
+  for (const Operator& o : t.operators) {
+    if (o.name != "move-up-slow") continue;
+    const auto key = std::make_pair(
+        slow, std::vector<ObjectId>{p.find_object(o.args[1]), p.find_object(o.args[2])});
+    EXPECT_EQ(o.cost, p.function_values.at(key)) << o.ipc_string();
+  }
+}
+
+TEST(Instantiate, AllIpcDomainsInstantiateDeterministically) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"blocks", "probBLOCKS-9-0.pddl"},          {"depot", "p01.pddl"},
+      {"elevators-sat08-strips", "p05.pddl"},     {"gripper", "prob05.pddl"},
+      {"logistics00", "probLOGISTICS-10-0.pddl"}, {"miconic", "s10-0.pddl"},
+      {"miconic-simpleadl", "s10-0.pddl"},        {"mprime", "prob05.pddl"},
+      {"satellite", "p05-pfile5.pddl"},           {"visitall-sat11-strips", "problem12.pddl"}};
+  for (const auto& [dir, prob] : cases) {
+    SCOPED_TRACE(dir + "/" + prob);
+    const GroundTask a = ground(dir, prob);
+    const GroundTask b = ground(dir, prob);
+    EXPECT_FALSE(a.operators.empty());
+    EXPECT_FALSE(a.goal.empty());
+    EXPECT_EQ(a.fact_names, b.fact_names);
+    EXPECT_EQ(a.initial, b.initial);
+    ASSERT_EQ(a.operators.size(), b.operators.size());
+    for (std::size_t i = 0; i < a.operators.size(); ++i) {
+      EXPECT_EQ(a.operators[i].ipc_string(), b.operators[i].ipc_string());
+      EXPECT_EQ(a.operators[i].precondition, b.operators[i].precondition);
+      EXPECT_EQ(a.operators[i].cost, b.operators[i].cost);
+    }
+    // Facts are distinct and ids in range.
+    EXPECT_EQ(std::set<std::string>(a.fact_names.begin(), a.fact_names.end()).size(),
+              a.num_facts());
+    for (const Operator& o : a.operators) {
+      for (const Literal& l : o.precondition) EXPECT_LT(l.fact, a.num_facts());
+      for (const Effect& e : o.effects) EXPECT_LT(e.literal.fact, a.num_facts());
+    }
+  }
+}
+
+// --- compilation of ADL constructs on small hand-written tasks --------------------------------
+
+const char* kAdl = R"((define (domain adl)
+  (:requirements :adl :typing)
+  (:types room ball)
+  (:predicates (at ?b - ball ?r - room) (robot ?r - room) (door ?a ?b - room) (lit ?r - room)
+               (locked) (painted ?b - ball) (magic))
+  (:action go :parameters (?from ?to - room)
+    :precondition (and (robot ?from) (or (door ?from ?to) (door ?to ?from)))
+    :effect (and (not (robot ?from)) (robot ?to)))
+  (:action light :parameters (?r - room)
+    :precondition (and (robot ?r) (not (locked)) (exists (?b - ball) (at ?b ?r)))
+    :effect (lit ?r))
+  (:action paint-all :parameters (?r - room)
+    :precondition (and (robot ?r) (forall (?b - ball) (imply (at ?b ?r) (not (painted ?b)))))
+    :effect (forall (?b - ball) (when (at ?b ?r) (painted ?b))))
+  (:action conjure :parameters () :precondition (magic) :effect (locked)))
+)";
+
+const char* kAdlProblem = R"((define (problem p) (:domain adl)
+  (:objects r1 r2 r3 - room b1 b2 - ball)
+  (:init (robot r1) (door r1 r2) (door r3 r2) (at b1 r2) (at b2 r2))
+  (:goal (or (lit r2) (and (painted b1) (painted b2)))))
+)";
+
+TEST(Instantiate, DisjunctivePreconditionSplitsOperators) {
+  const GroundTask t = ground_text(kAdl, kAdlProblem);
+  // go r1 r2 (door r1 r2), go r2 r1 (door r1 r2 reversed), go r2 r3, go r3 r2; one disjunct
+  // each because the other door is statically false.
+  EXPECT_EQ(count_ops(t, "go"), 4u);
+  EXPECT_NE(find_op(t, "(go r2 r3)"), nullptr);
+  EXPECT_EQ(find_op(t, "(go r1 r3)"), nullptr);
+  EXPECT_FALSE(has_fact_with_prefix(t, "(door"));
+  EXPECT_FALSE(has_fact_with_prefix(t, "(at "));  // (at ...) is static too
+}
+
+TEST(Instantiate, ExistsAndForallExpanded) {
+  const GroundTask t = ground_text(kAdl, kAdlProblem);
+  // light: only in r2 are there balls; (not (locked)) stays only if locked is reachable, and
+  // conjure needs the unreachable (magic), so it is not instantiated and locked never holds.
+  EXPECT_EQ(count_ops(t, "light"), 1u);
+  EXPECT_EQ(count_ops(t, "conjure"), 0u);
+  const Operator* light = find_op(t, "(light r2)");
+  ASSERT_NE(light, nullptr);
+  EXPECT_EQ(lits(t, light->precondition), (std::set<std::string>{"(robot r2)"}));
+  // paint-all r2: both balls are in r2, so the forall needs both unpainted, and the
+  // conditional effects are implied by static facts: unconditional.
+  const Operator* paint = find_op(t, "(paint-all r2)");
+  ASSERT_NE(paint, nullptr);
+  EXPECT_EQ(lits(t, paint->precondition),
+            (std::set<std::string>{"(robot r2)", "not (painted b1)", "not (painted b2)"}));
+  ASSERT_EQ(paint->effects.size(), 2u);
+  for (const Effect& e : paint->effects) EXPECT_TRUE(e.conditions.empty());
+  // In r1 and r3 no ball is present: paint-all applies with no effect beyond nothing.
+  const Operator* paint1 = find_op(t, "(paint-all r1)");
+  ASSERT_NE(paint1, nullptr);
+  EXPECT_TRUE(paint1->effects.empty());
+}
+
+TEST(Instantiate, DisjunctiveGoalUsesAuxiliaryOperators) {
+  const GroundTask t = ground_text(kAdl, kAdlProblem);
+  ASSERT_EQ(t.goal.size(), 1u);
+  EXPECT_EQ(t.fact_names[t.goal[0].fact], "(@goal-reached)");
+  std::vector<const Operator*> aux;
+  for (const Operator& o : t.operators)
+    if (o.auxiliary) aux.push_back(&o);
+  ASSERT_EQ(aux.size(), 2u);
+  std::set<std::set<std::string>> pres;
+  for (const Operator* o : aux) {
+    EXPECT_EQ(o->cost, 0);
+    ASSERT_EQ(o->effects.size(), 1u);
+    EXPECT_EQ(o->effects[0].literal, t.goal[0]);
+    pres.insert(lits(t, o->precondition));
+  }
+  EXPECT_EQ(pres,
+            (std::set<std::set<std::string>>{{"(lit r2)"}, {"(painted b1)", "(painted b2)"}}));
+}
+
+TEST(Instantiate, NegativeConditionsIgnoredForReachability) {
+  // b needs (not (q)) and (q) is initially true: b is still instantiated (relaxed).
+  const GroundTask t = ground_text(
+      "(define (domain n) (:requirements :negative-preconditions) (:predicates (p) (q) (r))"
+      " (:action a :precondition (p) :effect (not (q)))"
+      " (:action b :precondition (and (not (q)) (p)) :effect (r)))",
+      "(define (problem n1) (:domain n) (:init (p) (q)) (:goal (r)))");
+  ASSERT_EQ(t.operators.size(), 2u);
+  const Operator* b = find_op(t, "(b)");
+  ASSERT_NE(b, nullptr);
+  // (p) is static (no action changes it) and true: evaluated away.
+  EXPECT_EQ(lits(t, b->precondition), (std::set<std::string>{"not (q)"}));
+}
+
+TEST(Instantiate, UnsatisfiableStaticGoalStaysUnsolvable) {
+  // The goal names a static atom that is false: the task must not silently lose it.
+  const GroundTask t = ground_text(
+      "(define (domain s) (:predicates (p ?x) (s ?x)) (:constants a b)"
+      " (:action go :parameters (?x) :precondition (s ?x) :effect (p ?x)))",
+      "(define (problem s1) (:domain s) (:init (s a)) (:goal (and (p a) (s b))))");
+  ASSERT_EQ(t.goal.size(), 2u);
+  const auto goal = lits(t, t.goal);
+  EXPECT_TRUE(goal.count("(s b)"));
+  for (const Operator& o : t.operators)
+    for (const Effect& e : o.effects) EXPECT_NE(t.fact_names[e.literal.fact], "(s b)");
+  for (FactId f : t.initial) EXPECT_NE(t.fact_names[f], "(s b)");
+}
+
+TEST(Instantiate, MissingCostValueIsAnError) {
+  const Domain d = parse_domain(R"((define (domain c) (:requirements :action-costs)
+    (:predicates (at ?x)) (:functions (total-cost) - number (len ?a ?b) - number)
+    (:action go :parameters (?a ?b) :precondition (at ?a)
+      :effect (and (at ?b) (increase (total-cost) (len ?a ?b))))))",
+                                "c.pddl");
+  const Problem p = parse_problem(
+      "(define (problem c1) (:domain c) (:objects x y) (:init (at x) (= (len x y) 2))"
+      " (:goal (at y)) (:metric minimize (total-cost)))",
+      "c1.pddl", d);
+  try {
+    instantiate(d, p);
+    FAIL() << "expected an error for the undefined (len x x)";
+  } catch (const Error& e) {
+    EXPECT_NE(e.message().find("(len x x)"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pileplan::planner
