@@ -2,13 +2,13 @@
 # Plans the first ten problems of each IPC domain in ../shared/data/pddl/ipc and prints a table:
 # domain, problem, solved, time, plan length, cost, expansions. Not a test: it takes minutes.
 #
-#   scripts/bench_ipc.sh [TIME_LIMIT_SECONDS] [SEARCH]     (defaults: 30, gbfs-ff)
+#   scripts/bench_ipc.sh [TIME_LIMIT_SECONDS] [SEARCH]     (defaults: 30 s, the default search)
 #
 # Environment: PILEPLAN (the program, default build/src/pileplan), IPC_DIR, MEMORY_LIMIT (MB).
 set -euo pipefail
 
 limit=${1:-30}
-search=${2:-gbfs-ff}
+search=${2:-}
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin=${PILEPLAN:-$root/build/src/pileplan}
 ipc=${IPC_DIR:-$root/../shared/data/pddl/ipc}
@@ -33,7 +33,7 @@ for d in $domains; do
     [ -f "$ipc/$d/domain-$p" ] && dom="$ipc/$d/domain-$p"
     start=$(date +%s.%N)
     set +e
-    "$bin" plan --domain "$dom" --problem "$ipc/$d/$p" --search "$search" --time-limit "$limit" \
+    "$bin" plan --domain "$dom" --problem "$ipc/$d/$p" ${search:+--search "$search"} --time-limit "$limit" \
       --memory-limit "$mem" --plan-file "$tmp/plan" --stats "$tmp/stats.json" >/dev/null 2>"$tmp/err"
     rc=$?
     set -e
@@ -59,4 +59,4 @@ for d in $domains; do
     rm -f "$tmp/plan" "$tmp/stats.json"
   done
 done
-echo "solved $solved of $total (time limit ${limit} s, search $search)"
+echo "solved $solved of $total (time limit ${limit} s, search ${search:-default})"
