@@ -3,6 +3,7 @@ add_executable(pileplan
   cli_util.cpp
   cmd_support.cpp
   cmd_eval.cpp
+  cmd_ik.cpp
   cmd_validate.cpp
 
 

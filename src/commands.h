@@ -22,6 +22,7 @@ class CommandTable {
 
 void register_support(CLI::App& app, CommandTable& table);
 void register_eval(CLI::App& app, CommandTable& table);
+void register_ik(CLI::App& app, CommandTable& table);
 void register_validate(CLI::App& app, CommandTable& table);
 
 }  // namespace pileplan::cli

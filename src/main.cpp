@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   cli::CommandTable table;
   cli::register_support(app, table);
   cli::register_eval(app, table);
+  cli::register_ik(app, table);
   cli::register_validate(app, table);
 
   try {

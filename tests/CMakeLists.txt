@@ -14,5 +14,6 @@ function(pileplan_add_gtest name)
 endfunction()
 
 add_subdirectory(grounding)
+add_subdirectory(kinematics)
 add_subdirectory(search)
 add_subdirectory(pddl)

@@ -1,0 +1,209 @@
+// Bimanual IK benchmark: 1000 reachable target pairs made by forward kinematics of seeded
+// random joint values within the limits, each solved from the same fixed seed configuration
+// (the rest posture). Reports success rate, median and 90th percentile time per pair, for
+// pileplan's solver (15 and 17 DOF) and for a baseline measured in the same run: KDL's
+// ChainIkSolverPos_NR_JL per 7-DOF arm, with the hip fixed at the sample's own values.
+// Success is judged the same way for both: each hand within 1 mm and 1 deg, by pileplan's FK.
+//
+//   build-ik/tests/benchmarks/ik_benchmark [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_nr_jl.hpp>
+#include <kdl/chainiksolvervel_pinv.hpp>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "pileplan/grounding/bimanual_ik.h"
+
+namespace {
+
+using namespace pileplan::grounding;
+
+// PILEPLAN_IK_BENCH_SAMPLES overrides the number of target pairs (for quick looks).
+int samples_wanted() {
+  const char* env = std::getenv("PILEPLAN_IK_BENCH_SAMPLES");
+  return env ? std::max(1, std::atoi(env)) : 1000;
+}
+constexpr std::uint64_t kSeed = 20181;
+
+const RobotModel& model() {
+  static const RobotModel m =
+      RobotModel::from_urdf_file(PILEPLAN_SOURCE_DIR "/examples/robots/armar3_upper_body.urdf");
+  return m;
+}
+const BimanualConfig& config() {
+  static const BimanualConfig c =
+      BimanualConfig::from_json_file(PILEPLAN_SOURCE_DIR "/examples/robots/armar3_upper_body.json");
+  return c;
+}
+
+struct Sample {
+  Eigen::VectorXd x;  // the joint values the targets were made from (solver variable order)
+  Eigen::Isometry3d left, right;
+};
+
+std::vector<Sample> make_samples(const BimanualIkSolver& s) {
+  std::mt19937_64 g(kSeed);
+  std::vector<Sample> out;
+  for (int k = 0, n = samples_wanted(); k < n; ++k) {
+    Sample smp;
+    smp.x.resize(s.dof());
+    for (int i = 0; i < s.dof(); ++i)
+      smp.x[i] =
+          std::uniform_real_distribution<double>(s.lower_bounds()[i], s.upper_bounds()[i])(g);
+    smp.left = s.left_pose(smp.x);
+    smp.right = s.right_pose(smp.x);
+    out.push_back(smp);
+  }
+  return out;
+}
+
+bool within(const Eigen::Isometry3d& got, const Eigen::Isometry3d& want) {
+  return (got.translation() - want.translation()).norm() <= 1e-3 &&
+         Eigen::Quaterniond(got.linear()).angularDistance(Eigen::Quaterniond(want.linear())) <=
+             std::numbers::pi / 180;
+}
+
+void report(benchmark::State& state, std::vector<double> ms, int ok, double restarts,
+            double iterations) {
+  std::sort(ms.begin(), ms.end());
+  const auto n = static_cast<double>(ms.size());
+  state.counters["success_pct"] = 100.0 * ok / n;
+  state.counters["median_ms"] = ms[ms.size() / 2];
+  state.counters["p90_ms"] = ms[static_cast<std::size_t>(0.9 * n)];
+  state.counters["mean_restarts"] = restarts / n;
+  state.counters["mean_ipopt_iter"] = iterations / n;
+}
+
+// Args: DOF (15 or 17), Levenberg-Marquardt seed iterations (0: Ipopt alone).
+void BM_PileplanBimanualIk(benchmark::State& state) {
+  IkOptions o;
+  o.hip = state.range(0) == 17 ? HipMode::kFull : HipMode::kYaw;
+  if (state.range(1) >= 0) o.seed_iterations = static_cast<int>(state.range(1));
+  BimanualIkSolver solver(model(), config(), o);
+  const std::vector<Sample> samples = make_samples(solver);
+  for (auto _ : state) {
+    std::vector<double> ms;
+    int ok = 0;
+    double restarts = 0, iterations = 0;
+    for (const Sample& smp : samples) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const IkResult r = solver.solve(IkTarget::pose(smp.left), IkTarget::pose(smp.right));
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      // Verified independently of the solver's own verdict.
+      ok += r.feasible && within(solver.left_pose(r.joint_values), smp.left) &&
+            within(solver.right_pose(r.joint_values), smp.right);
+      restarts += r.restarts;
+      iterations += r.iterations;
+    }
+    report(state, ms, ok, restarts, iterations);
+  }
+}
+BENCHMARK(BM_PileplanBimanualIk)
+    ->ArgNames({"dof", "seed_iter"})
+    ->Args({15, -1})  // the defaults
+    ->Args({17, -1})
+    ->Args({15, 0})  // Ipopt alone from every start, for comparison
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+
+// --- Baseline: KDL per arm, hip fixed --------------------------------------------------------
+
+KDL::Frame to_kdl(const Eigen::Isometry3d& t) {
+  const Eigen::Matrix3d r = t.linear();
+  return KDL::Frame(KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0),
+                                  r(2, 1), r(2, 2)),
+                    KDL::Vector(t.translation().x(), t.translation().y(), t.translation().z()));
+}
+
+// The KDL chain from the base to an end effector with the given joints fixed at given values;
+// built from the model's joints (origin, axis), independently of pileplan's chain code.
+KDL::Chain kdl_chain(const std::string& tip, const std::map<std::string, double>& fixed,
+                     std::vector<std::string>& free_joints) {
+  std::vector<const RobotJoint*> path;
+  for (std::string link = tip; link != config().base_frame;) {
+    const RobotJoint* up = nullptr;
+    for (const auto& j : model().joints())
+      if (j.child_link == link) up = &j;
+    path.push_back(up);
+    link = up->parent_link;
+  }
+  std::reverse(path.begin(), path.end());
+  KDL::Chain c;
+  free_joints.clear();
+  for (const RobotJoint* j : path) {
+    auto it = fixed.find(j->name);
+    if (!j->movable() || it != fixed.end()) {
+      c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None),
+                                to_kdl(j->transform(it == fixed.end() ? 0.0 : it->second))));
+    } else {
+      c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), to_kdl(j->origin)));
+      c.addSegment(KDL::Segment(
+          KDL::Joint(j->name, KDL::Vector::Zero(),
+                     KDL::Vector(j->axis.x(), j->axis.y(), j->axis.z()), KDL::Joint::RotAxis),
+          KDL::Frame::Identity()));
+      free_joints.push_back(j->name);
+    }
+  }
+  return c;
+}
+
+void BM_KdlPerArmHipFixed(benchmark::State& state) {
+  // The same targets as BM_PileplanBimanualIk/15 (the same seed and variable space).
+  BimanualIkSolver yaw(model(), config());
+  const std::vector<Sample> samples = make_samples(yaw);
+  const auto& names = yaw.variable_names();
+  for (auto _ : state) {
+    std::vector<double> ms;
+    int ok = 0;
+    for (const Sample& smp : samples) {
+      const std::map<std::string, double> hip = {
+          {config().hip_pitch, 0.0}, {config().hip_roll, 0.0}, {names[0], smp.x[0]}};
+      bool both = true;
+      double elapsed = 0;
+      for (const Eigen::Isometry3d* target : {&smp.left, &smp.right}) {
+        const bool left = target == &smp.left;
+        // Set-up (chain with this sample's hip, solvers) is not timed.
+        std::vector<std::string> free;
+        const KDL::Chain chain =
+            kdl_chain(left ? config().left_end_effector : config().right_end_effector, hip, free);
+        const unsigned n = chain.getNrOfJoints();
+        KDL::JntArray lo(n), hi(n), seed(n), q(n);
+        for (unsigned i = 0; i < n; ++i) {
+          const RobotJoint& j = model().joint(free[i]);
+          lo(i) = j.lower;
+          hi(i) = j.upper;
+          seed(i) = std::clamp(0.0, j.lower, j.upper);  // the rest posture, as for pileplan
+        }
+        KDL::ChainFkSolverPos_recursive fk(chain);
+        KDL::ChainIkSolverVel_pinv vel(chain);
+        KDL::ChainIkSolverPos_NR_JL ik(chain, lo, hi, fk, vel, 100, 1e-6);
+        const KDL::Frame goal = to_kdl(*target);
+        const auto t0 = std::chrono::steady_clock::now();
+        ik.CartToJnt(seed, goal, q);
+        elapsed += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                       .count();
+        // Judged with pileplan's FK on the full joint vector.
+        Eigen::VectorXd x = smp.x;
+        for (unsigned i = 0; i < n; ++i)
+          x[std::find(names.begin(), names.end(), free[i]) - names.begin()] = q(i);
+        both = both && within(left ? yaw.left_pose(x) : yaw.right_pose(x), *target);
+      }
+      ms.push_back(elapsed);
+      ok += both;
+    }
+    report(state, ms, ok, 0, 0);
+  }
+}
+BENCHMARK(BM_KdlPerArmHipFixed)->Iterations(1)->Unit(benchmark::kSecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

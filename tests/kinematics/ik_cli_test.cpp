@@ -1,0 +1,75 @@
+// pileplan ik: exit codes, output formats, error messages.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "../common/run_cli.h"
+
+namespace pileplan::test {
+namespace {
+
+const std::string kRobot = "--robot " + source_path("examples/robots/armar3_upper_body.urdf");
+// The zero pose's TCPs (robot_model_test): reachable, hands pointing forward (+x).
+const std::string kLeftPose = "--left '0.513 0.3194783 1.0775041 0.7071068 0 0.7071068 0'";
+const std::string kRight = "--right '0.45 -0.3 1.0'";
+
+TEST(IkCli, ReachableTargetsPrintJsonAndExitZero) {
+  const CliResult r =
+      run_cli("ik " + kRobot + " " + kLeftPose + " " + kRight + " --format json", "ik_ok");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"feasible\": true"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"name\": \"hip_yaw\""), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("\"name\": \"hip_pitch\""), std::string::npos) << r.out;  // yaw only
+  EXPECT_NE(r.out.find("\"target\": \"pose\""), std::string::npos) << r.out;
+  // Ipopt's banner is silenced.
+  EXPECT_EQ(r.out.find("Ipopt"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("Ipopt"), std::string::npos) << r.err;
+}
+
+TEST(IkCli, FullHipAndTextFormat) {
+  const CliResult r =
+      run_cli("ik " + kRobot + " " + kLeftPose + " " + kRight + " --hip full", "ik_full");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("feasible"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("17 joints"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("hip_pitch"), std::string::npos) << r.out;
+}
+
+TEST(IkCli, UnreachableTargetExitsInfeasible) {
+  const CliResult r = run_cli(
+      "ik " + kRobot + " --left '2 0.3 1' " + kRight + " --max-restarts 2 --format json", "ik_far");
+  EXPECT_EQ(r.exit_code, 6) << r.err;
+  EXPECT_NE(r.out.find("\"feasible\": false"), std::string::npos) << r.out;
+}
+
+TEST(IkCli, BadInputIsAnInputError) {
+  // A frame that does not exist.
+  CliResult r =
+      run_cli("ik " + kRobot + " " + kLeftPose + " " + kRight + " --left-end-effector tcp_nowhere",
+              "ik_frame");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("'tcp_nowhere' is not a link"), std::string::npos) << r.err;
+  // A target with the wrong count of numbers.
+  r = run_cli("ik " + kRobot + " --left '0.5 0.3' " + kRight, "ik_count");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("--left"), std::string::npos) << r.err;
+  // A malformed URDF: urdfdom's message with the file name.
+  const std::string bad = ::testing::TempDir() + "pileplan_cli_bad.urdf";
+  std::ofstream(bad) << "<robot name='x'><link name='a'/><joint name='j' type='revolute'>"
+                        "<parent link='a'/><child link='b'/></joint></robot>";
+  r = run_cli("ik --robot " + bad + " --config " +
+                  source_path("examples/robots/armar3_upper_body.json") + " --left '0 0 1' " +
+                  kRight,
+              "ik_bad");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("malformed URDF"), std::string::npos) << r.err;
+  // An unknown Ipopt option.
+  r = run_cli("ik " + kRobot + " " + kLeftPose + " " + kRight + " --ipopt bogus_option=1",
+              "ik_opt");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("bogus_option"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace pileplan::test
