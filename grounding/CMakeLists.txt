@@ -7,8 +7,10 @@ add_library(pileplan_grounding
   support_polygon.cpp
   support_graph.cpp
   support_analysis.cpp
-  graph_export.cpp
+  support_graph_io.cpp
   evaluation.cpp
+  fall_detection.cpp
+  graph_correction.cpp
 )
 add_library(pileplan::grounding ALIAS pileplan_grounding)
 set_target_properties(pileplan_grounding PROPERTIES EXPORT_NAME grounding)

@@ -44,12 +44,14 @@ SeparatingPlane fit_separating_plane(const std::vector<Eigen::Vector3d>& points,
 }
 
 Act act_relation(const SeparatingPlane& plane, const Eigen::Vector3d& centre_a,
-                 const Eigen::Vector3d& centre_b) {
+                 const Eigen::Vector3d& centre_b, const Extent& extent_a, const Extent& extent_b) {
   const double sa = plane.normal.dot(centre_a - plane.point);
   const double sb = plane.normal.dot(centre_b - plane.point);
   if (plane.normal.z() <= 0) return Act::kNone;  // exactly vertical: no up side
   if (sa > 0 && sb < 0) return Act::kAOnB;
   if (sb > 0 && sa < 0) return Act::kBOnA;
+  if (extent_a.min > extent_b.min && extent_a.max > extent_b.max) return Act::kAOnB;
+  if (extent_b.min > extent_a.min && extent_b.max > extent_a.max) return Act::kBOnA;
   return Act::kNone;
 }
 

@@ -21,8 +21,16 @@ SeparatingPlane fit_separating_plane(const std::vector<Eigen::Vector3d>& points,
 
 enum class Act { kNone, kAOnB, kBOnA };
 
-// ACT(A, B) when A's centre is above the plane and B's below, ACT(B, A) vice versa.
+// The interval an object covers along a unit direction: [min, max] of x·n over its points.
+struct Extent {
+  double min = 0, max = 0;
+};
+
+// ACT(A, B) when A's centre is above the plane and B's below, ACT(B, A) vice versa. When both
+// centres lie on the same side — a large object whose centre is far from a tilted contact, such
+// as a table under a board standing on its edge — A is above B when A's extent along the normal
+// lies higher at both ends than B's.
 Act act_relation(const SeparatingPlane& plane, const Eigen::Vector3d& centre_a,
-                 const Eigen::Vector3d& centre_b);
+                 const Eigen::Vector3d& centre_b, const Extent& extent_a, const Extent& extent_b);
 
 }  // namespace pileplan::grounding

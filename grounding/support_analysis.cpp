@@ -1,5 +1,6 @@
 #include "pileplan/grounding/support_analysis.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "contacts.h"
@@ -34,6 +35,27 @@ void SupportParams::validate() const {
 }
 
 namespace {
+
+// The interval the (not inflated) shape covers along the unit vector n.
+Extent extent_along(const Object& o, const Eigen::Vector3d& n) {
+  const Eigen::Matrix3d R = o.orientation.toRotationMatrix();
+  const double c = o.position.dot(n);
+  double half = 0;
+  switch (o.shape) {
+    case ShapeType::kBox:
+      for (int i = 0; i < 3; ++i) half += 0.5 * o.extents[i] * std::abs(R.col(i).dot(n));
+      break;
+    case ShapeType::kCylinder: {
+      const double along = std::abs(R.col(2).dot(n));
+      half = 0.5 * o.height * along + o.radius * std::sqrt(std::max(0.0, 1 - along * along));
+      break;
+    }
+    case ShapeType::kSphere:
+      half = o.radius;
+      break;
+  }
+  return {c - half, c + half};
+}
 
 std::vector<std::string> ids(const Scene& scene) {
   std::vector<std::string> out;
@@ -74,20 +96,24 @@ SupportResult analyse_support(const Scene& scene, const SupportParams& params) {
     if (plane.angle_to_gravity_deg < alpha_max) {
       // Near-vertical plane: the act relation is unknown.
       if (params.strategy == SupportStrategy::kAlphaSupport) {
-        result.graph.add_edge({c.a, c.b, SupportLabel::kUnknown, {}});
-        result.graph.add_edge({c.b, c.a, SupportLabel::kUnknown, {}});
+        const auto& oa = scene.objects[static_cast<std::size_t>(c.a)];
+        const auto& ob = scene.objects[static_cast<std::size_t>(c.b)];
+        if (!ob.is_static) result.graph.add_edge({c.a, c.b, SupportLabel::kUnknown, {}});
+        if (!oa.is_static) result.graph.add_edge({c.b, c.a, SupportLabel::kUnknown, {}});
       }
       continue;
     }
-    // SUPP(A, B) <=> ACT(B, A): the object above is supported by the one below.
+    // SUPP(A, B) <=> ACT(B, A): the object above is supported by the one below. A static object
+    // needs no support, so no edge ends in one.
     const auto& oa = scene.objects[static_cast<std::size_t>(c.a)];
     const auto& ob = scene.objects[static_cast<std::size_t>(c.b)];
-    switch (act_relation(plane, oa.position, ob.position)) {
+    switch (act_relation(plane, oa.position, ob.position, extent_along(oa, plane.normal),
+                         extent_along(ob, plane.normal))) {
       case Act::kAOnB:
-        result.graph.add_edge({c.b, c.a, SupportLabel::kCertain, {}});
+        if (!oa.is_static) result.graph.add_edge({c.b, c.a, SupportLabel::kCertain, {}});
         break;
       case Act::kBOnA:
-        result.graph.add_edge({c.a, c.b, SupportLabel::kCertain, {}});
+        if (!ob.is_static) result.graph.add_edge({c.a, c.b, SupportLabel::kCertain, {}});
         break;
       case Act::kNone:
         break;

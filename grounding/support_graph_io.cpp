@@ -1,4 +1,4 @@
-#include "pileplan/grounding/graph_export.h"
+#include "pileplan/grounding/support_graph_io.h"
 
 #include <unistd.h>
 
@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "json_util.h"
 #include "pileplan/error.h"
 
 namespace pileplan::grounding {
@@ -34,6 +35,48 @@ std::string support_graph_to_json(const SupportGraph& g, const SupportParams* pa
     doc["edges"].push_back(std::move(j));
   }
   return doc.dump(2) + "\n";
+}
+
+SupportGraph parse_support_graph_json(const std::string& json_text, const std::string& source) {
+  JsonReader r{source};
+  const auto doc = r.parse(json_text);
+  r.require_object(doc, "(document)");
+  r.allow_keys(doc, "(document)", {"objects", "parameters", "edges"});
+  SupportGraph g;
+  const auto& objs = r.at(doc, "objects", "(document)");
+  if (!objs.is_array()) r.fail("objects", "must be an array of ids");
+  for (std::size_t i = 0; i < objs.size(); ++i) {
+    const std::string f = "objects[" + std::to_string(i) + "]";
+    const std::string id = r.string(objs[i], f);
+    if (g.find(id) >= 0) r.fail(f, "duplicate id \"" + id + "\"");
+    g.add_vertex(id);
+  }
+  const auto& edges = r.at(doc, "edges", "(document)");
+  if (!edges.is_array()) r.fail("edges", "must be an array");
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const std::string f = "edges[" + std::to_string(i) + "]";
+    r.require_object(edges[i], f);
+    r.allow_keys(edges[i], f, {"from", "to", "label", "support_ratio"});
+    SupportEdge e;
+    const std::string from = r.string(r.at(edges[i], "from", f), f + ".from");
+    const std::string to = r.string(r.at(edges[i], "to", f), f + ".to");
+    e.from = g.find(from);
+    e.to = g.find(to);
+    if (e.from < 0) r.fail(f + ".from", "\"" + from + "\" is not in \"objects\"");
+    if (e.to < 0) r.fail(f + ".to", "\"" + to + "\" is not in \"objects\"");
+    const std::string label = r.string(r.at(edges[i], "label", f), f + ".label");
+    const auto l = support_label_from_string(label);
+    if (!l) r.fail(f + ".label", "must be certain, unknown or uncertain");
+    e.label = *l;
+    if (edges[i].contains("support_ratio"))
+      e.support_ratio = r.number(edges[i].at("support_ratio"), f + ".support_ratio");
+    if (!g.add_edge(e)) r.fail(f, "duplicate edge " + from + " -> " + to);
+  }
+  return g;
+}
+
+SupportGraph load_support_graph(const std::string& path) {
+  return parse_support_graph_json(read_text_file(path), path);
 }
 
 namespace {

@@ -4,6 +4,9 @@ add_executable(pileplan
   cmd_support.cpp
   cmd_eval.cpp
   cmd_ik.cpp
+  cmd_monitor.cpp
+  cmd_correct.cpp
+  cmd_plan.cpp
   cmd_validate.cpp
 
 

@@ -64,4 +64,28 @@ void add_support_options(CLI::App* sub, grounding::SupportParams& p, bool with_s
       ->check(CLI::Range(3, 1024));
 }
 
+void add_fall_detector_options(CLI::App* sub, grounding::FallDetectorParams& p,
+                               std::vector<double>& gravity) {
+  sub->add_option("--short-window", p.short_window, "v: samples of the short median window")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--long-window", p.long_window, "w: samples of the long median window")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--threshold", p.threshold, "F_max: a fall is f̂ above this (sensor unit)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--gravity", gravity,
+                  "direction of gravity in the sensor frame, for 4-column traces")
+      ->expected(3)
+      ->delimiter(' ')
+      ->default_str("0 0 -1");
+}
+
+Eigen::Vector3d gravity_vector(const std::vector<double>& g) {
+  Eigen::Vector3d v(g.at(0), g.at(1), g.at(2));
+  if (!(v.norm() > 1e-9)) throw Error(SourceLocation{"", 0, 0, "--gravity"}, "must not be zero");
+  return v.normalized();
+}
+
 }  // namespace pileplan::cli

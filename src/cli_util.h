@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "pileplan/grounding/fall_detection.h"
 #include "pileplan/grounding/support_analysis.h"
 
 namespace pileplan::cli {
@@ -17,5 +18,11 @@ void write_output(const std::string& path, const std::string& text);
 // leaves out --strategy and --ud (eval --table runs all of them).
 void add_support_options(CLI::App* sub, grounding::SupportParams& params,
                          bool with_strategy = true);
+
+// Registers --short-window, --long-window, --threshold and --gravity (fall detection).
+void add_fall_detector_options(CLI::App* sub, grounding::FallDetectorParams& params,
+                               std::vector<double>& gravity);
+// The --gravity values as a unit vector; throws pileplan::Error for a zero vector.
+Eigen::Vector3d gravity_vector(const std::vector<double>& g);
 
 }  // namespace pileplan::cli

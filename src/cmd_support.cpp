@@ -4,9 +4,9 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "pileplan/exit_codes.h"
-#include "pileplan/grounding/graph_export.h"
 #include "pileplan/grounding/scene.h"
 #include "pileplan/grounding/support_analysis.h"
+#include "pileplan/grounding/support_graph_io.h"
 
 namespace pileplan::cli {
 

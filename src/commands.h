@@ -23,6 +23,9 @@ class CommandTable {
 void register_support(CLI::App& app, CommandTable& table);
 void register_eval(CLI::App& app, CommandTable& table);
 void register_ik(CLI::App& app, CommandTable& table);
+void register_monitor(CLI::App& app, CommandTable& table);
+void register_correct(CLI::App& app, CommandTable& table);
+void register_plan(CLI::App& app, CommandTable& table);
 void register_validate(CLI::App& app, CommandTable& table);
 
 }  // namespace pileplan::cli

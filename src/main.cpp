@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
   cli::register_support(app, table);
   cli::register_eval(app, table);
   cli::register_ik(app, table);
+  cli::register_monitor(app, table);
+  cli::register_correct(app, table);
+  cli::register_plan(app, table);
   cli::register_validate(app, table);
 
   try {

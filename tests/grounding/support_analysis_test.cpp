@@ -251,3 +251,29 @@ TEST(SupportAnalysis, RejectsBadParameters) {
   p.contact_margin = -1;
   EXPECT_THROW(analyse_support(fig3a(), p), Error);
 }
+
+TEST(SupportAnalysis, BoardStandingOnItsEdgeIsSupportedByTheTable) {
+  // A board leans at 20° on a static stand, its lower edge on the table; the table's centre is
+  // far to the side, above the plane of the board's tilted bottom face.
+  Object tab = box("table", {0.8, 1.2, 0.04}, {0.8, 0, 0.78}, true);
+  Object stand = box("stand", {0.12, 0.2, 0.2}, {0.74, 0, 0.9}, true);
+  Object board = box("board", {0.02, 0.12, 0.28}, {0.645692, 0, 0.934977});
+  board.orientation = Eigen::Quaterniond(0.984808, 0, 0.173648, 0).normalized();
+  const auto r = analyse_support(Scene{{tab, stand, board}, {}, ""});
+  EXPECT_EQ(labelled_edges(r.graph),
+            (std::vector<Labelled>{{"table", "board", SupportLabel::kCertain},
+                                   {"stand", "board", SupportLabel::kCertain}}));
+}
+
+TEST(SupportAnalysis, NoEdgeEndsInAStaticObject) {
+  // A static stand on a static table: neither can fall, so neither is supported.
+  Scene s{{table(), box("stand", {0.1, 0.1, 0.1}, {0, 0, 0.05}, true),
+           slab("A", -0.05, 0.05, -0.05, 0.05, 0.1, 0.15)},
+          {},
+          ""};
+  for (auto st : {SupportStrategy::kAlpha0, SupportStrategy::kAlphaSupport}) {
+    const auto r = analyse_support(s, strategy(st, true));
+    EXPECT_EQ(labelled_edges(r.graph),
+              (std::vector<Labelled>{{"stand", "A", SupportLabel::kCertain}}));
+  }
+}

@@ -1,4 +1,4 @@
-// Writing support graphs for people and programs: JSON, Graphviz DOT (the paper's colours), text.
+// Reading and writing support graphs: JSON (both ways), Graphviz DOT (the paper's colours), text.
 #pragma once
 
 #include <stdexcept>
@@ -12,6 +12,11 @@ namespace pileplan::grounding {
 // {"objects": [ids], "parameters": {...}, "edges": [{"from", "to", "label", "support_ratio"?}]}
 // where `from` supports `to`. `params` may be null (then no "parameters").
 std::string support_graph_to_json(const SupportGraph& graph, const SupportParams* params = nullptr);
+
+// Reads the JSON written by support_graph_to_json ("parameters" is ignored). Throws
+// pileplan::Error naming the file and field.
+SupportGraph parse_support_graph_json(const std::string& json_text, const std::string& source);
+SupportGraph load_support_graph(const std::string& path);
 
 // certain black, unknown blue, uncertain red (dashed, labelled with r_s); supporters drawn below.
 std::string support_graph_to_dot(const SupportGraph& graph);
