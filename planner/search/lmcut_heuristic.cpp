@@ -118,6 +118,38 @@ void LMCutHeuristic::compute_hmax(const Word* s) {
   }
 }
 
+// After the cut's costs were lowered, h_max values can only fall. Propagate the decreases from
+// the cut's effects instead of recomputing from scratch (as Fast Downward's LM-cut does): an
+// operator's value changes only when its cost or its largest precondition falls.
+void LMCutHeuristic::update_hmax() {
+  queue_.clear();
+  auto lower = [&](std::uint32_t o) {
+    const std::int64_t nc = hmax_[pcf_[o]] + cost_[o];
+    for (std::uint32_t e = ops_[o].eff_begin; e < ops_[o].eff_end; ++e) {
+      const FactId q = facts_[e];
+      if (nc < hmax_[q]) {
+        hmax_[q] = nc;
+        queue_.push(nc, q);
+      }
+    }
+  };
+  for (std::uint32_t o : cut_) lower(o);
+  while (!queue_.empty()) {
+    const auto [c, p] = queue_.pop();
+    if (c > hmax_[p]) continue;
+    for (std::uint32_t k = pre_of_begin_[p]; k < pre_of_begin_[p + 1]; ++k) {
+      const std::uint32_t o = pre_of_[k];
+      if (unsat_[o] != 0 || pcf_[o] != p) continue;
+      // p was the largest precondition and fell: the largest may now be another one.
+      FactId best = p;
+      for (std::uint32_t i = ops_[o].pre_begin; i < ops_[o].pre_end; ++i)
+        if (hmax_[facts_[i]] > hmax_[best]) best = facts_[i];
+      pcf_[o] = best;
+      lower(o);
+    }
+  }
+}
+
 std::int64_t LMCutHeuristic::evaluate(const Word* s, std::vector<OpId>*) {
   for (std::size_t o = 0; o < ops_.size(); ++o) cost_[o] = ops_[o].base_cost;
   compute_hmax(s);
@@ -178,7 +210,7 @@ std::int64_t LMCutHeuristic::evaluate(const Word* s, std::vector<OpId>*) {
       cost_[o] -= m;
       in_cut_[o] = 0;
     }
-    compute_hmax(s);
+    update_hmax();
   }
   for (std::uint32_t o : cut_) in_cut_[o] = 0;
   return h;

@@ -25,6 +25,7 @@ class LMCutHeuristic : public Heuristic {
     std::int64_t base_cost;
   };
   void compute_hmax(const Word* s);
+  void update_hmax();
   void add_state_props(const Word* s, std::vector<FactId>& out) const;
 
   const SearchTask* task_;
