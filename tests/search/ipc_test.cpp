@@ -87,7 +87,7 @@ Solved solve_and_validate(const std::string& dir, const std::string& problem,
 TEST(IpcDomains, DefaultSearchSolvesTheFirstProblemsWithValidPlans) {
   for (const char* domain : kDomains) {
     const std::string dir = test::shared_path(std::string("data/pddl/ipc/") + domain);
-    for (const auto& problem : first_problems(dir, 3)) {
+    for (const auto& problem : first_problems(dir, 5)) {
       SCOPED_TRACE(std::string(domain) + "/" + problem);
       const Solved s = solve_and_validate(dir, problem, SearchOptions{}.search);
       ASSERT_EQ(s.result.status, PlanStatus::kSolved);
