@@ -272,12 +272,11 @@ class Instantiator {
   }
 
   void try_binding(int a, std::vector<ObjectId>& b) {
-    std::vector<int> k;
-    k.reserve(d_.actions[a].num_parameters + 1);
-    k.push_back(a);
-    for (int i = 0; i < d_.actions[a].num_parameters; ++i) k.push_back(b[i]);
-    if (seen_.count(k)) return;
-    seen_.insert(k);
+    binding_key_.assign(1, a);
+    binding_key_.insert(binding_key_.end(), b.begin(), b.begin() + d_.actions[a].num_parameters);
+    if (seen_.count(binding_key_)) return;
+    // Set elements never move: the lists below point into the set.
+    const std::vector<int>* k = &*seen_.insert(binding_key_).first;
     if (relaxed(d_.actions[a].precondition, true, b)) {
       reachable_.push_back(k);
       fire_effects(a, b);
@@ -294,11 +293,13 @@ class Instantiator {
       case K::True:
         return positive;
       case K::Atom: {
-        std::vector<ObjectId> args;
+        const bool is_static = static_[c.atom.predicate];
+        if (!positive && !is_static) return true;
+        scratch_.assign(1, c.atom.predicate);
         for (const Term& t : c.atom.args)
-          args.push_back(t.kind == Term::Kind::Variable ? b[t.index] : t.index);
-        if (static_[c.atom.predicate]) return in_init(c.atom.predicate, args) == positive;
-        return !positive || is_reached(c.atom.predicate, args);
+          scratch_.push_back(t.kind == Term::Kind::Variable ? b[t.index] : t.index);
+        if (is_static) return (init_.find(scratch_) >= 0) == positive;
+        return reached_.find(scratch_) >= 0;
       }
       case K::Equals: {
         auto val = [&](const Term& t) {
@@ -373,19 +374,19 @@ class Instantiator {
   // true (and so may have reached new facts).
   bool recheck_pending() {
     bool progress = false;
-    std::vector<std::vector<int>> still;
-    for (std::vector<int>& k : pending_) {
-      const int a = k[0];
+    std::vector<const std::vector<int>*> still;
+    for (const std::vector<int>* k : pending_) {
+      const int a = (*k)[0];
       const Action& act = d_.actions[a];
       current_slots_ = &act.variables;
       std::vector<ObjectId> b(act.variables.size(), -1);
-      std::copy(k.begin() + 1, k.end(), b.begin());
+      std::copy(k->begin() + 1, k->end(), b.begin());
       if (relaxed(act.precondition, true, b)) {
         reachable_.push_back(k);
         fire_effects(a, b);
         progress = true;
       } else {
-        still.push_back(std::move(k));
+        still.push_back(k);
       }
     }
     pending_ = std::move(still);
@@ -412,7 +413,11 @@ class Instantiator {
 
   // Literals during building refer to atoms of `used_` (task facts before renumbering).
   Literal literal_for(int pred, const std::vector<ObjectId>& args, bool positive) {
-    return Literal{static_cast<FactId>(used_.intern(key(pred, args)).first), positive};
+    scratch_.assign(1, pred);
+    scratch_.insert(scratch_.end(), args.begin(), args.end());
+    int id = used_.find(scratch_);
+    if (id < 0) id = used_.intern(scratch_).first;
+    return Literal{static_cast<FactId>(id), positive};
   }
 
   detail::DnfContext context(const std::vector<TypedName>* slots, const std::string& file,
@@ -572,7 +577,8 @@ class Instantiator {
   }
 
   GroundTask build() {
-    std::sort(reachable_.begin(), reachable_.end());
+    std::sort(reachable_.begin(), reachable_.end(),
+              [](const std::vector<int>* x, const std::vector<int>* y) { return *x < *y; });
     for (const Action& act : d_.actions) {
       pre_ctx_.push_back(context(&act.variables, d_.file, act.pos,
                                  "precondition of action '" + act.name + "'", false));
@@ -581,8 +587,8 @@ class Instantiator {
     }
     std::vector<Operator> ops;
     ops.reserve(reachable_.size());
-    for (const std::vector<int>& k : reachable_)
-      build_operators(k[0], std::vector<ObjectId>(k.begin() + 1, k.end()), &ops);
+    for (const std::vector<int>* k : reachable_)
+      build_operators((*k)[0], std::vector<ObjectId>(k->begin() + 1, k->end()), &ops);
 
     std::vector<ObjectId> gb(p_.goal_variables.size(), -1);
     current_slots_ = &p_.goal_variables;
@@ -675,8 +681,9 @@ class Instantiator {
   std::vector<std::vector<std::pair<int, int>>> triggers_;  // pred → (action, atom)
   const std::vector<TypedName>* current_slots_ = nullptr;
   std::unordered_set<std::vector<int>, VecHash> seen_;
-  std::vector<std::vector<int>> reachable_;  // (action, params...)
-  std::vector<std::vector<int>> pending_;
+  std::vector<const std::vector<int>*> reachable_;  // (action, params...), elements of seen_
+  std::vector<const std::vector<int>*> pending_;
+  std::vector<int> binding_key_;
   struct PendingEffect {
     int action;
     int effect;

@@ -111,6 +111,15 @@ class Converter {
       check(acc);
       return !(acc.size() == 1 && acc[0].empty());
     }
+    if (d.size() == 1) {
+      // The common case (one literal or a conjunction): extend every disjunct in place.
+      std::erase_if(acc, [&](Conjunction& x) {
+        x.insert(x.end(), d[0].begin(), d[0].end());
+        return !canonical(x);
+      });
+      canonical(acc);
+      return !acc.empty();
+    }
     Dnf out;
     for (const Conjunction& x : acc)
       for (const Conjunction& y : d) {

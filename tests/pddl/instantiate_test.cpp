@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <set>
 
 #include "pddl_test_util.h"
@@ -308,6 +309,38 @@ TEST(Instantiate, MissingCostValueIsAnError) {
   } catch (const Error& e) {
     EXPECT_NE(e.message().find("(len x x)"), std::string::npos) << e.what();
   }
+}
+
+// Every problem of the ten IPC domains parses; the five smallest files of each instantiate to a
+// task whose goal is not trivially reached.
+TEST(Instantiate, EveryIpcProblemParses) {
+  namespace fs = std::filesystem;
+  std::size_t problems = 0;
+  for (const char* dir :
+       {"blocks", "depot", "elevators-sat08-strips", "gripper", "logistics00", "miconic",
+        "miconic-simpleadl", "mprime", "satellite", "visitall-sat11-strips"}) {
+    SCOPED_TRACE(dir);
+    const Domain d = load_domain(test::ipc(std::string(dir) + "/domain.pddl"));
+    std::vector<std::pair<std::uintmax_t, std::string>> files;
+    for (const auto& e : fs::directory_iterator(test::ipc(dir)))
+      if (e.path().filename() != "domain.pddl" && e.path().extension() == ".pddl")
+        files.emplace_back(e.file_size(), e.path().string());
+    std::sort(files.begin(), files.end());
+    ASSERT_GE(files.size(), 5u);
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      SCOPED_TRACE(files[i].second);
+      const Problem p = load_problem(files[i].second, d);
+      ++problems;
+      if (i >= 5) continue;
+      const GroundTask t = instantiate(d, p);
+      EXPECT_FALSE(t.operators.empty());
+      std::vector<bool> init(t.num_facts(), false);
+      for (FactId f : t.initial) init[f] = true;
+      EXPECT_FALSE(std::all_of(t.goal.begin(), t.goal.end(),
+                               [&](const Literal& l) { return init[l.fact] == l.value; }));
+    }
+  }
+  EXPECT_EQ(problems, 526u);
 }
 
 }  // namespace
