@@ -1,0 +1,145 @@
+#include "pileplan/grounding/safe_manipulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "pileplan/error.h"
+
+namespace pileplan::grounding {
+
+const char* to_string(Hand h) {
+  return h == Hand::kLeft ? "left" : "right";
+}
+Hand other(Hand h) {
+  return h == Hand::kLeft ? Hand::kRight : Hand::kLeft;
+}
+
+void ManipulationParams::validate() const {
+  auto bad = [](const char* f, const char* m) { throw Error(SourceLocation{"", 0, 0, f}, m); };
+  if (!std::isfinite(approach_distance) || approach_distance < 0)
+    bad("approach_distance", "must be >= 0 metres");
+  if (!std::isfinite(grasp_clearance) || grasp_clearance < 0)
+    bad("grasp_clearance", "must be >= 0");
+  if (!std::isfinite(hand_standoff) || hand_standoff < 0) bad("hand_standoff", "must be >= 0");
+  if (!std::isfinite(secure_height) || secure_height < 0 || secure_height > 1)
+    bad("secure_height", "must be between 0 and 1");
+}
+
+HandAssignment choose_hands(const Eigen::Isometry3d& base_in_world, const Object& target) {
+  const Eigen::Vector3d local = base_in_world.inverse() * target.position;
+  HandAssignment h;
+  h.acting = local.y() < 0 ? Hand::kRight : Hand::kLeft;
+  h.securing = other(h.acting);
+  return h;
+}
+
+namespace {
+
+// Lowest and highest z of the object (its extent along the vertical).
+std::pair<double, double> vertical_extent(const Object& o) {
+  const Eigen::Matrix3d R = o.orientation.toRotationMatrix();
+  double half = 0;
+  switch (o.shape) {
+    case ShapeType::kBox:
+      for (int i = 0; i < 3; ++i) half += 0.5 * o.extents[i] * std::abs(R(2, i));
+      break;
+    case ShapeType::kCylinder: {
+      const double a = std::abs(R(2, 2));
+      half = 0.5 * o.height * a + o.radius * std::sqrt(std::max(0.0, 1 - a * a));
+      break;
+    }
+    case ShapeType::kSphere:
+      half = o.radius;
+      break;
+  }
+  return {o.position.z() - half, o.position.z() + half};
+}
+
+// The horizontal unit direction from the robot's base towards the object.
+Eigen::Vector3d away_from_robot(const Object& o, const Eigen::Isometry3d& base_in_world) {
+  Eigen::Vector3d d = o.position - base_in_world.translation();
+  d.z() = 0;
+  if (d.norm() < 1e-9) d = base_in_world.linear().col(0);  // straight ahead
+  d.z() = 0;
+  return d.normalized();
+}
+
+// Distance from the object's centre to its surface along the horizontal unit direction -d
+// (towards the robot), at the centre's height.
+double reach_to_surface(const Object& o, const Eigen::Vector3d& d) {
+  const Eigen::Matrix3d R = o.orientation.toRotationMatrix();
+  switch (o.shape) {
+    case ShapeType::kBox: {
+      // Ray from the centre: the first box face it leaves through.
+      const Eigen::Vector3d local = R.transpose() * (-d);
+      double t = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < 3; ++i)
+        if (std::abs(local[i]) > 1e-12) t = std::min(t, 0.5 * o.extents[i] / std::abs(local[i]));
+      return t;
+    }
+    case ShapeType::kCylinder: {
+      const Eigen::Vector3d local = R.transpose() * (-d);
+      const double radial = std::hypot(local.x(), local.y());
+      double t = std::numeric_limits<double>::infinity();
+      if (radial > 1e-12) t = std::min(t, o.radius / radial);
+      if (std::abs(local.z()) > 1e-12) t = std::min(t, 0.5 * o.height / std::abs(local.z()));
+      return t;
+    }
+    case ShapeType::kSphere:
+      return o.radius;
+  }
+  return 0;
+}
+
+}  // namespace
+
+HandTarget secure_pose(const Object& secured, const Eigen::Isometry3d& base_in_world,
+                       const ManipulationParams& params) {
+  params.validate();
+  const Eigen::Vector3d d = away_from_robot(secured, base_in_world);
+  const auto [bottom, top] = vertical_extent(secured);
+  HandTarget t;
+  t.approach = d;  // palm towards the object
+  t.position = secured.position - (reach_to_surface(secured, d) + params.hand_standoff) * d;
+  t.position.z() = bottom + params.secure_height * (top - bottom);
+  return t;
+}
+
+HandTarget target_pose(const Object& target, Approach approach,
+                       const Eigen::Isometry3d& base_in_world, const ManipulationParams& params) {
+  params.validate();
+  HandTarget t;
+  if (approach == Approach::kFromAbove) {
+    t.approach = -Eigen::Vector3d::UnitZ();
+    t.position = target.position;
+    t.position.z() = vertical_extent(target).second + params.grasp_clearance;
+  } else {
+    const Eigen::Vector3d d = away_from_robot(target, base_in_world);
+    t.approach = d;
+    t.position = target.position - (reach_to_surface(target, d) + params.hand_standoff) * d;
+  }
+  return t;
+}
+
+HandTarget pre_pose(const HandTarget& target, const ManipulationParams& params) {
+  params.validate();
+  HandTarget p = target;
+  p.position -= params.approach_distance * target.approach;
+  return p;
+}
+
+IkTarget to_ik_target(const HandTarget& target, const Eigen::Isometry3d& base_in_world) {
+  const Eigen::Isometry3d world_to_base = base_in_world.inverse();
+  return IkTarget::position_axis(world_to_base * target.position,
+                                 (world_to_base.linear() * target.approach).normalized());
+}
+
+Eigen::Isometry3d robot_pose(double x, double y, double z, double yaw) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  t.translation() = Eigen::Vector3d(x, y, z);
+  return t;
+}
+
+}  // namespace pileplan::grounding

@@ -1,0 +1,69 @@
+// The geometric pieces of the safe manipulation strategy (paper Algorithm 1): which hand acts
+// and which secures, the securing hand's pose, and the acting hand's target and pre-pose.
+// Poses are computed in the world (scene) frame and handed to IK in the robot's base frame.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+
+#include "pileplan/grounding/bimanual_ik.h"
+#include "pileplan/grounding/scene.h"
+
+namespace pileplan::grounding {
+
+enum class Hand { kLeft, kRight };
+const char* to_string(Hand h);  // "left", "right"
+Hand other(Hand h);
+
+// How the acting hand approaches the target object.
+enum class Approach {
+  kFromAbove,  // lift: the hand comes down onto the object's top
+  kFromFront,  // push: the hand comes from the robot's side and pushes away from the robot
+};
+
+struct ManipulationParams {
+  double approach_distance = 0.10;  // pre-pose: this far back along the approach [m]
+  double grasp_clearance = 0.0;     // lift target: this far above the object's top [m]
+  double hand_standoff = 0.02;      // secure and push targets: this far off the surface [m]
+  // Secure pose height between the secured object's bottom (0) and top (1): below the top, so
+  // the hand catches the object as it tips or slides towards the robot.
+  double secure_height = 0.5;
+
+  void validate() const;  // throws pileplan::Error naming the parameter
+};
+
+struct HandAssignment {
+  Hand acting = Hand::kRight;
+  Hand securing = Hand::kLeft;
+};
+
+// ChooseHands: the acting hand is on the side of the robot base where the target lies (y < 0
+// in the base frame, to its right: the right hand), the other hand secures.
+HandAssignment choose_hands(const Eigen::Isometry3d& base_in_world, const Object& target);
+
+// A target for one hand in the world frame: where the tool centre point goes and the direction
+// the hand's approach axis points along.
+struct HandTarget {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d approach = -Eigen::Vector3d::UnitZ();  // unit
+};
+
+// The securing hand against the side of `secured` that faces the robot, palm towards it, at
+// `secure_height` between its bottom and top.
+HandTarget secure_pose(const Object& secured, const Eigen::Isometry3d& base_in_world,
+                       const ManipulationParams& params = {});
+// Where the acting hand executes the action: on top of the object (from above) or against the
+// side facing the robot (from the front).
+HandTarget target_pose(const Object& target, Approach approach,
+                       const Eigen::Isometry3d& base_in_world,
+                       const ManipulationParams& params = {});
+// The target pose moved back against its approach direction by `approach_distance`.
+HandTarget pre_pose(const HandTarget& target, const ManipulationParams& params = {});
+
+// A hand target in the robot's base frame as an IK target (position plus approach axis).
+IkTarget to_ik_target(const HandTarget& target, const Eigen::Isometry3d& base_in_world);
+
+// The robot's pose in the world from "x y z yaw" (metres, radians about z).
+Eigen::Isometry3d robot_pose(double x, double y, double z, double yaw);
+
+}  // namespace pileplan::grounding
