@@ -243,8 +243,7 @@ class Instantiator {
     }
     if (best_list->empty()) return;
     done[best] = true;
-    // The list can grow while we recurse (no: facts are only indexed in process_fact, which
-    // never runs inside a join), so iterate by index over a stable size.
+    // Facts are indexed only in process_fact, never during a join: the list is stable here.
     const std::size_t n = best_list->size();
     std::vector<int> bound;
     for (std::size_t idx = 0; idx < n; ++idx) {
