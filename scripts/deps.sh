@@ -21,8 +21,9 @@ pileplan_ensure_deps() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# pileplan_configure_and_build DIR TARGET [CMAKE ARGS...]: TARGET "all" builds everything.
 pileplan_configure_and_build() {
-  local dir="$1"; shift
+  local dir="$1" target="$2"; shift 2
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@"
-  cmake --build "$dir" -j2
+  cmake --build "$dir" -j2 --target "$target"
 }

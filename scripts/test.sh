@@ -17,11 +17,12 @@ esac
 
 pileplan_ensure_deps
 if [ "$release" = 1 ]; then
-  pileplan_configure_and_build build
+  pileplan_configure_and_build build all -DPILEPLAN_BUILD_TESTS=ON -DPILEPLAN_BUILD_BENCHMARKS=ON
   ctest --test-dir build --output-on-failure -j2 --timeout 600
 fi
 if [ "$sanitize" = 1 ]; then
-  pileplan_configure_and_build build-asan -DPILEPLAN_SANITIZE=ON -DPILEPLAN_BUILD_BENCHMARKS=OFF
+  pileplan_configure_and_build build-asan all -DPILEPLAN_SANITIZE=ON -DPILEPLAN_BUILD_TESTS=ON \
+    -DPILEPLAN_BUILD_BENCHMARKS=OFF
   # halt_on_error: a sanitizer report fails the test that caused it.
   ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j2 --timeout 900

@@ -39,7 +39,7 @@ std::size_t index_of(const std::vector<std::string>& steps, const std::string& p
 
 TEST(PileDomain, ClearsTheFig1PileTopDown) {
   const Domain d = load_domain(source_path("domains/pile.pddl"));
-  const Problem p = load_problem(source_path("tests/domains/pile_fig1.pddl"), d);
+  const Problem p = load_problem(source_path("examples/problems/fig1_certain_edges.pddl"), d);
   const GroundTask task = instantiate(d, p);
   const PlanResult r = plan(task);
   ASSERT_EQ(r.status, PlanStatus::kSolved);
