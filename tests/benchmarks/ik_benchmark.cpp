@@ -162,7 +162,7 @@ void BM_KdlPerArmHipFixed(benchmark::State& state) {
   const auto& names = yaw.variable_names();
   for (auto _ : state) {
     std::vector<double> ms;
-    int ok = 0;
+    int ok = 0, arms_ok = 0;
     for (const Sample& smp : samples) {
       const std::map<std::string, double> hip = {
           {config().hip_pitch, 0.0}, {config().hip_roll, 0.0}, {names[0], smp.x[0]}};
@@ -183,6 +183,16 @@ void BM_KdlPerArmHipFixed(benchmark::State& state) {
           seed(i) = std::clamp(0.0, j.lower, j.upper);  // the rest posture, as for pileplan
         }
         KDL::ChainFkSolverPos_recursive fk(chain);
+        // The KDL chain must reproduce the target at the sample's own joint values.
+        KDL::JntArray q_true(n);
+        for (unsigned i = 0; i < n; ++i)
+          q_true(i) = smp.x[std::find(names.begin(), names.end(), free[i]) - names.begin()];
+        KDL::Frame f_true;
+        fk.JntToCart(q_true, f_true);
+        if (!KDL::Equal(f_true, to_kdl(*target), 1e-9)) {
+          state.SkipWithError("the KDL chain does not match pileplan's model");
+          return;
+        }
         KDL::ChainIkSolverVel_pinv vel(chain);
         KDL::ChainIkSolverPos_NR_JL ik(chain, lo, hi, fk, vel, 100, 1e-6);
         const KDL::Frame goal = to_kdl(*target);
@@ -194,12 +204,15 @@ void BM_KdlPerArmHipFixed(benchmark::State& state) {
         Eigen::VectorXd x = smp.x;
         for (unsigned i = 0; i < n; ++i)
           x[std::find(names.begin(), names.end(), free[i]) - names.begin()] = q(i);
-        both = both && within(left ? yaw.left_pose(x) : yaw.right_pose(x), *target);
+        const bool arm_ok = within(left ? yaw.left_pose(x) : yaw.right_pose(x), *target);
+        arms_ok += arm_ok;
+        both = both && arm_ok;
       }
       ms.push_back(elapsed);
       ok += both;
     }
     report(state, ms, ok, 0, 0);
+    state.counters["per_arm_success_pct"] = 50.0 * arms_ok / static_cast<double>(samples.size());
   }
 }
 BENCHMARK(BM_KdlPerArmHipFixed)->Iterations(1)->Unit(benchmark::kSecond);

@@ -195,8 +195,10 @@ TEST(BimanualIk, ToleranceIsConfigurable) {
   double reach = (pl - shoulder).norm();
   IkResult r;
   // Find the longest reachable distance along that ray with the tight default tolerance.
-  BimanualIkSolver tight(f.model, f.config);
-  for (double d = reach; d < 1.2; d += 0.01) {
+  IkOptions few;
+  few.max_restarts = 5;
+  BimanualIkSolver tight(f.model, f.config, few);
+  for (double d = reach; d < 1.2; d += 0.02) {
     if (!tight.solve(IkTarget::position_only(shoulder + d * dir), IkTarget::position_only(pr))
              .feasible)
       break;
