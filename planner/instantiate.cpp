@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <deque>
 #include <unordered_map>
-#include <unordered_set>
 
 #include "normalise.h"
 #include "pileplan/error.h"
@@ -74,6 +73,13 @@ struct GEffect {
   Literal lit;
 };
 
+// True when a condition is a conjunction of positive atoms only (nested ands allowed).
+bool only_atoms(const Condition& c) {
+  if (c.kind == Condition::Kind::True || c.kind == Condition::Kind::Atom) return true;
+  if (c.kind != Condition::Kind::And) return false;
+  return std::all_of(c.children.begin(), c.children.end(), only_atoms);
+}
+
 class Instantiator {
  public:
   Instantiator(const Domain& d, const Problem& p) : d_(d), p_(p) {}
@@ -118,6 +124,7 @@ class Instantiator {
     for (std::size_t a = 0; a < d_.actions.size(); ++a) {
       const Action& act = d_.actions[a];
       collect_top_atoms(act.precondition, &top_atoms_[a]);
+      join_decides_.push_back(only_atoms(act.precondition));
       std::vector<bool> covered(act.num_parameters, false);
       for (std::size_t i = 0; i < top_atoms_[a].size(); ++i) {
         triggers_[top_atoms_[a][i]->predicate].emplace_back(static_cast<int>(a),
@@ -153,7 +160,9 @@ class Instantiator {
   // --- exploration -------------------------------------------------------------------------
 
   void reach(const std::vector<int>& k) {
-    if (reached_.intern(k).second) queue_.push_back(static_cast<int>(reached_.size()) - 1);
+    if (reached_.find(k) >= 0) return;
+    reached_.intern(k);
+    queue_.push_back(static_cast<int>(reached_.size()) - 1);
   }
 
   void explore() {
@@ -187,6 +196,8 @@ class Instantiator {
       if (!unify(*top_atoms_[a][i], k, b, &bound)) continue;
       std::vector<bool> done(top_atoms_[a].size(), false);
       done[i] = true;
+      trigger_atom_ = i;
+      trigger_key_ = &k;
       join(a, done, 1, b);
     }
   }
@@ -210,6 +221,14 @@ class Instantiator {
     }
     return true;
   }
+  static bool matches(const Atom& atom, const std::vector<int>& k, const std::vector<ObjectId>& b) {
+    if (atom.predicate != k[0]) return false;
+    for (std::size_t j = 0; j < atom.args.size(); ++j) {
+      const Term& t = atom.args[j];
+      if ((t.kind == Term::Kind::Variable ? b[t.index] : t.index) != k[j + 1]) return false;
+    }
+    return true;
+  }
   static bool undo(std::vector<ObjectId>& b, std::vector<int>* bound, bool r) {
     for (int s : *bound) b[s] = -1;
     bound->clear();
@@ -221,6 +240,10 @@ class Instantiator {
   void join(int a, std::vector<bool>& done, std::size_t ndone, std::vector<ObjectId>& b) {
     const std::vector<const Atom*>& atoms = top_atoms_[a];
     if (ndone == atoms.size()) {
+      // A binding whose atoms match the new fact more than once is found once per match;
+      // only the match of the lowest atom counts, so that no binding is tried twice.
+      for (int j = 0; j < trigger_atom_; ++j)
+        if (matches(*atoms[j], *trigger_key_, b)) return;
       enumerate_uncovered(a, 0, b);
       return;
     }
@@ -270,17 +293,18 @@ class Instantiator {
     b[slot] = -1;
   }
 
+  // Each binding arrives here once (see join). When the precondition is a conjunction of the
+  // atoms the join matched, it holds already.
   void try_binding(int a, std::vector<ObjectId>& b) {
-    binding_key_.assign(1, a);
-    binding_key_.insert(binding_key_.end(), b.begin(), b.begin() + d_.actions[a].num_parameters);
-    if (seen_.count(binding_key_)) return;
-    // Set elements never move: the lists below point into the set.
-    const std::vector<int>* k = &*seen_.insert(binding_key_).first;
-    if (relaxed(d_.actions[a].precondition, true, b)) {
-      reachable_.push_back(k);
+    std::vector<int> k;
+    k.reserve(d_.actions[a].num_parameters + 1);
+    k.push_back(a);
+    k.insert(k.end(), b.begin(), b.begin() + d_.actions[a].num_parameters);
+    if (join_decides_[a] || relaxed(d_.actions[a].precondition, true, b)) {
+      reachable_.push_back(std::move(k));
       fire_effects(a, b);
     } else {
-      pending_.push_back(k);
+      pending_.push_back(std::move(k));
     }
   }
 
@@ -362,30 +386,29 @@ class Instantiator {
       pending_effects_.push_back(std::move(pe));
       return;
     }
-    std::vector<int> k2;
-    k2.push_back(eff.atom.predicate);
+    effect_key_.assign(1, eff.atom.predicate);
     for (const Term& t : eff.atom.args)
-      k2.push_back(t.kind == Term::Kind::Variable ? b[t.index] : t.index);
-    reach(k2);
+      effect_key_.push_back(t.kind == Term::Kind::Variable ? b[t.index] : t.index);
+    reach(effect_key_);
   }
 
   // Re-evaluates the bindings and conditional effects that were false; true if any became
   // true (and so may have reached new facts).
   bool recheck_pending() {
     bool progress = false;
-    std::vector<const std::vector<int>*> still;
-    for (const std::vector<int>* k : pending_) {
-      const int a = (*k)[0];
+    std::vector<std::vector<int>> still;
+    for (std::vector<int>& k : pending_) {
+      const int a = k[0];
       const Action& act = d_.actions[a];
       current_slots_ = &act.variables;
       std::vector<ObjectId> b(act.variables.size(), -1);
-      std::copy(k->begin() + 1, k->end(), b.begin());
+      std::copy(k.begin() + 1, k.end(), b.begin());
       if (relaxed(act.precondition, true, b)) {
-        reachable_.push_back(k);
+        reachable_.push_back(std::move(k));
         fire_effects(a, b);
         progress = true;
       } else {
-        still.push_back(k);
+        still.push_back(std::move(k));
       }
     }
     pending_ = std::move(still);
@@ -491,7 +514,7 @@ class Instantiator {
     for (ObjectId o : params) base.args.push_back(p_.objects[o].name);
     base.cost = cost_of(act, params);
     for (const Conjunction& pc : pre) {
-      Operator op = base;
+      Operator op = pre.size() == 1 ? std::move(base) : base;
       op.precondition = pc;
       auto holds = [&](const Literal& l) {
         return std::binary_search(pc.begin(), pc.end(), l, [](const Literal& x, const Literal& y) {
@@ -576,8 +599,7 @@ class Instantiator {
   }
 
   GroundTask build() {
-    std::sort(reachable_.begin(), reachable_.end(),
-              [](const std::vector<int>* x, const std::vector<int>* y) { return *x < *y; });
+    std::sort(reachable_.begin(), reachable_.end());
     for (const Action& act : d_.actions) {
       pre_ctx_.push_back(context(&act.variables, d_.file, act.pos,
                                  "precondition of action '" + act.name + "'", false));
@@ -586,8 +608,8 @@ class Instantiator {
     }
     std::vector<Operator> ops;
     ops.reserve(reachable_.size());
-    for (const std::vector<int>* k : reachable_)
-      build_operators((*k)[0], std::vector<ObjectId>(k->begin() + 1, k->end()), &ops);
+    for (const std::vector<int>& k : reachable_)
+      build_operators(k[0], std::vector<ObjectId>(k.begin() + 1, k.end()), &ops);
 
     std::vector<ObjectId> gb(p_.goal_variables.size(), -1);
     current_slots_ = &p_.goal_variables;
@@ -679,10 +701,12 @@ class Instantiator {
   std::vector<std::vector<int>> uncovered_;
   std::vector<std::vector<std::pair<int, int>>> triggers_;  // pred → (action, atom)
   const std::vector<TypedName>* current_slots_ = nullptr;
-  std::unordered_set<std::vector<int>, VecHash> seen_;
-  std::vector<const std::vector<int>*> reachable_;  // (action, params...), elements of seen_
-  std::vector<const std::vector<int>*> pending_;
-  std::vector<int> binding_key_;
+  std::vector<std::vector<int>> reachable_;  // (action, params...)
+  std::vector<std::vector<int>> pending_;
+  std::vector<bool> join_decides_;  // by action: precondition = the top-level atoms
+  int trigger_atom_ = 0;            // the atom the fact being processed was matched to
+  const std::vector<int>* trigger_key_ = nullptr;
+  std::vector<int> effect_key_;
   struct PendingEffect {
     int action;
     int effect;

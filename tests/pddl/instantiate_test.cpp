@@ -177,6 +177,14 @@ TEST(Instantiate, AllIpcDomainsInstantiateDeterministically) {
       EXPECT_EQ(a.operators[i].precondition, b.operators[i].precondition);
       EXPECT_EQ(a.operators[i].cost, b.operators[i].cost);
     }
+    // No operator twice (a split action differs in its precondition).
+    std::set<std::string> distinct;
+    for (const Operator& o : a.operators) {
+      std::string key = o.ipc_string();
+      for (const Literal& l : o.precondition) key += " " + lit(a, l);
+      distinct.insert(key);
+    }
+    EXPECT_EQ(distinct.size(), a.operators.size());
     // Facts are distinct and ids in range.
     EXPECT_EQ(std::set<std::string>(a.fact_names.begin(), a.fact_names.end()).size(),
               a.num_facts());
@@ -277,6 +285,17 @@ TEST(Instantiate, NegativeConditionsIgnoredForReachability) {
   ASSERT_NE(b, nullptr);
   // (p) is static (no action changes it) and true: evaluated away.
   EXPECT_EQ(lits(t, b->precondition), (std::set<std::string>{"not (q)"}));
+}
+
+TEST(Instantiate, BindingMatchingOneFactTwiceIsBuiltOnce) {
+  // (pair x x) matches (p x) with both atoms: still one operator per binding, 2x2 in all.
+  const GroundTask t = ground_text(
+      "(define (domain two) (:predicates (p ?x) (q ?x ?y))"
+      " (:action pair :parameters (?x ?y) :precondition (and (p ?x) (p ?y)) :effect (q ?x ?y)))",
+      "(define (problem two1) (:domain two) (:objects a b) (:init (p a) (p b)) (:goal (q a b)))");
+  EXPECT_EQ(count_ops(t, "pair"), 4u);
+  EXPECT_NE(find_op(t, "(pair a a)"), nullptr);
+  EXPECT_NE(find_op(t, "(pair b a)"), nullptr);
 }
 
 TEST(Instantiate, UnsatisfiableStaticGoalStaysUnsolvable) {
