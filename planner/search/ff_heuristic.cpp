@@ -26,8 +26,8 @@ std::int64_t FFHeuristic::evaluate(const Word* s, std::vector<OpId>* preferred) 
     prop_mark_[f] = epoch_;
     const std::int32_t su = supporter_[f];
     if (su < 0) continue;  // true in the state
-    const UnaryOperator& u = unary_[su];
-    for (std::uint32_t k = u.pre_begin; k < u.pre_end; ++k) stack_.push_back(pre_facts_[k]);
+    const RelaxedOperator& u = relaxed_[su];
+    for (std::uint32_t k = u.pre_begin; k < u.pre_end; ++k) stack_.push_back(facts_[k]);
     if (op_mark_[u.op] != epoch_) {
       op_mark_[u.op] = epoch_;
       h += adjusted_cost(task_->cost(u.op), costs_);

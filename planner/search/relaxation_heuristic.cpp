@@ -9,41 +9,53 @@ RelaxationHeuristic::RelaxationHeuristic(const SearchTask& task, CostType costs)
     : task_(&task), costs_(costs) {
   const std::size_t n = task.num_facts();
   const auto& ops = task.task().operators;
-  std::vector<FactId> pre;
+  auto add = [&](OpId i, std::vector<FactId> pre, std::vector<FactId> eff) {
+    std::sort(pre.begin(), pre.end());
+    pre.erase(std::unique(pre.begin(), pre.end()), pre.end());
+    std::sort(eff.begin(), eff.end());
+    eff.erase(std::unique(eff.begin(), eff.end()), eff.end());
+    // An effect that needs its own fact adds nothing in the relaxation.
+    std::erase_if(eff, [&](FactId f) { return std::binary_search(pre.begin(), pre.end(), f); });
+    if (eff.empty()) return;
+    RelaxedOperator r;
+    r.pre_begin = static_cast<std::uint32_t>(facts_.size());
+    facts_.insert(facts_.end(), pre.begin(), pre.end());
+    r.pre_end = r.eff_begin = static_cast<std::uint32_t>(facts_.size());
+    facts_.insert(facts_.end(), eff.begin(), eff.end());
+    r.eff_end = static_cast<std::uint32_t>(facts_.size());
+    r.op = i;
+    r.base_cost = adjusted_cost(ops[i].cost, costs);
+    relaxed_.push_back(r);
+  };
   for (OpId i = 0; i < ops.size(); ++i) {
     const Operator& op = ops[i];
-    std::vector<FactId> base;
+    std::vector<FactId> base, adds;
     for (const Literal& l : op.precondition)
       if (l.value) base.push_back(l.fact);
     for (const Effect& e : op.effects) {
       if (!e.literal.value) continue;
-      pre = base;
+      if (e.conditions.empty()) {
+        adds.push_back(e.literal.fact);
+        continue;
+      }
+      std::vector<FactId> pre = base;
       for (const Literal& c : e.conditions)
         if (c.value) pre.push_back(c.fact);
-      std::sort(pre.begin(), pre.end());
-      pre.erase(std::unique(pre.begin(), pre.end()), pre.end());
-      // An effect that needs its own fact adds nothing in the relaxation.
-      if (std::binary_search(pre.begin(), pre.end(), e.literal.fact)) continue;
-      UnaryOperator u;
-      u.pre_begin = static_cast<std::uint32_t>(pre_facts_.size());
-      pre_facts_.insert(pre_facts_.end(), pre.begin(), pre.end());
-      u.pre_end = static_cast<std::uint32_t>(pre_facts_.size());
-      u.effect = e.literal.fact;
-      u.op = i;
-      u.base_cost = adjusted_cost(op.cost, costs);
-      unary_.push_back(u);
+      add(i, std::move(pre), {e.literal.fact});
     }
+    add(i, base, std::move(adds));
   }
-  // Compressed "precondition of" lists, in unary-operator order.
+  // Compressed "precondition of" lists, in relaxed-operator order.
   pre_of_begin_.assign(n + 1, 0);
-  for (FactId f : pre_facts_) ++pre_of_begin_[f + 1];
+  for (const RelaxedOperator& r : relaxed_)
+    for (std::uint32_t k = r.pre_begin; k < r.pre_end; ++k) ++pre_of_begin_[facts_[k] + 1];
   for (std::size_t f = 0; f < n; ++f) pre_of_begin_[f + 1] += pre_of_begin_[f];
-  pre_of_.resize(pre_facts_.size());
+  pre_of_.resize(pre_of_begin_.back());
   std::vector<std::uint32_t> fill(pre_of_begin_.begin(), pre_of_begin_.end() - 1);
-  for (std::uint32_t u = 0; u < unary_.size(); ++u) {
-    if (unary_[u].pre_begin == unary_[u].pre_end) no_pre_.push_back(u);
-    for (std::uint32_t k = unary_[u].pre_begin; k < unary_[u].pre_end; ++k)
-      pre_of_[fill[pre_facts_[k]]++] = u;
+  for (std::uint32_t u = 0; u < relaxed_.size(); ++u) {
+    if (relaxed_[u].pre_begin == relaxed_[u].pre_end) no_pre_.push_back(u);
+    for (std::uint32_t k = relaxed_[u].pre_begin; k < relaxed_[u].pre_end; ++k)
+      pre_of_[fill[facts_[k]]++] = u;
   }
   is_goal_.assign(n, 0);
   for (const Literal& l : task.task().goal)
@@ -53,16 +65,16 @@ RelaxationHeuristic::RelaxationHeuristic(const SearchTask& task, CostType costs)
     }
   prop_cost_.assign(n, kInfinity);
   supporter_.assign(n, -1);
-  unsatisfied_.resize(unary_.size());
-  op_cost_.resize(unary_.size());
+  unsatisfied_.resize(relaxed_.size());
+  op_cost_.resize(relaxed_.size());
 }
 
 std::int64_t RelaxationHeuristic::explore(const Word* s, Aggregation agg) {
   std::fill(prop_cost_.begin(), prop_cost_.end(), kInfinity);
   std::fill(supporter_.begin(), supporter_.end(), -1);
   std::fill(op_cost_.begin(), op_cost_.end(), 0);
-  for (std::size_t u = 0; u < unary_.size(); ++u)
-    unsatisfied_[u] = static_cast<std::int32_t>(unary_[u].pre_end - unary_[u].pre_begin);
+  for (std::size_t u = 0; u < relaxed_.size(); ++u)
+    unsatisfied_[u] = static_cast<std::int32_t>(relaxed_[u].pre_end - relaxed_[u].pre_begin);
   queue_.clear();
 
   const std::size_t n = prop_cost_.size();
@@ -77,14 +89,16 @@ std::int64_t RelaxationHeuristic::explore(const Word* s, Aggregation agg) {
     }
   }
   auto reach = [&](std::uint32_t u, std::int64_t cost) {
-    const FactId e = unary_[u].effect;
-    if (cost < prop_cost_[e]) {
-      prop_cost_[e] = cost;
-      supporter_[e] = static_cast<std::int32_t>(u);
-      queue_.push(cost, e);
+    for (std::uint32_t k = relaxed_[u].eff_begin; k < relaxed_[u].eff_end; ++k) {
+      const FactId e = facts_[k];
+      if (cost < prop_cost_[e]) {
+        prop_cost_[e] = cost;
+        supporter_[e] = static_cast<std::int32_t>(u);
+        queue_.push(cost, e);
+      }
     }
   };
-  for (std::uint32_t u : no_pre_) reach(u, unary_[u].base_cost);
+  for (std::uint32_t u : no_pre_) reach(u, relaxed_[u].base_cost);
 
   std::size_t goals_left = goal_facts_.size();
   while (!queue_.empty() && goals_left > 0) {
@@ -97,7 +111,7 @@ std::int64_t RelaxationHeuristic::explore(const Word* s, Aggregation agg) {
         op_cost_[u] += c;
       else
         op_cost_[u] = std::max(op_cost_[u], c);
-      if (--unsatisfied_[u] == 0) reach(u, op_cost_[u] + unary_[u].base_cost);
+      if (--unsatisfied_[u] == 0) reach(u, op_cost_[u] + relaxed_[u].base_cost);
     }
   }
   std::int64_t total = 0;

@@ -1,8 +1,9 @@
 // The shared base of the delete-relaxation heuristics (h_add, h_max, h_FF): the task's
-// operators split into unary operators (one per add effect; preconditions are the operator's
-// positive preconditions plus the effect's positive conditions; negative literals and deletes
-// are ignored) and a generalised Dijkstra exploration that computes proposition costs under
-// sum or max aggregation. Subclasses only aggregate the goal and, for FF, extract a plan.
+// operators as relaxed operators (the unconditional adds of an operator form one relaxed
+// operator with the operator's positive preconditions; each conditional add forms another, its
+// positive conditions added to the preconditions; negative literals and deletes are ignored)
+// and a generalised Dijkstra exploration that computes proposition costs under sum or max
+// aggregation. Subclasses only aggregate the goal and, for FF, extract a plan.
 #pragma once
 
 #include <vector>
@@ -16,15 +17,15 @@ class RelaxationHeuristic : public Heuristic {
  public:
   RelaxationHeuristic(const SearchTask& task, CostType costs);
 
-  std::size_t num_unary_operators() const { return unary_.size(); }
+  std::size_t num_relaxed_operators() const { return relaxed_.size(); }
 
  protected:
   enum class Aggregation { kSum, kMax };
 
-  struct UnaryOperator {
-    std::uint32_t pre_begin = 0, pre_end = 0;  // into pre_facts_
-    FactId effect = 0;
-    OpId op = 0;  // the task operator it comes from
+  struct RelaxedOperator {
+    std::uint32_t pre_begin = 0, pre_end = 0;  // into facts_
+    std::uint32_t eff_begin = 0, eff_end = 0;  // into facts_
+    OpId op = 0;                               // the task operator it comes from
     std::int64_t base_cost = 0;
   };
 
@@ -37,18 +38,18 @@ class RelaxationHeuristic : public Heuristic {
 
   const SearchTask* task_;
   CostType costs_;
-  std::vector<UnaryOperator> unary_;
-  std::vector<FactId> pre_facts_;
+  std::vector<RelaxedOperator> relaxed_;
+  std::vector<FactId> facts_;
   std::vector<FactId> goal_facts_;  // positive goal facts, duplicate-free
 
   // Results of the last explore().
   std::vector<std::int64_t> prop_cost_;
-  std::vector<std::int32_t> supporter_;  // unary operator that gave prop_cost_, -1 if none
+  std::vector<std::int32_t> supporter_;  // relaxed operator that gave prop_cost_, -1 if none
 
  private:
-  std::vector<std::uint32_t> pre_of_begin_;  // fact -> unary operators with it as precondition
+  std::vector<std::uint32_t> pre_of_begin_;  // fact -> relaxed operators with it as precondition
   std::vector<std::uint32_t> pre_of_;
-  std::vector<std::uint32_t> no_pre_;  // unary operators without preconditions
+  std::vector<std::uint32_t> no_pre_;  // relaxed operators without preconditions
   std::vector<std::uint8_t> is_goal_;
   std::vector<std::int32_t> unsatisfied_;
   std::vector<std::int64_t> op_cost_;
