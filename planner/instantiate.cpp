@@ -556,9 +556,11 @@ class Instantiator {
       args.push_back(t.kind == Term::Kind::Variable ? b[t.index] : t.index);
     // Deleting an atom that can never be true changes nothing.
     if (!e.add && !is_reached(e.atom.predicate, args)) return;
-    const Dnf cond = e.condition.kind == Condition::Kind::True
-                         ? Dnf{Conjunction{}}
-                         : detail::to_dnf(e.condition, true, b, ctx);
+    if (e.condition.kind == Condition::Kind::True) {
+      out->push_back(GEffect{{}, literal_for(e.atom.predicate, args, e.add)});
+      return;
+    }
+    const Dnf cond = detail::to_dnf(e.condition, true, b, ctx);
     if (cond.empty()) return;
     const Literal lit = literal_for(e.atom.predicate, args, e.add);
     // A disjunctive condition becomes one conditional effect per disjunct.

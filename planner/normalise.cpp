@@ -36,6 +36,40 @@ class Converter {
  public:
   explicit Converter(const DnfContext& ctx) : ctx_(ctx) {}
 
+  enum class Flat { Ok, False, NotFlat };
+
+  // Fast path for the common case, a conjunction of literals: no intermediate DNFs.
+  Flat flat(const Condition& c, bool positive, const std::vector<ObjectId>& b, Conjunction& out) {
+    using K = Condition::Kind;
+    switch (c.kind) {
+      case K::True:
+        return positive ? Flat::Ok : Flat::False;
+      case K::Atom: {
+        args_.clear();
+        for (const Term& t : c.atom.args) args_.push_back(resolve(t, b));
+        const AtomValue v = ctx_.evaluate(c.atom.predicate, args_, positive);
+        if (v.kind == AtomValue::Kind::False) return Flat::False;
+        if (v.kind == AtomValue::Kind::Literal) out.push_back(v.literal);
+        return Flat::Ok;
+      }
+      case K::Equals:
+        return (resolve(c.atom.args[0], b) == resolve(c.atom.args[1], b)) == positive ? Flat::Ok
+                                                                                      : Flat::False;
+      case K::Not:
+        return flat(c.children[0], !positive, b, out);
+      case K::And:
+      case K::Or:
+        if ((c.kind == K::And) != positive) return Flat::NotFlat;
+        for (const Condition& ch : c.children) {
+          const Flat r = flat(ch, positive, b, out);
+          if (r != Flat::Ok) return r;
+        }
+        return Flat::Ok;
+      default:
+        return Flat::NotFlat;
+    }
+  }
+
   Dnf convert(const Condition& c, bool positive, std::vector<ObjectId>& b) {
     using K = Condition::Kind;
     switch (c.kind) {
@@ -141,6 +175,7 @@ class Converter {
   }
 
   const DnfContext& ctx_;
+  std::vector<ObjectId> args_;
 };
 
 }  // namespace
@@ -148,6 +183,16 @@ class Converter {
 Dnf to_dnf(const Condition& c, bool positive, std::vector<ObjectId>& binding,
            const DnfContext& ctx) {
   Converter conv(ctx);
+  Conjunction flat;
+  switch (conv.flat(c, positive, binding, flat)) {
+    case Converter::Flat::Ok:
+      if (!canonical(flat)) return Dnf{};
+      return Dnf{std::move(flat)};
+    case Converter::Flat::False:
+      return Dnf{};
+    case Converter::Flat::NotFlat:
+      break;
+  }
   Dnf d = conv.convert(c, positive, binding);
   canonical(d);
   return d;
