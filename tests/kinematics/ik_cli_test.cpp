@@ -35,6 +35,27 @@ TEST(IkCli, FullHipAndTextFormat) {
   EXPECT_NE(r.out.find("hip_pitch"), std::string::npos) << r.out;
 }
 
+TEST(IkCli, NamesOnTheCommandLineNeedNoConfig) {
+  // A URDF copy without a JSON beside it: the four names given as options instead.
+  const std::string urdf = ::testing::TempDir() + "pileplan_cli_noconfig.urdf";
+  {
+    std::ifstream in(source_path("examples/robots/armar3_upper_body.urdf"));
+    std::ofstream(urdf) << in.rdbuf();
+  }
+  const std::string names =
+      " --base-frame base_link --left-end-effector tcp_l --right-end-effector tcp_r"
+      " --hip-joints hip_pitch,hip_roll,hip_yaw";
+  CliResult r = run_cli("ik --robot " + urdf + " " + kLeftPose + " " + kRight + names +
+                            " --format json --position-tolerance 0.002",
+                        "ik_names");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"feasible\": true"), std::string::npos) << r.out;
+  // Without them the config beside the URDF is required, and its absence is named.
+  r = run_cli("ik --robot " + urdf + " " + kLeftPose + " " + kRight, "ik_noconfig");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("pileplan_cli_noconfig.json"), std::string::npos) << r.err;
+}
+
 TEST(IkCli, UnreachableTargetExitsInfeasible) {
   const CliResult r = run_cli(
       "ik " + kRobot + " --left '2 0.3 1' " + kRight + " --max-restarts 2 --format json", "ik_far");
