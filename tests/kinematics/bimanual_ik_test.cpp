@@ -133,6 +133,29 @@ TEST(BimanualIk, RestPostureIsPreferred) {
   EXPECT_LT((r.joint_values - rest).norm(), 0.02);
 }
 
+TEST(BimanualIk, HeldHipJointsStayAtTheirRestValues) {
+  Fixture f;
+  BimanualConfig c = f.config;
+  c.rest_posture = {{"hip_pitch", 0.2}, {"elbow_l", -0.4}, {"hip_roll", 9.0}};  // roll clamped
+  BimanualIkSolver s(f.model, c);
+  ASSERT_EQ(s.dof(), 15);
+  EXPECT_EQ(s.rest_posture()[4], -0.4);  // elbow_l: hip_yaw, then shoulder_1_l ... elbow_l
+  const Eigen::VectorXd x = s.rest_posture();
+  const KinematicChain chain = f.model.chain("base_link", "tcp_l");
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(10);
+  q[0] = 0.2;                              // hip_pitch, held
+  q[1] = f.model.joint("hip_roll").upper;  // held, clamped into its limit
+  q[6] = -0.4;                             // elbow_l
+  EXPECT_TRUE(s.left_pose(x).isApprox(chain.forward(q), 1e-12));
+  // Solving keeps them there: the result's hand poses follow from the free joints alone.
+  const IkResult r = s.solve(IkTarget::position_only(s.left_pose(x).translation()),
+                             IkTarget::position_only(s.right_pose(x).translation()));
+  ASSERT_TRUE(r.feasible);
+  EXPECT_EQ(r.joint_names.front(), "hip_yaw");
+  c.rest_posture = {{"knee", 0.0}};
+  EXPECT_THROW(BimanualIkSolver(f.model, c), Error);
+}
+
 TEST(BimanualIk, SameInputSameOutput) {
   Fixture f;
   BimanualIkSolver s(f.model, f.config);
