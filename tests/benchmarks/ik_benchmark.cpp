@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_nr_jl.hpp>
@@ -70,13 +71,34 @@ bool within(const Eigen::Isometry3d& got, const Eigen::Isometry3d& want) {
              std::numbers::pi / 180;
 }
 
-void report(benchmark::State& state, std::vector<double> ms, int ok, double restarts,
-            double iterations) {
+// Wall-clock and CPU time of this thread, in ms: on a loaded machine the wall clock also counts
+// the time the solver waited for a core.
+struct Stopwatch {
+  std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
+  double cpu = cpu_ms();
+  static double cpu_ms() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+  }
+  double wall_ms() const {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall)
+        .count();
+  }
+  double cpu_elapsed_ms() const { return cpu_ms() - cpu; }
+};
+
+void report(benchmark::State& state, std::vector<double> ms, std::vector<double> cpu, int ok,
+            double restarts, double iterations) {
   std::sort(ms.begin(), ms.end());
+  std::sort(cpu.begin(), cpu.end());
   const auto n = static_cast<double>(ms.size());
+  const auto p90 = static_cast<std::size_t>(0.9 * n);
   state.counters["success_pct"] = 100.0 * ok / n;
   state.counters["median_ms"] = ms[ms.size() / 2];
-  state.counters["p90_ms"] = ms[static_cast<std::size_t>(0.9 * n)];
+  state.counters["p90_ms"] = ms[p90];
+  state.counters["median_cpu_ms"] = cpu[cpu.size() / 2];
+  state.counters["p90_cpu_ms"] = cpu[p90];
   state.counters["mean_restarts"] = restarts / n;
   state.counters["mean_ipopt_iter"] = iterations / n;
 }
@@ -89,21 +111,21 @@ void BM_PileplanBimanualIk(benchmark::State& state) {
   BimanualIkSolver solver(model(), config(), o);
   const std::vector<Sample> samples = make_samples(solver);
   for (auto _ : state) {
-    std::vector<double> ms;
+    std::vector<double> ms, cpu;
     int ok = 0;
     double restarts = 0, iterations = 0;
     for (const Sample& smp : samples) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const Stopwatch sw;
       const IkResult r = solver.solve(IkTarget::pose(smp.left), IkTarget::pose(smp.right));
-      ms.push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      ms.push_back(sw.wall_ms());
+      cpu.push_back(sw.cpu_elapsed_ms());
       // Verified independently of the solver's own verdict.
       ok += r.feasible && within(solver.left_pose(r.joint_values), smp.left) &&
             within(solver.right_pose(r.joint_values), smp.right);
       restarts += r.restarts;
       iterations += r.iterations;
     }
-    report(state, ms, ok, restarts, iterations);
+    report(state, ms, cpu, ok, restarts, iterations);
   }
 }
 BENCHMARK(BM_PileplanBimanualIk)
@@ -161,13 +183,13 @@ void BM_KdlPerArmHipFixed(benchmark::State& state) {
   const std::vector<Sample> samples = make_samples(yaw);
   const auto& names = yaw.variable_names();
   for (auto _ : state) {
-    std::vector<double> ms;
+    std::vector<double> ms, cpu;
     int ok = 0, arms_ok = 0;
     for (const Sample& smp : samples) {
       const std::map<std::string, double> hip = {
           {config().hip_pitch, 0.0}, {config().hip_roll, 0.0}, {names[0], smp.x[0]}};
       bool both = true;
-      double elapsed = 0;
+      double elapsed = 0, elapsed_cpu = 0;
       for (const Eigen::Isometry3d* target : {&smp.left, &smp.right}) {
         const bool left = target == &smp.left;
         // Set-up (chain with this sample's hip, solvers) is not timed.
@@ -196,10 +218,10 @@ void BM_KdlPerArmHipFixed(benchmark::State& state) {
         KDL::ChainIkSolverVel_pinv vel(chain);
         KDL::ChainIkSolverPos_NR_JL ik(chain, lo, hi, fk, vel, 100, 1e-6);
         const KDL::Frame goal = to_kdl(*target);
-        const auto t0 = std::chrono::steady_clock::now();
+        const Stopwatch sw;
         ik.CartToJnt(seed, goal, q);
-        elapsed += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                       .count();
+        elapsed += sw.wall_ms();
+        elapsed_cpu += sw.cpu_elapsed_ms();
         // Judged with pileplan's FK on the full joint vector.
         Eigen::VectorXd x = smp.x;
         for (unsigned i = 0; i < n; ++i)
@@ -209,9 +231,10 @@ void BM_KdlPerArmHipFixed(benchmark::State& state) {
         both = both && arm_ok;
       }
       ms.push_back(elapsed);
+      cpu.push_back(elapsed_cpu);
       ok += both;
     }
-    report(state, ms, ok, 0, 0);
+    report(state, ms, cpu, ok, 0, 0);
     state.counters["per_arm_success_pct"] = 50.0 * arms_ok / static_cast<double>(samples.size());
   }
 }
