@@ -115,9 +115,6 @@ class Instantiator {
     for (const GroundAtom& g : p_.init) init_.intern(key(g.predicate, g.args));
     by_pred_.assign(d_.predicates.size(), {});
     by_arg_.assign(d_.predicates.size(), {});
-    for (std::size_t i = 0; i < d_.predicates.size(); ++i)
-      by_arg_[i].assign(d_.predicates[i].params.size(),
-                        std::vector<std::vector<int>>(p_.objects.size()));
     top_atoms_.assign(d_.actions.size(), {});
     uncovered_.assign(d_.actions.size(), {});
     triggers_.assign(d_.predicates.size(), {});
@@ -135,6 +132,11 @@ class Instantiator {
       for (int v = 0; v < act.num_parameters; ++v)
         if (!covered[v]) uncovered_[a].push_back(v);
     }
+    // Only predicates that joins look at are indexed by argument.
+    for (std::size_t i = 0; i < d_.predicates.size(); ++i)
+      if (!triggers_[i].empty())
+        by_arg_[i].assign(d_.predicates[i].params.size(),
+                          std::vector<std::vector<int>>(p_.objects.size()));
   }
 
   static std::vector<int> key(int pred, const std::vector<ObjectId>& args) {
@@ -186,6 +188,7 @@ class Instantiator {
   void process_fact(int f) {
     const std::vector<int>& k = reached_.key(f);
     const int pred = k[0];
+    if (triggers_[pred].empty()) return;
     by_pred_[pred].push_back(f);
     for (std::size_t i = 1; i < k.size(); ++i) by_arg_[pred][i - 1][k[i]].push_back(f);
     for (const auto& [a, i] : triggers_[pred]) {
