@@ -8,9 +8,9 @@
 // target); approach axis (R a - a*) / tol_o. The derivatives are analytic (geometric Jacobian,
 // d(R v)/dq = -[R v]x J_omega); the Hessian is the Gauss-Newton one, J^T J + w I.
 //
-// Each start is seeded by a few projected Levenberg-Marquardt steps on the same objective
-// (cheap, and they bring Ipopt close to a solution so that it needs few iterations); Ipopt
-// then solves the bound-constrained problem from there, and its answer is what is reported.
+// Each start is seeded by projected Levenberg-Marquardt steps on the same objective (cheap);
+// Ipopt then solves the bound-constrained problem from seeds that came close, and its answer
+// is what is reported. docs/kinematics.md describes the whole procedure.
 #include "pileplan/grounding/bimanual_ik.h"
 
 #include <coin/IpDenseVector.hpp>
@@ -616,16 +616,24 @@ IkResult BimanualIkSolver::Impl::solve(const IkTarget& l, const IkTarget& r,
     residual(x, r_vec, nullptr);
     return 0.5 * r_vec.squaredNorm();
   };
-  // Ipopt from x; fills `best` and tells whether the hands are within the tolerances.
+  // Ipopt from a seed; keeps the answer in `best` if it is feasible or closer than the answers
+  // so far, and tells whether it is feasible.
+  double best_cost = std::numeric_limits<double>::infinity();
   auto run_ipopt = [&](const Eigen::VectorXd& seed) {
     std::string status;
     const Eigen::VectorXd x = ipopt(seed, best.iterations, status);
-    best.joint_values = x;
-    best.left = measure(left_, l, x);
-    best.right = measure(right_, r, x);
-    best.status = status;
-    best.feasible = within(best.left) && within(best.right);
-    return best.feasible;
+    const HandResidual hl = measure(left_, l, x), hr = measure(right_, r, x);
+    const bool ok = within(hl) && within(hr);
+    const double c = residual_cost(x);
+    if (ok || c < best_cost) {
+      best_cost = c;
+      best.joint_values = x;
+      best.left = hl;
+      best.right = hr;
+      best.status = status;
+      best.feasible = ok;
+    }
+    return ok;
   };
   // Each start: a Levenberg-Marquardt seed. Ipopt solves from seeds that came within
   // ipopt_gate times the tolerances (every seed when seed_iterations is 0); seeds stuck
