@@ -177,6 +177,42 @@ TEST(ValidatePlan, QuantifiedPreconditionExplained) {
   EXPECT_TRUE(good.valid) << good.message;
 }
 
+TEST(ValidatePlan, DisjunctivePreconditionAndGoal) {
+  const Domain d = parse_domain(R"((define (domain adl) (:requirements :adl :typing)
+    (:types room)
+    (:predicates (robot ?r - room) (door ?a ?b - room) (lit ?r - room) (dark ?r - room))
+    (:action go :parameters (?from ?to - room)
+      :precondition (and (robot ?from) (or (door ?from ?to) (door ?to ?from)))
+      :effect (and (not (robot ?from)) (robot ?to)))
+    (:action light :parameters (?r - room)
+      :precondition (and (robot ?r) (imply (dark ?r) (exists (?o - room) (lit ?o))))
+      :effect (lit ?r))))",
+                                "adl.pddl");
+  const Problem p = parse_problem(R"((define (problem p) (:domain adl)
+    (:objects r1 r2 r3 - room)
+    (:init (robot r1) (door r2 r1) (door r2 r3) (dark r3))
+    (:goal (or (lit r3) (and (lit r1) (lit r2) (lit r3))))))",
+                                  "p.pddl", d);
+  // go r1 r2 uses the reversed door; light r3 needs some lit room because r3 is dark.
+  const ValidationResult ok =
+      validate_plan(d, p, parse_plan("(go r1 r2)\n(light r2)\n(go r2 r3)\n(light r3)\n", "plan"));
+  EXPECT_TRUE(ok.valid) << ok.message;
+  EXPECT_EQ(ok.cost, 4);
+  const ValidationResult dark =
+      validate_plan(d, p, parse_plan("(go r1 r2)\n(go r2 r3)\n(light r3)\n", "plan"));
+  EXPECT_EQ(dark.failed_step, 3);
+  EXPECT_EQ(dark.message,
+            "step 3 (light r3): precondition (imply (dark r3) (exists (?o) (lit ?o))) is false");
+  const ValidationResult nodoor = validate_plan(d, p, parse_plan("(go r1 r3)\n", "plan"));
+  EXPECT_EQ(nodoor.failed_step, 1);
+  EXPECT_EQ(nodoor.message,
+            "step 1 (go r1 r3): precondition (or (door r1 r3) (door r3 r1)) is false");
+  const ValidationResult short_plan =
+      validate_plan(d, p, parse_plan("(go r1 r2)\n(light r2)\n", "plan"));
+  EXPECT_EQ(short_plan.message,
+            "goal (or (lit r3) (and (lit r1) (lit r2) (lit r3))) is false after the last step");
+}
+
 // Random walks in the ground task must be executable under the lifted semantics, with the
 // same cost: the two implementations check each other.
 TEST(ValidatePlan, AgreesWithInstantiatorOnRandomWalks) {
