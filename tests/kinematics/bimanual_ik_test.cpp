@@ -160,12 +160,31 @@ TEST(BimanualIk, SameInputSameOutput) {
   Fixture f;
   BimanualIkSolver s(f.model, f.config);
   std::mt19937 g(9);
-  const Eigen::VectorXd x = random_within(s, g);
-  const IkTarget tl = IkTarget::pose(s.left_pose(x)), tr = IkTarget::pose(s.right_pose(x));
-  const IkResult a = s.solve(tl, tr), b = s.solve(tl, tr);
+  // A target pair on which Ipopt iterates (most are decided at its iteration 0), so that the
+  // reuse of Ipopt's objects between solves is exercised.
+  IkTarget tl, tr;
+  IkResult a;
+  for (int k = 0; k < 100 && a.iterations == 0; ++k) {
+    const Eigen::VectorXd x = random_within(s, g);
+    tl = IkTarget::pose(s.left_pose(x));
+    tr = IkTarget::pose(s.right_pose(x));
+    a = s.solve(tl, tr);
+  }
+  ASSERT_GT(a.iterations, 0);
+  const IkResult b = s.solve(tl, tr);
   EXPECT_EQ(a.joint_values, b.joint_values);
   EXPECT_EQ(a.iterations, b.iterations);
   EXPECT_EQ(a.restarts, b.restarts);
+  // Nor does the answer depend on what the solver solved before.
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::VectorXd y = random_within(s, g);
+    (void)s.solve(IkTarget::position_only(s.left_pose(y).translation()),
+                  IkTarget::pose(s.right_pose(y)));
+  }
+  (void)s.solve(IkTarget::position_only(Eigen::Vector3d(3, 0, 0)), tr);  // infeasible
+  EXPECT_EQ(s.solve(tl, tr).joint_values, a.joint_values);
+  BimanualIkSolver fresh(f.model, f.config);
+  EXPECT_EQ(fresh.solve(tl, tr).joint_values, a.joint_values);
 }
 
 TEST(BimanualIk, UnreachableTargetIsInfeasibleWithinLimits) {
