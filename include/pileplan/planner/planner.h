@@ -80,7 +80,8 @@ struct PlanResult {
 };
 
 // Searches `task`. Never throws for search outcomes (limits, unsolvable); throws
-// pileplan::Error for a bad configuration name or a malformed task.
+// pileplan::Error for a bad configuration name or a malformed task. Reentrant: every call
+// builds its own search structures and only reads `task`.
 PlanResult plan(const GroundTask& task, const SearchOptions& options = {});
 
 // The plan's steps as "(action arg ...)", auxiliary operators left out.
