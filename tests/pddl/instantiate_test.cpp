@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <set>
 
 #include "pddl_test_util.h"
@@ -153,6 +154,79 @@ TEST(Instantiate, ElevatorsActionCosts) {
     const auto key = std::make_pair(
         slow, std::vector<ObjectId>{p.find_object(o.args[1]), p.find_object(o.args[2])});
     EXPECT_EQ(o.cost, p.function_values.at(key)) << o.ipc_string();
+  }
+}
+
+// An independent, naive relaxed exploration for STRIPS domains (preconditions are conjunctions
+// of positive atoms): every type-correct binding is tried in rounds until nothing new is
+// reached. The instantiator must find exactly the same bindings.
+std::set<std::string> naive_reachable_bindings(const Domain& d, const Problem& p) {
+  std::set<std::vector<int>> reached;
+  for (const GroundAtom& g : p.init) {
+    std::vector<int> k{g.predicate};
+    k.insert(k.end(), g.args.begin(), g.args.end());
+    reached.insert(k);
+  }
+  auto ground = [](const Atom& a, const std::vector<ObjectId>& b) {
+    std::vector<int> k{a.predicate};
+    for (const Term& t : a.args) k.push_back(t.kind == Term::Kind::Variable ? b[t.index] : t.index);
+    return k;
+  };
+  std::set<std::string> found;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const Action& a : d.actions) {
+      std::vector<const Atom*> pre;
+      if (a.precondition.kind == Condition::Kind::Atom) pre.push_back(&a.precondition.atom);
+      for (const Condition& c : a.precondition.children) {
+        EXPECT_EQ(c.kind, Condition::Kind::Atom) << "not a STRIPS domain";
+        pre.push_back(&c.atom);
+      }
+      std::vector<ObjectId> b(a.variables.size(), 0);
+      std::function<void(int)> rec = [&](int k) {
+        if (k == a.num_parameters) {
+          for (const Atom* at : pre)
+            if (!reached.count(ground(*at, b))) return;
+          std::string name = "(" + a.name;
+          for (int i = 0; i < a.num_parameters; ++i) name += " " + p.objects[b[i]].name;
+          if (!found.insert(name + ")").second) return;
+          for (const LiftedEffect& e : a.effects)
+            if (e.add && reached.insert(ground(e.atom, b)).second) changed = true;
+          changed = true;
+          return;
+        }
+        for (ObjectId o = 0; o < static_cast<ObjectId>(p.objects.size()); ++o) {
+          if (!d.is_subtype(p.objects[o].type, a.variables[k].type)) continue;
+          b[k] = o;
+          rec(k + 1);
+        }
+      };
+      rec(0);
+    }
+  }
+  return found;
+}
+
+TEST(Instantiate, MatchesNaiveExplorationOnStripsDomains) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"blocks", "probBLOCKS-5-0.pddl"},
+      {"gripper", "prob02.pddl"},
+      {"logistics00", "probLOGISTICS-4-0.pddl"},
+      {"miconic", "s3-0.pddl"},
+      {"depot", "p01.pddl"},
+      {"satellite", "p02-pfile2.pddl"},
+      {"elevators-sat08-strips", "p01.pddl"},
+      {"visitall-sat11-strips", "problem12.pddl"}};
+  for (const auto& [dir, prob] : cases) {
+    SCOPED_TRACE(dir + "/" + prob);
+    const Domain d = load_domain(test::ipc(dir + "/domain.pddl"));
+    const Problem p = load_problem(test::ipc(dir + "/" + prob), d);
+    const GroundTask t = instantiate(d, p);
+    std::set<std::string> ours;
+    for (const Operator& o : t.operators) ours.insert(o.ipc_string());
+    EXPECT_EQ(ours.size(), t.operators.size());
+    const std::set<std::string> naive = naive_reachable_bindings(d, p);
+    EXPECT_EQ(ours, naive);
   }
 }
 
