@@ -499,18 +499,16 @@ class Instantiator {
   void build_operators(int a, const std::vector<ObjectId>& params, std::vector<Operator>* out) {
     const Action& act = d_.actions[a];
     current_slots_ = &act.variables;
-    std::vector<ObjectId> b(act.variables.size(), -1);
+    std::vector<ObjectId>& b = binding_buffer_;
+    b.assign(act.variables.size(), -1);
     std::copy(params.begin(), params.end(), b.begin());
-    const detail::DnfContext pre_ctx = context(&act.variables, d_.file, act.pos,
-                                               "precondition of action '" + act.name + "'", false);
-    const Dnf pre = detail::to_dnf(act.precondition, true, b, pre_ctx);
+    const Dnf pre = detail::to_dnf(act.precondition, true, b, pre_ctx_[a]);
     if (pre.empty()) return;
 
     // Ground effects once; each precondition disjunct then simplifies them.
-    std::vector<GEffect> effects;
-    const detail::DnfContext eff_ctx = context(
-        &act.variables, d_.file, act.pos, "effect condition of action '" + act.name + "'", false);
-    for (const LiftedEffect& e : act.effects) ground_effect(e, 0, b, eff_ctx, &effects);
+    std::vector<GEffect>& effects = effect_buffer_;
+    effects.clear();
+    for (const LiftedEffect& e : act.effects) ground_effect(e, 0, b, eff_ctx_[a], &effects);
 
     Operator base;
     base.name = act.name;
@@ -589,18 +587,21 @@ class Instantiator {
     std::vector<Effect>& es = op->effects;
     std::sort(es.begin(), es.end(), effect_less);
     es.erase(std::unique(es.begin(), es.end(), effect_equal), es.end());
-    std::vector<FactId> always_added;
-    for (const Effect& e : es)
-      if (e.literal.value && e.conditions.empty()) always_added.push_back(e.literal.fact);
-    std::vector<FactId> required_false;
-    for (const Literal& l : op->precondition)
-      if (!l.value) required_false.push_back(l.fact);
-    std::erase_if(es, [&](const Effect& e) {
-      if (e.literal.value) return false;
-      const FactId f = e.literal.fact;
-      return std::find(always_added.begin(), always_added.end(), f) != always_added.end() ||
-             std::find(required_false.begin(), required_false.end(), f) != required_false.end();
-    });
+    // Sorted by fact, then deletes before adds: an overriding add follows its deletes.
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < es.size(); ++i) {
+      bool drop = false;
+      if (!es[i].literal.value) {
+        const FactId f = es[i].literal.fact;
+        for (std::size_t j = i + 1; j < es.size() && es[j].literal.fact == f && !drop; ++j)
+          drop = es[j].literal.value && es[j].conditions.empty();
+        for (const Literal& l : op->precondition) drop = drop || l == Literal{f, false};
+      }
+      if (drop) continue;
+      if (w != i) es[w] = std::move(es[i]);
+      ++w;
+    }
+    es.resize(w);
   }
 
   GroundTask build() {
@@ -718,6 +719,8 @@ class Instantiator {
     std::vector<ObjectId> binding;
   };
   std::vector<PendingEffect> pending_effects_;
+  std::vector<ObjectId> binding_buffer_;  // reused by build_operators
+  std::vector<GEffect> effect_buffer_;
   std::vector<detail::DnfContext> pre_ctx_;  // by action
   std::vector<detail::DnfContext> eff_ctx_;
 };

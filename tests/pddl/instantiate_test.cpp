@@ -372,6 +372,28 @@ TEST(Instantiate, BindingMatchingOneFactTwiceIsBuiltOnce) {
   EXPECT_NE(find_op(t, "(pair b a)"), nullptr);
 }
 
+TEST(Instantiate, RedundantDeletesAreDropped) {
+  // In a: (not (p)) is overridden by the unconditional (p); (not (q)) deletes what the
+  // precondition requires false (b makes q reachable); (not (r)) under a condition stays, as
+  // does the conditional add of (s).
+  const GroundTask t = ground_text(
+      "(define (domain e) (:requirements :adl) (:predicates (p) (q) (r) (s) (go))"
+      " (:action a :precondition (and (go) (not (q)))"
+      "  :effect (and (not (p)) (p) (not (q)) (when (p) (not (r))) (when (r) (s))))"
+      " (:action b :precondition (go) :effect (q)))",
+      "(define (problem e1) (:domain e) (:init (go) (r)) (:goal (s)))");
+  const Operator* a = find_op(t, "(a)");
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(lits(t, a->precondition), (std::set<std::string>{"not (q)"}));
+  std::set<std::string> effects;
+  for (const Effect& e : a->effects) {
+    std::string c;
+    for (const Literal& l : e.conditions) c += lit(t, l) + " ";
+    effects.insert(c + "=> " + lit(t, e.literal));
+  }
+  EXPECT_EQ(effects, (std::set<std::string>{"=> (p)", "(p) => not (r)", "(r) => (s)"}));
+}
+
 TEST(Instantiate, UnsatisfiableStaticGoalStaysUnsolvable) {
   // The goal names a static atom that is false: the task must not silently lose it.
   const GroundTask t = ground_text(
