@@ -408,6 +408,30 @@ TEST(Instantiate, UnsatisfiableStaticGoalStaysUnsolvable) {
   for (FactId f : t.initial) EXPECT_NE(t.fact_names[f], "(s b)");
 }
 
+TEST(Instantiate, TooDisjunctivePreconditionIsAnError) {
+  // forall over 13 objects of a two-way or: 2^13 disjuncts, above the limit of 4096.
+  const Domain d = parse_domain(R"((define (domain big) (:requirements :adl)
+    (:predicates (p ?x) (q ?x) (done))
+    (:action finish :precondition (forall (?x) (or (p ?x) (q ?x))) :effect (done))
+    (:action mark :parameters (?x) :effect (and (p ?x) (q ?x)))))",
+                                "big.pddl");
+  std::string objects;
+  for (int i = 0; i < 13; ++i) objects += " o" + std::to_string(i);
+  const Problem p = parse_problem(
+      "(define (problem b1) (:domain big) (:objects" + objects + ") (:init) (:goal (done)))",
+      "b1.pddl", d);
+  try {
+    instantiate(d, p);
+    FAIL() << "expected the disjunct limit";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().file, "big.pddl");
+    EXPECT_EQ(e.where().line, 3);
+    EXPECT_NE(e.message().find("precondition of action 'finish' has more than 4096"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Instantiate, MissingCostValueIsAnError) {
   const Domain d = parse_domain(R"((define (domain c) (:requirements :action-costs)
     (:predicates (at ?x)) (:functions (total-cost) - number (len ?a ?b) - number)
