@@ -6,6 +6,10 @@
 ; Lifting an object removes every support it has, and is allowed only when it supports nothing
 ; (nothing may be left resting on it): the precondition (not (supp ?a ?x)) for every ?x is what
 ; makes a step unsafe when one of those atoms is uncertain.
+;
+; (:uncertain ...) is pileplan's extension (docs/pddl.md): supp atoms may be uncertain; an action
+; that needs (not (supp X Y)) while that atom is uncertain runs as its safe bimanual variant, in
+; which a second free hand secures Y; afterwards Y rests in that hand, (supp HAND Y).
 (define (domain pile)
   (:requirements :strips :typing :negative-preconditions :universal-preconditions
                  :conditional-effects)
@@ -16,6 +20,7 @@
                (free ?h - hand)
                (away ?o - item)
                (pushed ?o - item))
+  (:uncertain (supp ?x ?y) :at-risk ?y :free-hand free)
 
   ; Push object ?a on object ?b with hand ?h: ?a slides on its supporter; support is unchanged.
   (:action push
@@ -31,8 +36,10 @@
     :effect (and (forall (?x - entity) (not (supp ?x ?a)))
                  (supp ?h ?a) (holding ?h ?a) (not (free ?h))))
 
-  ; Put a held object away (off the pile, e.g. into a box beside the table).
+  ; Put an object that rests in a hand away (off the pile, e.g. into a box beside the table):
+  ; a lifted object, or one the hand caught while securing it.
   (:action put-away
     :parameters (?h - hand ?a - item)
-    :precondition (holding ?h ?a)
-    :effect (and (not (holding ?h ?a)) (not (supp ?h ?a)) (free ?h) (away ?a))))
+    :precondition (and (supp ?h ?a) (forall (?x - entity) (not (supp ?a ?x))))
+    :effect (and (forall (?x - entity) (not (supp ?x ?a)))
+                 (not (holding ?h ?a)) (free ?h) (away ?a))))

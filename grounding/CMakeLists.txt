@@ -12,6 +12,7 @@ add_library(pileplan_grounding
   fall_detection.cpp
   graph_correction.cpp
   safe_manipulation.cpp
+  pile_plugin.cpp
 )
 add_library(pileplan::grounding ALIAS pileplan_grounding)
 set_target_properties(pileplan_grounding PROPERTIES EXPORT_NAME grounding)

@@ -2,6 +2,9 @@
 add_library(pileplan_planner
   error.cpp
   task.cpp
+  safe_variants.cpp
+  plugin_task.cpp
+  ground_validate.cpp
   planner.cpp
   plan_writer.cpp
   search_config.cpp

@@ -296,6 +296,7 @@ class DomainParser : public ParserBase {
         {":predicates", &DomainParser::parse_predicates},
         {":functions", &DomainParser::parse_functions},
         {":action", &DomainParser::parse_action},
+        {":uncertain", &DomainParser::parse_uncertain},
     };
     std::set<std::string> seen;
     for (std::size_t i = 2; i < def.items.size(); ++i) {
@@ -419,6 +420,54 @@ class DomainParser : public ParserBase {
       d_.predicates.push_back(
           PredicateDecl{name, parse_typed_list(d_, e.items, 1, true, "a parameter")});
     }
+  }
+
+  // (:uncertain (PRED ?a ?b ...) :at-risk ?b :free-hand FREE), after :predicates.
+  void parse_uncertain(const SExpr& sec) {
+    UncertaintyDecl u;
+    u.pos = sec.pos;
+    if (sec.items.size() != 6)
+      fail(sec.pos, "expected (:uncertain (PREDICATE ?x ...) :at-risk ?x :free-hand PREDICATE)");
+    const SExpr& atom = expect_list(sec.items[1], "the uncertain atom '(PREDICATE ?x ...)'");
+    if (atom.items.empty()) fail(atom.pos, "empty atom");
+    const std::string& pname = expect_symbol(atom.items[0], "a predicate name");
+    u.predicate = d_.find_predicate(pname);
+    if (u.predicate < 0)
+      fail(atom.items[0].pos, "unknown predicate '" + pname + "' (declare :predicates first)");
+    const auto& params = d_.predicates[static_cast<std::size_t>(u.predicate)].params;
+    if (params.size() != 2)
+      fail(atom.items[0].pos, "the uncertain predicate '" + pname +
+                                  "' must take two arguments (supporter and supported)");
+    if (atom.items.size() != params.size() + 1)
+      fail(atom.pos,
+           "predicate '" + pname + "' takes " + std::to_string(params.size()) + " arguments");
+    std::vector<std::string> vars;
+    for (std::size_t i = 1; i < atom.items.size(); ++i) {
+      const std::string& v = expect_symbol(atom.items[i], "a variable");
+      if (!is_variable_name(v)) fail(atom.items[i].pos, "expected a variable, found '" + v + "'");
+      vars.push_back(v);
+    }
+    for (std::size_t k = 2; k < 6; k += 2) {
+      const std::string& key = expect_symbol(sec.items[k], "':at-risk' or ':free-hand'");
+      const SExpr& val = sec.items[k + 1];
+      if (key == ":at-risk") {
+        const std::string& v = expect_symbol(val, "a variable of the atom");
+        const auto it = std::find(vars.begin(), vars.end(), v);
+        if (it == vars.end()) fail(val.pos, "'" + v + "' is not a variable of the atom");
+        u.at_risk_arg = static_cast<int>(it - vars.begin());
+      } else if (key == ":free-hand") {
+        const std::string& f = expect_symbol(val, "a predicate name");
+        u.free_hand_predicate = d_.find_predicate(f);
+        if (u.free_hand_predicate < 0) fail(val.pos, "unknown predicate '" + f + "'");
+        if (d_.predicates[static_cast<std::size_t>(u.free_hand_predicate)].params.size() != 1)
+          fail(val.pos, "the free-hand predicate '" + f + "' must take one argument (the hand)");
+      } else {
+        fail(sec.items[k].pos, "expected ':at-risk' or ':free-hand', found '" + key + "'");
+      }
+    }
+    if (u.at_risk_arg < 0) fail(sec.pos, "missing ':at-risk ?VARIABLE'");
+    if (u.free_hand_predicate < 0) fail(sec.pos, "missing ':free-hand PREDICATE'");
+    d_.uncertainty = u;
   }
 
   void parse_functions(const SExpr& sec) {

@@ -2,19 +2,26 @@
 // The task comes from one function (load_pddl_task) so that other task sources (a pile scene
 // with a robot and a goal) can be added beside it without touching the search and output part.
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "cli_util.h"
 #include "commands.h"
 #include "pileplan/error.h"
 #include "pileplan/exit_codes.h"
+#include "pileplan/grounding/pile_plugin.h"
+#include "pileplan/grounding/robot_model.h"
+#include "pileplan/grounding/support_analysis.h"
+#include "pileplan/planner/ground_validate.h"
 #include "pileplan/planner/instantiate.h"
 #include "pileplan/planner/pddl.h"
 #include "pileplan/planner/planner.h"
+#include "pileplan/planner/plugin_task.h"
 
 namespace pileplan::cli {
 
@@ -27,6 +34,12 @@ using Clock = std::chrono::steady_clock;
 
 struct PlanOptions {
   std::string domain, problem;
+  // A pile scene as the task source (instead of --problem).
+  std::string scene, robot, robot_config, goal, format = "text";
+  std::vector<double> robot_pose{0, 0, 0, 0};
+  bool clear = false;
+  std::string hip = "full";
+  grounding::SupportParams support;
   std::string search = planner::SearchOptions{}.search;
   std::string plan_file, stats_file;
   double time_limit = 0;         // seconds; 0: none
@@ -40,6 +53,7 @@ double seconds_since(Clock::time_point t) {
 // What the task source reports besides the task: phase times and ground sizes.
 struct TaskSource {
   GroundTask task;
+  std::shared_ptr<planner::SafeExpansion> expansion;  // scene tasks: the safe variants
   nlohmann::ordered_json stats = nlohmann::ordered_json::object();
   double seconds = 0;  // time spent building the task
 };
@@ -60,6 +74,100 @@ TaskSource load_pddl_task(const PlanOptions& o) {
   src.stats["reachable_bindings"] = is.reachable_bindings;
   src.stats["static_predicates"] = is.static_predicates;
   return src;
+}
+
+// The pile scene as a task: support analysis gives the facts, the grounding plugin the objects
+// and the feasibility of safe bimanual variants.
+TaskSource load_scene_task(const PlanOptions& o) {
+  TaskSource src;
+  const auto t0 = Clock::now();
+  const planner::Domain domain = planner::load_domain(o.domain);
+  const grounding::Scene scene = grounding::load_scene(o.scene);
+  const auto support = grounding::analyse_support(scene, o.support);
+  const double analysis = seconds_since(t0);
+  const grounding::RobotModel robot = grounding::RobotModel::from_urdf_file(o.robot);
+  const grounding::BimanualConfig config = grounding::BimanualConfig::from_json_file(
+      o.robot_config.empty() ? grounding::BimanualConfig::default_path_for(o.robot)
+                             : o.robot_config);
+  grounding::IkOptions ik;
+  ik.hip = grounding::hip_mode_from_string(o.hip);
+  const auto base =
+      grounding::robot_pose(o.robot_pose[0], o.robot_pose[1], o.robot_pose[2], o.robot_pose[3]);
+  grounding::PilePlugin pile(scene, support.graph, robot, config, ik, base);
+  planner::CachingPlugin plugin(pile);
+  std::string goal = o.goal;
+  if (o.clear) {
+    goal = "(and";
+    for (const auto& obj : pile.objects())
+      if (obj.type == grounding::PilePluginOptions{}.item_type) goal += " (away " + obj.name + ")";
+    goal += ")";
+  }
+  const auto t1 = Clock::now();
+  planner::PluginTask pt = planner::build_plugin_task(domain, plugin, goal, "--goal");
+  src.task = std::move(pt.task);
+  src.expansion = std::make_shared<planner::SafeExpansion>(std::move(pt.expansion));
+  src.seconds = seconds_since(t0);
+  src.stats["support_analysis_seconds"] = analysis;
+  src.stats["task_and_safe_variants_seconds"] = seconds_since(t1);
+  src.stats["uncertain_facts"] = pt.uncertain.size();
+  src.stats["safe_variant_candidates"] = src.expansion->candidates;
+  src.stats["safe_variants"] = src.expansion->variants.size();
+  src.stats["ik_solves"] = pile.ik_solves();
+  for (const auto& [q, why] : src.expansion->rejected) {
+    std::string step = "(" + q.action;
+    for (const auto& a : q.args) step += " " + a;
+    src.stats["rejected_safe_steps"].push_back(
+        {{"step", step + ")"}, {"securing_hand", q.securing_hand}, {"reason", why}});
+  }
+  return src;
+}
+
+// The plan for people (IPC lines; safe steps preceded by a comment) or as JSON.
+std::string format_scene_plan(const GroundTask& task, const PlanResult& r,
+                              const planner::SafeExpansion& x, const std::string& format) {
+  if (format == "json") {
+    nlohmann::ordered_json j;
+    j["steps"] = nlohmann::ordered_json::array();
+    for (std::size_t k = 0; k < r.plan.size(); ++k) {
+      const auto& op = task.operators[r.plan[k]];
+      if (op.auxiliary) continue;
+      nlohmann::ordered_json s;
+      s["action"] = op.name;
+      s["arguments"] = op.args;
+      const planner::SafeVariant* v = x.find(r.plan[k]);
+      s["safe"] = v != nullptr;
+      s["branch_point"] = v != nullptr;
+      if (v) {
+        s["acting_hand"] = v->acting_hand;
+        s["securing_hand"] = v->securing_hand;
+        s["secured"] = v->secured;
+        s["details"] = nlohmann::ordered_json::parse(v->details);
+      } else {
+        s["acting_hand"] = nullptr;
+        s["securing_hand"] = nullptr;
+        s["secured"] = nullptr;
+      }
+      j["steps"].push_back(std::move(s));
+    }
+    j["cost"] = r.cost;
+    return j.dump(2) + "\n";
+  }
+  std::ostringstream out;
+  for (std::size_t k = 0; k < r.plan.size(); ++k) {
+    const auto& op = task.operators[r.plan[k]];
+    if (op.auxiliary) continue;
+    if (const planner::SafeVariant* v = x.find(r.plan[k])) {
+      const auto d = nlohmann::json::parse(v->details);
+      out << "; safe bimanual step (branch point): " << v->acting_hand << " hand acts, "
+          << v->securing_hand << " hand secures " << v->secured << "; IK joints";
+      for (double q : d["ik"]["joint_values"]) out << " " << std::round(q * 1e4) / 1e4;
+      out << "\n";
+    }
+    out << op.ipc_string() << "\n";
+  }
+  out << "; cost = " << r.cost << (task.uses_action_costs ? " (general cost)" : " (unit cost)")
+      << "\n";
+  return out.str();
 }
 
 int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&)) {
@@ -90,7 +198,16 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&)) {
   }
   const double total = seconds_since(start);
 
-  if (r.status == PlanStatus::kSolved) write_output(o.plan_file, format_ipc_plan(task, r.plan));
+  if (r.status == PlanStatus::kSolved) {
+    if (src.expansion) {
+      // Every plan is checked against the determinised task it was searched in.
+      const auto check = planner::validate_ground_plan(task, r.plan);
+      if (!check.valid) throw std::logic_error("plan fails its own task: " + check.message);
+      write_output(o.plan_file, format_scene_plan(task, r, *src.expansion, o.format));
+    } else {
+      write_output(o.plan_file, format_ipc_plan(task, r.plan));
+    }
+  }
 
   const auto steps = planner::plan_steps(task, r.plan);
   nlohmann::ordered_json j;
@@ -150,6 +267,11 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&)) {
       break;
     case PlanStatus::kUnsolvable:
       std::cerr << "pileplan plan: the task is unsolvable (search space exhausted)\n";
+      if (src.expansion)
+        for (const auto& [q, why] : src.expansion->rejected)
+          std::cerr << "pileplan plan: safe variant of (" << q.action << " ...) with the "
+                    << q.securing_hand << " hand securing " << q.secured << " rejected: " << why
+                    << "\n";
       break;
     case PlanStatus::kSearchFailed:
       std::cerr << "pileplan plan: search failed without a plan\n";
@@ -171,9 +293,31 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&)) {
 
 void register_plan(CLI::App& app, CommandTable& table) {
   auto o = std::make_shared<PlanOptions>();
-  CLI::App* sub = app.add_subcommand("plan", "Find a plan for a PDDL domain and problem");
+  CLI::App* sub = app.add_subcommand(
+      "plan", "Find a plan for a PDDL domain and problem, or for a pile scene and a robot");
   sub->add_option("--domain", o->domain, "PDDL domain file")->required();
-  sub->add_option("--problem", o->problem, "PDDL problem file")->required();
+  auto* problem = sub->add_option("--problem", o->problem, "PDDL problem file");
+  auto* scene =
+      sub->add_option("--scene", o->scene, "pile scene (JSON): objects and support facts");
+  problem->excludes(scene);
+  sub->add_option("--robot", o->robot, "robot model (URDF) for the safe steps' IK")->needs(scene);
+  sub->add_option("--config", o->robot_config, "robot config (JSON); default: beside the URDF")
+      ->needs(scene);
+  sub->add_option("--robot-pose", o->robot_pose, "the robot base in the scene: \"x y z yaw\"")
+      ->expected(4)
+      ->delimiter(' ')
+      ->needs(scene);
+  auto* goal =
+      sub->add_option("--goal", o->goal, "PDDL goal over scene ids, e.g. \"(away box_4)\"");
+  auto* clear = sub->add_flag("--clear", o->clear, "put every movable object away");
+  goal->excludes(clear);
+  sub->add_option("--hip", o->hip, "hip joints free in safe-step IK: full (3) or yaw")
+      ->check(CLI::IsMember({"full", "yaw"}))
+      ->capture_default_str();
+  sub->add_option("--format", o->format, "plan output of scene tasks")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  add_support_options(sub, o->support);
   std::string examples;
   for (const auto& e : planner::search_config_examples()) examples += " " + e;
   sub->add_option("--search", o->search, "search configuration, e.g." + examples)
@@ -184,7 +328,16 @@ void register_plan(CLI::App& app, CommandTable& table) {
   sub->add_option("--memory-limit", o->memory_limit, "megabytes for the search (exit code 13)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--stats", o->stats_file, "write statistics as JSON here instead of stderr");
-  table.add(sub, [o]() { return run_plan(*o, load_pddl_task); });
+  table.add(sub, [o]() {
+    if (o->scene.empty()) {
+      if (o->problem.empty()) throw CLI::ValidationError("plan", "needs --problem or --scene");
+      return run_plan(*o, load_pddl_task);
+    }
+    if (o->robot.empty()) throw CLI::ValidationError("plan", "--scene needs --robot");
+    if (o->goal.empty() && !o->clear)
+      throw CLI::ValidationError("plan", "--scene needs --goal or --clear");
+    return run_plan(*o, load_scene_task);
+  });
 }
 
 }  // namespace pileplan::cli

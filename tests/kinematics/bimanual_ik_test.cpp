@@ -57,7 +57,9 @@ void expect_solution(const Fixture& f, const BimanualIkSolver& s, const IkResult
                 std::numbers::pi / 180);
     }
     if (want.kind == IkTarget::Kind::kPositionAxis) {
-      EXPECT_GE((t.linear() * Eigen::Vector3d::UnitZ()).dot(want.axis),
+      const Eigen::Vector3d axis =
+          left ? f.config.left_approach_axis : f.config.right_approach_axis;
+      EXPECT_GE((t.linear() * axis.normalized()).dot(want.axis),
                 std::cos(std::numbers::pi / 180) - 1e-12);
     }
   }
@@ -113,7 +115,8 @@ TEST(BimanualIk, PositionAndApproachAxisRoundTrips) {
     const Eigen::Isometry3d pl = s.left_pose(x), pr = s.right_pose(x);
     // Acting hand at a position, securing hand at a position with its palm axis given.
     const IkTarget tl = IkTarget::position_only(pl.translation());
-    const IkTarget tr = IkTarget::position_axis(pr.translation(), pr.linear().col(2));
+    const IkTarget tr = IkTarget::position_axis(
+        pr.translation(), pr.linear() * f.config.right_approach_axis.normalized());
     const IkResult r = s.solve(tl, tr);
     expect_solution(f, s, r, tl, tr);
     EXPECT_EQ(r.left.orientation, 0.0);

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -98,6 +99,18 @@ struct Action {
   TextPos pos;
 };
 
+// pileplan's extension for uncertain facts (docs/pddl.md):
+//   (:uncertain (supp ?x ?y) :at-risk ?y :free-hand free)
+// Atoms of `predicate` may be uncertain; an operator that needs one absent may still run as its
+// safe bimanual variant, in which a second, free hand (a unary `free_hand_predicate` holds of
+// it) secures the argument at `at_risk_arg`, the object that might fall.
+struct UncertaintyDecl {
+  int predicate = -1;
+  int at_risk_arg = -1;  // index into the predicate's parameters
+  int free_hand_predicate = -1;
+  TextPos pos;
+};
+
 struct Domain {
   std::string file;
   std::string name;
@@ -107,7 +120,8 @@ struct Domain {
   std::vector<PredicateDecl> predicates;
   std::vector<FunctionDecl> functions;
   std::vector<Action> actions;
-  bool has_action_costs = false;  // :action-costs required or total-cost declared
+  bool has_action_costs = false;               // :action-costs required or total-cost declared
+  std::optional<UncertaintyDecl> uncertainty;  // a plain PDDL domain has none
 
   int find_type(const std::string& name) const;       // -1 if absent
   int find_predicate(const std::string& name) const;  // -1 if absent

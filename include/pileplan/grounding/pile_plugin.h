@@ -1,0 +1,71 @@
+// pileplan's geometric grounding plugin: the planner's facts from a scene's support graph, and
+// the feasibility of safe bimanual steps from Algorithm 1's poses and bimanual IK.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "pileplan/grounding/bimanual_ik.h"
+#include "pileplan/grounding/safe_manipulation.h"
+#include "pileplan/grounding/scene.h"
+#include "pileplan/grounding/support_graph.h"
+#include "pileplan/planner/grounding_plugin.h"
+
+namespace pileplan::grounding {
+
+struct PilePluginOptions {
+  // Names the domain uses (domains/pile.pddl).
+  std::string item_type = "item";        // movable objects
+  std::string surface_type = "surface";  // static objects
+  std::string hand_type = "hand";
+  std::string left_hand = "left", right_hand = "right";
+  std::string support_predicate = "supp";  // (supp supporter supported)
+  std::string free_predicate = "free";     // (free hand)
+  // How the acting hand approaches its target, per action name; others: default_approach.
+  std::map<std::string, Approach> approach_by_action = {{"lift", Approach::kFromAbove},
+                                                        {"push", Approach::kFromFront}};
+  Approach default_approach = Approach::kFromAbove;
+  ManipulationParams manipulation;
+  // ChooseHands: the hand on the target's side acts; the mirrored assignment is used only when
+  // that one is infeasible.
+  bool prefer_chosen_hands = true;
+};
+
+class PilePlugin : public planner::GroundingPlugin {
+ public:
+  // Facts: every edge of `graph` is a (supp a b) fact, certain edges true, unknown and
+  // uncertain ones uncertain; both hands are free. Throws pileplan::Error when a scene id
+  // collides with a hand name. `graph` must have the scene's objects as vertices, in order.
+  PilePlugin(const Scene& scene, const SupportGraph& graph, const RobotModel& robot,
+             const BimanualConfig& config, const IkOptions& ik,
+             const Eigen::Isometry3d& base_in_world, PilePluginOptions options = {});
+  ~PilePlugin() override;
+
+  std::vector<planner::PluginObject> objects() const override;
+  std::vector<planner::PluginFact> initial_facts() const override;
+  // Feasible when the acting hand's pre-pose and the securing hand's secure pose have a
+  // bimanual IK solution; the details are JSON: hands, poses (world frame), IK result.
+  planner::StepAnnotation check_safe_step(const planner::SafeStepQuery& query) override;
+
+  std::size_t ik_solves() const { return ik_cache_.size(); }
+
+ private:
+  struct Solved {
+    HandTarget acting_pose, securing_pose;
+    IkResult ik;
+  };
+  const Solved& solve(const Object& target, const Object& secured, Approach approach, Hand acting);
+  const Object* object(const std::string& pddl_name) const;
+  std::string pddl_name(const Object& o) const;
+
+  Scene scene_;
+  SupportGraph graph_;
+  Eigen::Isometry3d base_;
+  PilePluginOptions options_;
+  std::unique_ptr<BimanualIkSolver> solver_;
+  std::map<std::tuple<std::string, std::string, int, int>, Solved> ik_cache_;
+};
+
+}  // namespace pileplan::grounding

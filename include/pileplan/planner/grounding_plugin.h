@@ -1,0 +1,87 @@
+// The planner's interface to a source of facts about the world, such as pileplan's geometric
+// grounding (support analysis + bimanual IK). The planner knows nothing of geometry: it asks the
+// plugin for objects and facts, and whether a safe bimanual step is feasible.
+#pragma once
+
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+namespace pileplan::planner {
+
+struct PluginObject {
+  std::string name;  // a PDDL object name
+  std::string type;  // a type of the domain
+};
+
+enum class Certainty { kTrue, kUncertain };
+
+// An initial fact. Facts the plugin does not list are false.
+struct PluginFact {
+  std::string predicate;
+  std::vector<std::string> args;
+  Certainty certainty = Certainty::kTrue;
+};
+
+// A safe bimanual step the planner considers: the ground action `action(args)` executed by
+// `acting_hand` (the action's hand argument; empty when it has none) while `securing_hand`
+// secures `secured`, the object that might fall if the uncertain atom `(predicate supporter
+// secured)` is true.
+struct SafeStepQuery {
+  std::string action;
+  std::vector<std::string> args;
+  std::string acting_hand;
+  std::string securing_hand;
+  std::string supporter;  // the object the action moves, which may hold `secured` from above
+  std::string secured;
+
+  auto key() const {
+    return std::tie(action, args, acting_hand, securing_hand, supporter, secured);
+  }
+  friend bool operator<(const SafeStepQuery& a, const SafeStepQuery& b) {
+    return a.key() < b.key();
+  }
+};
+
+struct StepAnnotation {
+  bool applicable = false;
+  std::string reason;   // why not (or a note why yes), for people
+  std::string details;  // attached to the plan step as is (pileplan's plugin writes JSON)
+};
+
+class GroundingPlugin {
+ public:
+  virtual ~GroundingPlugin() = default;
+  virtual std::vector<PluginObject> objects() const = 0;
+  virtual std::vector<PluginFact> initial_facts() const = 0;
+  // Whether the safe step can be executed. The geometry a plugin reasons about does not change
+  // with the symbolic state (objects keep their perceived poses), so the answer depends on the
+  // query alone: the planner asks once per ground variant, when it builds the task.
+  virtual StepAnnotation check_safe_step(const SafeStepQuery& query) = 0;
+};
+
+// Remembers every answer, so that no query (and no IK problem) is solved twice.
+class CachingPlugin : public GroundingPlugin {
+ public:
+  explicit CachingPlugin(GroundingPlugin& inner) : inner_(inner) {}
+  std::vector<PluginObject> objects() const override { return inner_.objects(); }
+  std::vector<PluginFact> initial_facts() const override { return inner_.initial_facts(); }
+  StepAnnotation check_safe_step(const SafeStepQuery& q) override {
+    auto it = cache_.find(q);
+    if (it != cache_.end()) {
+      ++hits_;
+      return it->second;
+    }
+    return cache_.emplace(q, inner_.check_safe_step(q)).first->second;
+  }
+  std::size_t hits() const { return hits_; }
+  std::size_t misses() const { return cache_.size(); }
+
+ private:
+  GroundingPlugin& inner_;
+  std::map<SafeStepQuery, StepAnnotation> cache_;
+  std::size_t hits_ = 0;
+};
+
+}  // namespace pileplan::planner

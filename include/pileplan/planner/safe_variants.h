@@ -1,0 +1,47 @@
+// The generic safe bimanual expansion (DESIGN.md, "The planner's semantics for uncertain facts").
+//
+// A domain declares `(:uncertain (supp ?x ?y) :at-risk ?y :free-hand free)`. Uncertain atoms
+// are in the initial state (they may hold), so an operator with the precondition
+// `(not (supp X Y))` cannot run as it is while the atom is uncertain. For every such operator,
+// every uncertain atom of that form it needs absent, and every other hand H, the expansion adds
+// a *safe variant* when the plugin finds it feasible: the same action, with `(not (supp X Y))`
+// replaced by `(supp X Y)` and `(free H)`, and with the pessimistic outcome added to its effects:
+// Y now rests in the securing hand — `(supp H Y)`, `(not (free H))`, `(not (supp X Y))`. Only one
+// atom is secured per step: another uncertain atom the operator needs absent stays a
+// precondition of the variant, which then cannot run.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pileplan/planner/grounding_plugin.h"
+#include "pileplan/planner/pddl.h"
+#include "pileplan/planner/task.h"
+
+namespace pileplan::planner {
+
+struct SafeVariant {
+  std::size_t op = 0;        // the variant in GroundTask::operators
+  std::size_t original = 0;  // the operator it was made from
+  FactId uncertain = 0;      // the atom that is secured against
+  std::string acting_hand, securing_hand, supporter, secured;
+  std::string details;  // the plugin's annotation
+};
+
+struct SafeExpansion {
+  std::vector<SafeVariant> variants;  // sorted by `op`
+  // Candidates the plugin found infeasible, with its reason (for "why is there no plan").
+  std::vector<std::pair<SafeStepQuery, std::string>> rejected;
+  std::size_t candidates = 0;
+
+  const SafeVariant* find(std::size_t op) const;
+};
+
+// Adds the safe variants of `task`'s operators. `uncertain` are the facts the plugin labelled
+// uncertain (they must be in the initial state). Does nothing when the domain has no
+// (:uncertain ...) declaration. Throws pileplan::Error when it has one but an uncertain fact is
+// not of the declared predicate.
+SafeExpansion expand_safe_variants(GroundTask& task, const Domain& domain, const Problem& problem,
+                                   const std::vector<FactId>& uncertain, GroundingPlugin& plugin);
+
+}  // namespace pileplan::planner

@@ -1,0 +1,119 @@
+#include "pileplan/planner/safe_variants.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "pileplan/error.h"
+
+namespace pileplan::planner {
+
+const SafeVariant* SafeExpansion::find(std::size_t op) const {
+  auto it = std::lower_bound(variants.begin(), variants.end(), op,
+                             [](const SafeVariant& v, std::size_t o) { return v.op < o; });
+  return it != variants.end() && it->op == op ? &*it : nullptr;
+}
+
+namespace {
+
+// "(supp a b)" -> {"supp", "a", "b"}: fact names are lower-case symbols separated by spaces.
+std::vector<std::string> split_atom(const std::string& name) {
+  std::vector<std::string> out;
+  std::istringstream in(name.substr(1, name.size() >= 2 ? name.size() - 2 : 0));
+  std::string w;
+  while (in >> w) out.push_back(w);
+  return out;
+}
+
+std::string atom_name(const std::string& pred, const std::vector<std::string>& args) {
+  std::string s = "(" + pred;
+  for (const auto& a : args) s += " " + a;
+  return s + ")";
+}
+
+}  // namespace
+
+SafeExpansion expand_safe_variants(GroundTask& task, const Domain& domain, const Problem& problem,
+                                   const std::vector<FactId>& uncertain, GroundingPlugin& plugin) {
+  SafeExpansion out;
+  if (!domain.uncertainty || uncertain.empty()) return out;
+  const UncertaintyDecl& u = *domain.uncertainty;
+  const std::string& pred = domain.predicates[static_cast<std::size_t>(u.predicate)].name;
+  const auto& free_decl = domain.predicates[static_cast<std::size_t>(u.free_hand_predicate)];
+  const int supporter_arg = 1 - u.at_risk_arg;
+
+  std::map<std::string, FactId> fact_id;
+  for (FactId f = 0; f < task.fact_names.size(); ++f) fact_id.emplace(task.fact_names[f], f);
+  auto fact = [&](const std::string& name) -> FactId {
+    auto it = fact_id.find(name);
+    if (it != fact_id.end()) return it->second;
+    // A fact only a safe variant adds (the securing hand supports Y) is new to the task.
+    const auto id = static_cast<FactId>(task.fact_names.size());
+    task.fact_names.push_back(name);
+    fact_id.emplace(name, id);
+    return id;
+  };
+
+  // Hands: the objects the free-hand predicate can hold of, in problem order.
+  std::vector<std::string> hands;
+  for (const auto& o : problem.objects)
+    if (domain.is_subtype(o.type, free_decl.params[0].type)) hands.push_back(o.name);
+  const std::set<std::string> hand_set(hands.begin(), hands.end());
+
+  // The uncertain atoms, split into supporter X and secured Y.
+  std::map<FactId, std::pair<std::string, std::string>> atoms;
+  for (FactId f : uncertain) {
+    if (f >= task.fact_names.size()) throw Error("uncertain fact out of range");
+    const auto parts = split_atom(task.fact_names[f]);
+    if (parts.size() != 3 || parts[0] != pred)
+      throw Error("uncertain fact " + task.fact_names[f] +
+                  " is not of the declared uncertain predicate '" + pred + "'");
+    atoms[f] = {parts[1 + static_cast<std::size_t>(supporter_arg)],
+                parts[1 + static_cast<std::size_t>(u.at_risk_arg)]};
+  }
+
+  const std::size_t original_count = task.operators.size();
+  for (std::size_t i = 0; i < original_count; ++i) {
+    // A copy: adding variants reallocates task.operators.
+    const Operator op = task.operators[i];
+    for (const Literal& pre : op.precondition) {
+      if (pre.value) continue;
+      const auto atom = atoms.find(pre.fact);
+      if (atom == atoms.end()) continue;
+      std::string acting;
+      for (const auto& a : op.args)
+        if (hand_set.count(a)) {
+          acting = a;
+          break;
+        }
+      for (const std::string& h : hands) {
+        if (h == acting || std::find(op.args.begin(), op.args.end(), h) != op.args.end()) continue;
+        ++out.candidates;
+        SafeStepQuery q{op.name, op.args, acting, h, atom->second.first, atom->second.second};
+        const StepAnnotation a = plugin.check_safe_step(q);
+        if (!a.applicable) {
+          out.rejected.emplace_back(q, a.reason);
+          continue;
+        }
+        std::vector<std::string> held(2);
+        held[static_cast<std::size_t>(supporter_arg)] = h;
+        held[static_cast<std::size_t>(u.at_risk_arg)] = q.secured;
+        const FactId free_h = fact(atom_name(free_decl.name, {h}));
+        const FactId hand_supports = fact(atom_name(pred, held));
+        Operator v = op;
+        std::replace(v.precondition.begin(), v.precondition.end(), pre, Literal{pre.fact, true});
+        v.precondition.push_back({free_h, true});
+        v.effects.push_back({{}, {hand_supports, true}});
+        v.effects.push_back({{}, {free_h, false}});
+        v.effects.push_back({{}, {pre.fact, false}});
+        out.variants.push_back(
+            {task.operators.size(), i, pre.fact, acting, h, q.supporter, q.secured, a.details});
+        task.operators.push_back(std::move(v));
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace pileplan::planner
