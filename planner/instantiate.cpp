@@ -112,6 +112,11 @@ class Instantiator {
     static_.assign(d_.predicates.size(), true);
     for (const Action& a : d_.actions)
       for (const LiftedEffect& e : a.effects) static_[e.atom.predicate] = false;
+    // Safe bimanual variants (safe_variants.h) change uncertain atoms and free hands.
+    if (d_.uncertainty) {
+      static_[d_.uncertainty->predicate] = false;
+      static_[d_.uncertainty->free_hand_predicate] = false;
+    }
     for (const GroundAtom& g : p_.init) init_.intern(key(g.predicate, g.args));
     by_pred_.assign(d_.predicates.size(), {});
     by_arg_.assign(d_.predicates.size(), {});

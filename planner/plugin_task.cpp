@@ -24,7 +24,7 @@ PluginTask build_plugin_task(const Domain& domain, GroundingPlugin& plugin, cons
     if (f.certainty == Certainty::kUncertain) uncertain_names.push_back(atom);
   }
   text += ")\n";
-  const int goal_line = 4;  // the goal stands alone on this line of the generated text
+  const int goal_line = 5;  // the goal stands alone on this line of the generated text
   text += "(:goal\n" + goal + "\n))\n";
   t.problem_text = text;
   try {

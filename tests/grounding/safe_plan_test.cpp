@@ -1,0 +1,139 @@
+// Safe bimanual plans for pile scenes (paper Sec. IV): the Fig. 1 lift, a well-supported
+// container, an unreachable securing pose, clearing a pile, α10S unknown edges.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "../common/run_cli.h"
+#include "../common/test_paths.h"
+#include "pileplan/grounding/pile_plugin.h"
+#include "pileplan/grounding/robot_model.h"
+#include "pileplan/grounding/support_analysis.h"
+#include "pileplan/planner/ground_validate.h"
+#include "pileplan/planner/planner.h"
+#include "pileplan/planner/plugin_task.h"
+
+using namespace pileplan;
+using namespace pileplan::grounding;
+using pileplan::test::source_path;
+
+namespace {
+
+struct ScenePlan {
+  planner::PluginTask t;
+  planner::PlanResult r;
+  std::vector<std::string> steps;
+};
+
+ScenePlan plan_scene(const std::string& scene_name, const std::string& goal,
+                     PilePluginOptions options = {}, SupportParams support = {}) {
+  const Scene scene = load_scene(source_path("examples/scenes/" + scene_name + ".json"));
+  const std::string urdf = source_path("examples/robots/armar3_upper_body.urdf");
+  const RobotModel robot = RobotModel::from_urdf_file(urdf);
+  IkOptions ik;
+  ik.hip = HipMode::kFull;
+  PilePlugin plugin(scene, analyse_support(scene, support).graph, robot,
+                    BimanualConfig::from_json_file(BimanualConfig::default_path_for(urdf)), ik,
+                    Eigen::Isometry3d::Identity(), options);
+  planner::CachingPlugin cache(plugin);
+  const planner::Domain d = planner::load_domain(source_path("domains/pile.pddl"));
+  ScenePlan s{planner::build_plugin_task(d, cache, goal), {}, {}};
+  s.r = planner::plan(s.t.task);
+  s.steps = planner::plan_steps(s.t.task, s.r.plan);
+  if (s.r.status == planner::PlanStatus::kSolved) {
+    const auto v = planner::validate_ground_plan(s.t.task, s.r.plan);
+    EXPECT_TRUE(v.valid) << v.message;
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(SafePlan, Fig1LiftIsOneSafeBimanualStep) {
+  const ScenePlan s = plan_scene("fig1_coffee_filters", "(holding right filters)");
+  ASSERT_EQ(s.r.status, planner::PlanStatus::kSolved);
+  ASSERT_EQ(s.r.plan.size(), 1u);
+  EXPECT_EQ(s.steps[0].rfind("(lift filters ", 0), 0u) << s.steps[0];
+  const planner::SafeVariant* v = s.t.expansion.find(s.r.plan[0]);
+  ASSERT_NE(v, nullptr);
+  // The filters lie right of the robot's centre (y < 0): the right hand lifts, the left secures.
+  EXPECT_EQ(v->acting_hand, "right");
+  EXPECT_EQ(v->securing_hand, "left");
+  EXPECT_EQ(v->secured, "container");
+  const auto d = nlohmann::json::parse(v->details);
+  EXPECT_TRUE(d["ik"]["feasible"]);
+  EXPECT_EQ(d["ik"]["joint_values"].size(), 17u);
+  EXPECT_LE(d["ik"]["residuals"]["left"]["position"].get<double>(), 1e-3);
+  EXPECT_LE(d["ik"]["residuals"]["right"]["position"].get<double>(), 1e-3);
+  // Secure pose: at the container's robot-facing side, below its top (z 0.92..1.0).
+  const double z = d["secure_pose"]["position"][2];
+  EXPECT_GT(z, 0.92);
+  EXPECT_LT(z, 1.0);
+}
+
+TEST(SafePlan, AWellSupportedContainerNeedsOneHand) {
+  const ScenePlan s = plan_scene("fig1_container_supported", "(holding right filters)");
+  ASSERT_EQ(s.r.status, planner::PlanStatus::kSolved);
+  ASSERT_EQ(s.r.plan.size(), 1u);
+  EXPECT_EQ(s.t.expansion.find(s.r.plan[0]), nullptr);
+  EXPECT_EQ(s.t.uncertain.size(), 0u);
+}
+
+TEST(SafePlan, AnUnreachableSecurePoseMakesTheSafeStepInapplicable) {
+  PilePluginOptions far;
+  far.manipulation.hand_standoff = 1.5;  // the securing hand would be 1.5 m from the container
+  const ScenePlan s = plan_scene("fig1_coffee_filters", "(holding right filters)", far);
+  EXPECT_EQ(s.r.status, planner::PlanStatus::kUnsolvable);
+  EXPECT_TRUE(s.t.expansion.variants.empty());
+  ASSERT_FALSE(s.t.expansion.rejected.empty());
+  EXPECT_NE(s.t.expansion.rejected[0].second.find("no bimanual IK solution"), std::string::npos);
+}
+
+TEST(SafePlan, ClearsAPileOfTenWithSafeStepsWhereNeeded) {
+  const ScenePlan s = plan_scene("pile_of_ten", "(and (away book) (away board) (away tea))");
+  ASSERT_EQ(s.r.status, planner::PlanStatus::kSolved);
+  int safe = 0;
+  for (std::size_t k : s.r.plan)
+    if (const auto* v = s.t.expansion.find(k)) {
+      ++safe;
+      EXPECT_EQ(v->secured, "board");  // the book may hold the board up from above
+    }
+  EXPECT_EQ(safe, 1);
+}
+
+TEST(SafePlan, UnknownEdgesOfA10SAreUncertainFacts) {
+  SupportParams a10s;
+  a10s.strategy = SupportStrategy::kAlphaSupport;
+  const ScenePlan s = plan_scene("row_of_boxes", "(and)", {}, a10s);
+  EXPECT_GT(s.t.uncertain.size(), 0u);
+  for (auto f : s.t.uncertain) EXPECT_EQ(s.t.task.fact_names[f].rfind("(supp ", 0), 0u);
+}
+
+TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {
+  const auto r = pileplan::test::run_cli(
+      "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
+          source_path("examples/scenes/fig1_coffee_filters.json") + " --robot " +
+          source_path("examples/robots/armar3_upper_body.urdf") + " --clear --format json",
+      "safe_cli");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  int safe = 0;
+  for (const auto& s : j["steps"]) {
+    EXPECT_TRUE(s.contains("branch_point"));
+    if (s["safe"]) {
+      ++safe;
+      EXPECT_EQ(s["action"], "lift");
+      EXPECT_EQ(s["secured"], "container");
+      EXPECT_EQ(s["securing_hand"], "left");
+      EXPECT_TRUE(s["details"]["ik"]["feasible"]);
+    }
+  }
+  EXPECT_EQ(safe, 1);
+  const auto bad = pileplan::test::run_cli(
+      "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
+          source_path("examples/scenes/fig1_coffee_filters.json") + " --robot " +
+          source_path("examples/robots/armar3_upper_body.urdf") + " --goal '(away nothing)'",
+      "safe_cli_bad");
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_NE(bad.err.find("--goal:1:"), std::string::npos) << bad.err;
+}

@@ -1,0 +1,3 @@
+pileplan_add_gtest(plugin_tests
+  SOURCES safe_variants_test.cpp
+  LIBS pileplan::planner)
