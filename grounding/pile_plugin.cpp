@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "pileplan/error.h"
 
@@ -29,8 +30,13 @@ PilePlugin::PilePlugin(const Scene& scene, const SupportGraph& graph, const Robo
       options_(std::move(options)),
       solver_(std::make_unique<BimanualIkSolver>(robot, config, ik)) {
   options_.manipulation.validate();
-  if (graph_.num_vertices() != static_cast<int>(scene_.objects.size()))
-    throw Error("the support graph does not belong to the scene");
+  // Vertices are scene objects, or hands (a corrected graph G_new has the securing hand).
+  for (int v = 0; v < graph_.num_vertices(); ++v) {
+    const std::string n = lower(graph_.name(v));
+    if (n != options_.left_hand && n != options_.right_hand && !object(n))
+      throw Error(SourceLocation{"", 0, 0, "graph"},
+                  "\"" + graph_.name(v) + "\" is neither a scene object nor a hand");
+  }
   for (const auto& o : scene_.objects)
     for (const std::string& h : {options_.left_hand, options_.right_hand})
       if (lower(o.id) == h)
@@ -61,16 +67,16 @@ std::vector<planner::PluginObject> PilePlugin::objects() const {
 
 std::vector<planner::PluginFact> PilePlugin::initial_facts() const {
   std::vector<planner::PluginFact> out;
+  std::set<std::string> busy;  // hands that hold something up
   for (const auto& e : graph_.edges()) {
     const auto c = e.label == SupportLabel::kCertain ? planner::Certainty::kTrue
                                                      : planner::Certainty::kUncertain;
-    out.push_back({options_.support_predicate,
-                   {pddl_name(scene_.objects[static_cast<std::size_t>(e.from)]),
-                    pddl_name(scene_.objects[static_cast<std::size_t>(e.to)])},
-                   c});
+    const std::string from = lower(graph_.name(e.from)), to = lower(graph_.name(e.to));
+    if (from == options_.left_hand || from == options_.right_hand) busy.insert(from);
+    out.push_back({options_.support_predicate, {from, to}, c});
   }
-  out.push_back({options_.free_predicate, {options_.left_hand}, planner::Certainty::kTrue});
-  out.push_back({options_.free_predicate, {options_.right_hand}, planner::Certainty::kTrue});
+  for (const std::string& h : {options_.left_hand, options_.right_hand})
+    if (!busy.count(h)) out.push_back({options_.free_predicate, {h}, planner::Certainty::kTrue});
   return out;
 }
 

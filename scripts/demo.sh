@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds pileplan (Release) and runs it on the paper's Fig. 1 scene:
-# a box of coffee filters lying across a container that it may hold up from above.
+# a box of coffee filters lying across a container that it may hold up from above, ARMAR-III
+# in front of the table. Then it clears a pile of thirteen objects.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/deps.sh
@@ -9,10 +10,11 @@ pileplan_configure_and_build build pileplan
 
 pp=./build/src/pileplan
 scene=examples/scenes/fig1_coffee_filters.json
+robot=examples/robots/armar3_upper_body.urdf
 out=build/demo
 mkdir -p "$out"
 
-echo "== Support graph of $scene (α10N + UD; red/uncertain: may hold up from above)"
+echo "== Support graph of $scene (α10N + UD; uncertain: may hold up from above)"
 $pp support "$scene"
 $pp support "$scene" --format dot -o "$out/fig1_support.dot"
 if $pp support "$scene" --format svg -o "$out/fig1_support.svg"; then
@@ -20,14 +22,26 @@ if $pp support "$scene" --format svg -o "$out/fig1_support.svg"; then
 fi
 
 echo
+echo "== Plan to lift the filters: a safe bimanual step, checked by bimanual IK"
+$pp plan --domain domains/pile.pddl --scene "$scene" --robot "$robot" \
+  --goal "(holding right filters)" 2>/dev/null
+$pp plan --domain domains/pile.pddl --scene "$scene" --robot "$robot" \
+  --goal "(holding right filters)" --format json --plan-file "$out/fig1_plan.json" 2>/dev/null
+echo "(plan with poses and IK solution: $out/fig1_plan.json)"
+
+echo
+echo "== Monitoring: nothing fell into the left hand, so the uncertain edge goes (G_corr),"
+echo "   and planning again from the corrected graph needs one hand only"
+$pp support "$scene" --format json -o "$out/fig1_graph.json"
+$pp correct "$out/fig1_graph.json" --target filters --secured container --hand left --no-fall \
+  --emit corrected -o "$out/fig1_corrected.json"
+$pp plan --domain domains/pile.pddl --scene "$scene" --robot "$robot" \
+  --graph "$out/fig1_corrected.json" --goal "(holding right filters)" 2>/dev/null
+
+echo
+echo "== Clearing examples/scenes/pile_of_ten.json (13 objects)"
+$pp plan --domain domains/pile.pddl --scene examples/scenes/pile_of_ten.json --robot "$robot" --clear
+
+echo
 echo "== Support relations of every example scene against ground truth (paper Table I)"
 $pp eval --table examples/scenes
-
-echo
-echo "== Bimanual IK: right hand above the filters, left hand securing the container"
-$pp ik --robot examples/robots/armar3_upper_body.urdf --hip full \
-  --left "0.48 0.12 0.96 1 0 0" --right "0.6 -0.03 1.25 0 0 -1" | head -3
-
-echo
-echo "== A plan that clears the pile (PDDL, certain support only)"
-$pp plan --domain domains/pile.pddl --problem examples/problems/fig1_certain_edges.pddl 2>/dev/null

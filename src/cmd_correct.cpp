@@ -14,7 +14,7 @@ namespace pileplan::cli {
 
 void register_correct(CLI::App& app, CommandTable& table) {
   struct Options {
-    std::string graph, output, trace;
+    std::string graph, output, trace, emit = "both";
     grounding::SafeStepRecord step;
     bool fell = false, no_fall = false;
     grounding::FallDetectorParams params;
@@ -34,6 +34,11 @@ void register_correct(CLI::App& app, CommandTable& table) {
   verdict->add_option("--ft", o->trace, "decide from this force trace (see pileplan monitor)");
   verdict->require_option(1);
   add_fall_detector_options(sub, o->params, o->gravity);
+  sub->add_option("--emit", o->emit,
+                  "both: {fell, resulting, corrected_initial}; resulting or corrected: that graph "
+                  "alone, in the format of pileplan support --format json (for plan --graph)")
+      ->check(CLI::IsMember({"both", "resulting", "corrected"}))
+      ->capture_default_str();
   sub->add_option("-o,--output", o->output, "write here instead of stdout");
   table.add(sub, [o]() {
     const auto graph = grounding::load_support_graph(o->graph);
@@ -43,6 +48,11 @@ void register_correct(CLI::App& app, CommandTable& table) {
                  grounding::load_force_trace(o->trace, gravity_vector(o->gravity)), o->params)
                  .fell;
     const auto c = grounding::correct_support_graph(graph, o->step, fell);
+    if (o->emit != "both") {
+      write_output(o->output, grounding::support_graph_to_json(
+                                  o->emit == "resulting" ? c.resulting : c.corrected_initial));
+      return static_cast<int>(kExitOk);
+    }
     nlohmann::ordered_json j;
     j["fell"] = fell;
     j["resulting"] = nlohmann::ordered_json::parse(grounding::support_graph_to_json(c.resulting));

@@ -17,6 +17,7 @@
 #include "pileplan/grounding/pile_plugin.h"
 #include "pileplan/grounding/robot_model.h"
 #include "pileplan/grounding/support_analysis.h"
+#include "pileplan/grounding/support_graph_io.h"
 #include "pileplan/planner/ground_validate.h"
 #include "pileplan/planner/instantiate.h"
 #include "pileplan/planner/pddl.h"
@@ -35,7 +36,7 @@ using Clock = std::chrono::steady_clock;
 struct PlanOptions {
   std::string domain, problem;
   // A pile scene as the task source (instead of --problem).
-  std::string scene, robot, robot_config, goal, format = "text";
+  std::string scene, robot, robot_config, goal, format = "text", graph;
   std::vector<double> robot_pose{0, 0, 0, 0};
   bool clear = false;
   std::string hip = "full";
@@ -83,7 +84,10 @@ TaskSource load_scene_task(const PlanOptions& o) {
   const auto t0 = Clock::now();
   const planner::Domain domain = planner::load_domain(o.domain);
   const grounding::Scene scene = grounding::load_scene(o.scene);
-  const auto support = grounding::analyse_support(scene, o.support);
+  // The support graph: from the analysis, or given (e.g. corrected by pileplan correct).
+  const grounding::SupportGraph graph = o.graph.empty()
+                                            ? grounding::analyse_support(scene, o.support).graph
+                                            : grounding::load_support_graph(o.graph);
   const double analysis = seconds_since(t0);
   const grounding::RobotModel robot = grounding::RobotModel::from_urdf_file(o.robot);
   const grounding::BimanualConfig config = grounding::BimanualConfig::from_json_file(
@@ -93,7 +97,7 @@ TaskSource load_scene_task(const PlanOptions& o) {
   ik.hip = grounding::hip_mode_from_string(o.hip);
   const auto base =
       grounding::robot_pose(o.robot_pose[0], o.robot_pose[1], o.robot_pose[2], o.robot_pose[3]);
-  grounding::PilePlugin pile(scene, support.graph, robot, config, ik, base);
+  grounding::PilePlugin pile(scene, graph, robot, config, ik, base);
   planner::CachingPlugin plugin(pile);
   std::string goal = o.goal;
   if (o.clear) {
@@ -306,6 +310,10 @@ void register_plan(CLI::App& app, CommandTable& table) {
   sub->add_option("--robot-pose", o->robot_pose, "the robot base in the scene: \"x y z yaw\"")
       ->expected(4)
       ->delimiter(' ')
+      ->needs(scene);
+  sub->add_option("--graph", o->graph,
+                  "use this support graph (JSON) instead of analysing the scene, e.g. one "
+                  "corrected by pileplan correct --emit resulting")
       ->needs(scene);
   auto* goal =
       sub->add_option("--goal", o->goal, "PDDL goal over scene ids, e.g. \"(away box_4)\"");

@@ -137,3 +137,30 @@ TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {
   EXPECT_EQ(bad.exit_code, 3);
   EXPECT_NE(bad.err.find("--goal:1:"), std::string::npos) << bad.err;
 }
+
+TEST(SafePlanCli, NoFallReplansFromTheCorrectedGraphWithOneHand) {
+  // Algorithm 1 after the safe lift: the container did not fall, so G_corr drops the uncertain
+  // edge, and planning again from it lifts the filters with one hand.
+  const std::string dir = ::testing::TempDir();
+  const std::string scene = source_path("examples/scenes/fig1_coffee_filters.json");
+  ASSERT_EQ(
+      pileplan::test::run_cli("support " + scene + " --format json -o " + dir + "g.json", "rp1")
+          .exit_code,
+      0);
+  ASSERT_EQ(pileplan::test::run_cli("correct " + dir +
+                                        "g.json --target filters --secured container --hand left "
+                                        "--no-fall --emit corrected -o " +
+                                        dir + "gcorr.json",
+                                    "rp2")
+                .exit_code,
+            0);
+  const auto r = pileplan::test::run_cli(
+      "plan --domain " + source_path("domains/pile.pddl") + " --scene " + scene + " --robot " +
+          source_path("examples/robots/armar3_upper_body.urdf") + " --graph " + dir +
+          "gcorr.json --goal '(holding right filters)' --format json",
+      "rp3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["steps"].size(), 1u);
+  EXPECT_FALSE(j["steps"][0]["safe"]);
+}

@@ -36,8 +36,9 @@ struct PilePluginOptions {
 class PilePlugin : public planner::GroundingPlugin {
  public:
   // Facts: every edge of `graph` is a (supp a b) fact, certain edges true, unknown and
-  // uncertain ones uncertain; both hands are free. Throws pileplan::Error when a scene id
-  // collides with a hand name. `graph` must have the scene's objects as vertices, in order.
+  // uncertain ones uncertain; a hand is free unless it supports something. `graph`'s vertices
+  // are scene ids or hand names (a corrected graph G_new holds the securing hand). Throws
+  // pileplan::Error when a vertex is neither, or a scene id is the name of a hand.
   PilePlugin(const Scene& scene, const SupportGraph& graph, const RobotModel& robot,
              const BimanualConfig& config, const IkOptions& ik,
              const Eigen::Isometry3d& base_in_world, PilePluginOptions options = {});
