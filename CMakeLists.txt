@@ -15,6 +15,7 @@ option(PILEPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PILEPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PILEPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PILEPLAN_WERROR "Treat warnings as errors" OFF)
+option(PILEPLAN_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; ASan+UBSan everywhere)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -23,6 +24,15 @@ if(CCACHE_PROGRAM)
 endif()
 
 include(cmake/PileplanWarnings.cmake)
+if(PILEPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PILEPLAN_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage for libFuzzer and the sanitizers on every target; fuzz_* binaries add the engine.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Third-party libraries, all from Debian 12 packages.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -1,0 +1,5 @@
+(define (domain d)
+  (:requirements :strips)
+  (:predicates (p))
+  (:action act :parameters () :precondition (p) :effect (not (p)))
+  (:action act :parameters () :precondition (not (p)) :effect (p)))

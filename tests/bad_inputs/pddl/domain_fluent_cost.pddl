@@ -1,0 +1,6 @@
+(define (domain d)
+  (:requirements :strips :action-costs)
+  (:predicates (at ?x))
+  (:functions (total-cost) - number (dist ?x ?y) - number)
+  (:action go :parameters (?x ?y) :precondition (at ?x)
+    :effect (and (not (at ?x)) (at ?y) (increase (total-cost) (dist ?x ?y)))))

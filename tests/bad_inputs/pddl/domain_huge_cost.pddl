@@ -1,0 +1,6 @@
+(define (domain d)
+  (:requirements :strips :action-costs)
+  (:predicates (p))
+  (:functions (total-cost) - number)
+  (:action act :parameters () :precondition (p)
+    :effect (and (not (p)) (increase (total-cost) 123456789012345678901234567890))))

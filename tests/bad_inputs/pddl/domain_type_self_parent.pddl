@@ -1,0 +1,5 @@
+(define (domain d)
+  (:requirements :strips :typing)
+  (:types a - a)
+  (:predicates (p ?x - a))
+  (:action act :parameters (?x - a) :precondition (p ?x) :effect (not (p ?x))))

@@ -1,0 +1,4 @@
+(define (domain d)
+  (:requirements :strips)
+  (:predicates (p ?x))
+  (:action act :parameters (?x) :precondition (p ?x) :effect (q ?x)))

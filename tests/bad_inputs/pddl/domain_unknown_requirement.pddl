@@ -1,0 +1,4 @@
+(define (domain d)
+  (:requirements :strips :time-travel)
+  (:predicates (p))
+  (:action act :parameters () :precondition (p) :effect (not (p))))

@@ -1,0 +1,5 @@
+(define (domain d)
+  (:requirements :strips)
+  (:predicates (p))
+  (:frobnicate (p))
+  (:action act :parameters () :precondition (p) :effect (not (p))))

@@ -1,0 +1,2 @@
+(define (domain d) ; a comment (
+  (:predicates (p)

@@ -1,0 +1,5 @@
+(define (problem p) (:domain d)
+  (:objects a b)
+  (:init (at a) (= (dist a b) 99999999999999999999999999) (= (total-cost) 0))
+  (:goal (at b))
+  (:metric minimize (total-cost)))

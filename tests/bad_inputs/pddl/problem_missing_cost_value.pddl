@@ -1,0 +1,5 @@
+(define (problem p) (:domain d)
+  (:objects a b)
+  (:init (at a))
+  (:goal (at b))
+  (:metric minimize (total-cost)))
