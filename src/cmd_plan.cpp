@@ -3,6 +3,7 @@
 // with a robot and a goal) can be added beside it without touching the search and output part.
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -77,6 +78,14 @@ TaskSource load_pddl_task(const PlanOptions& o) {
   return src;
 }
 
+std::string grounding_read_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Error(SourceLocation{path, 0, 0, ""}, "cannot open file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
 // The pile scene as a task: support analysis gives the facts, the grounding plugin the objects
 // and the feasibility of safe bimanual variants.
 TaskSource load_scene_task(const PlanOptions& o) {
@@ -107,7 +116,9 @@ TaskSource load_scene_task(const PlanOptions& o) {
     goal += ")";
   }
   const auto t1 = Clock::now();
-  planner::PluginTask pt = planner::build_plugin_task(domain, plugin, goal, "--goal");
+  const std::string extra = o.problem.empty() ? std::string() : grounding_read_file(o.problem);
+  planner::PluginTask pt =
+      planner::build_plugin_task(domain, plugin, goal, "--goal", extra, o.problem);
   src.task = std::move(pt.task);
   src.expansion = std::make_shared<planner::SafeExpansion>(std::move(pt.expansion));
   src.seconds = seconds_since(t0);
@@ -300,10 +311,10 @@ void register_plan(CLI::App& app, CommandTable& table) {
   CLI::App* sub = app.add_subcommand(
       "plan", "Find a plan for a PDDL domain and problem, or for a pile scene and a robot");
   sub->add_option("--domain", o->domain, "PDDL domain file")->required();
-  auto* problem = sub->add_option("--problem", o->problem, "PDDL problem file");
+  sub->add_option("--problem", o->problem,
+                  "PDDL problem file; with --scene it adds objects, facts and goals");
   auto* scene =
       sub->add_option("--scene", o->scene, "pile scene (JSON): objects and support facts");
-  problem->excludes(scene);
   sub->add_option("--robot", o->robot, "robot model (URDF) for the safe steps' IK")->needs(scene);
   sub->add_option("--config", o->robot_config, "robot config (JSON); default: beside the URDF")
       ->needs(scene);
@@ -342,8 +353,9 @@ void register_plan(CLI::App& app, CommandTable& table) {
       return run_plan(*o, load_pddl_task);
     }
     if (o->robot.empty()) throw CLI::ValidationError("plan", "--scene needs --robot");
-    if (o->goal.empty() && !o->clear)
-      throw CLI::ValidationError("plan", "--scene needs --goal or --clear");
+    if (o->goal.empty() && !o->clear && o->problem.empty())
+      throw CLI::ValidationError("plan",
+                                 "--scene needs --goal, --clear or a --problem with a goal");
     return run_plan(*o, load_scene_task);
   });
 }

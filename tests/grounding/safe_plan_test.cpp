@@ -2,7 +2,9 @@
 // container, an unreachable securing pose, clearing a pile, α10S unknown edges.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "../common/run_cli.h"
 #include "../common/test_paths.h"
@@ -163,4 +165,28 @@ TEST(SafePlanCli, NoFallReplansFromTheCorrectedGraphWithOneHand) {
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["steps"].size(), 1u);
   EXPECT_FALSE(j["steps"][0]["safe"]);
+}
+
+TEST(SafePlanCli, AProblemFileAddsObjectsFactsAndGoals) {
+  const std::string extra = ::testing::TempDir() + "extra.pddl";
+  std::ofstream(extra) << "(define (problem extra) (:domain pile)\n  (:objects tray - surface)\n"
+                          "  (:init (pushed cup))\n  (:goal (and (away sugar) (pushed cup))))\n";
+  const std::string base = "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
+                           source_path("examples/scenes/fig1_coffee_filters.json") + " --robot " +
+                           source_path("examples/robots/armar3_upper_body.urdf") + " --problem " +
+                           extra;
+  const auto r = pileplan::test::run_cli(base + " --goal '(away cup)' --format json", "extra1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::set<std::string> away;
+  const auto plan_json = nlohmann::json::parse(r.out);
+  for (const auto& s : plan_json["steps"])
+    if (s["action"] == "put-away") away.insert(s["arguments"][1].get<std::string>());
+  EXPECT_EQ(away, (std::set<std::string>{"cup", "sugar"}));  // both goals, and no push needed
+  // Only the file's goal.
+  EXPECT_EQ(pileplan::test::run_cli(base, "extra2").exit_code, 0);
+  // A syntax error in the file names it with line and column.
+  std::ofstream(extra) << "(define (problem x) (:domain pile)\n (:goal (away cup))";
+  const auto bad = pileplan::test::run_cli(base, "extra3");
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_NE(bad.err.find(extra + ":1:1: error:"), std::string::npos) << bad.err;
 }

@@ -27,4 +27,11 @@ struct PluginTask {
 PluginTask build_plugin_task(const Domain& domain, GroundingPlugin& plugin, const std::string& goal,
                              const std::string& goal_source = "--goal");
 
+// The same, with a PDDL problem file that adds objects (:objects), facts (:init) and goals
+// (:goal, joined with `goal` by `and`; `goal` may be empty then). Syntax errors of the extra
+// problem name its file, line and column.
+PluginTask build_plugin_task(const Domain& domain, GroundingPlugin& plugin, const std::string& goal,
+                             const std::string& goal_source, const std::string& extra_problem_text,
+                             const std::string& extra_problem_file);
+
 }  // namespace pileplan::planner
