@@ -12,15 +12,6 @@ namespace pileplan::grounding {
 
 using nlohmann::json;
 
-std::string read_text_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(SourceLocation{path, 0, 0, ""}, "cannot open file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) throw Error(SourceLocation{path, 0, 0, ""}, "cannot read file");
-  return ss.str();
-}
-
 namespace {
 constexpr int kMaxDepth = 64;
 

@@ -6,10 +6,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "pileplan/planner/pddl.h"
+
 namespace pileplan::grounding {
 
 // Reads a whole file; throws pileplan::Error naming it when it cannot be read.
-std::string read_text_file(const std::string& path);
+using planner::read_text_file;
 
 class JsonReader {
  public:

@@ -78,14 +78,6 @@ TaskSource load_pddl_task(const PlanOptions& o) {
   return src;
 }
 
-std::string grounding_read_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(SourceLocation{path, 0, 0, ""}, "cannot open file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 // The pile scene as a task: support analysis gives the facts, the grounding plugin the objects
 // and the feasibility of safe bimanual variants.
 TaskSource load_scene_task(const PlanOptions& o) {
@@ -116,7 +108,7 @@ TaskSource load_scene_task(const PlanOptions& o) {
     goal += ")";
   }
   const auto t1 = Clock::now();
-  const std::string extra = o.problem.empty() ? std::string() : grounding_read_file(o.problem);
+  const std::string extra = o.problem.empty() ? std::string() : planner::read_text_file(o.problem);
   planner::PluginTask pt =
       planner::build_plugin_task(domain, plugin, goal, "--goal", extra, o.problem);
   src.task = std::move(pt.task);
