@@ -13,6 +13,8 @@ add_library(pileplan_grounding
   graph_correction.cpp
   safe_manipulation.cpp
   pile_plugin.cpp
+  depth_camera.cpp
+  pcd_io.cpp
 )
 add_library(pileplan::grounding ALIAS pileplan_grounding)
 set_target_properties(pileplan_grounding PROPERTIES EXPORT_NAME grounding)

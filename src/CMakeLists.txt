@@ -8,6 +8,7 @@ add_executable(pileplan
   cmd_correct.cpp
   cmd_plan.cpp
   cmd_validate.cpp
+  cmd_render.cpp
 
 
 )

@@ -27,5 +27,6 @@ void register_monitor(CLI::App& app, CommandTable& table);
 void register_correct(CLI::App& app, CommandTable& table);
 void register_plan(CLI::App& app, CommandTable& table);
 void register_validate(CLI::App& app, CommandTable& table);
+void register_render(CLI::App& app, CommandTable& table);
 
 }  // namespace pileplan::cli

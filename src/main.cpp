@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   cli::register_correct(app, table);
   cli::register_plan(app, table);
   cli::register_validate(app, table);
+  cli::register_render(app, table);
 
   try {
     app.parse(argc, argv);
