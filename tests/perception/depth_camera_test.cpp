@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <set>
 
 #include "../common/test_paths.h"
 #include "pileplan/error.h"
@@ -339,4 +342,64 @@ TEST(DepthCamera, Fig1CoffeeFiltersPointsLieOnTheirObjects) {
   for (const char* id : {"table", "filters", "container", "box_1", "box_2", "cup"})
     EXPECT_GT(per_object[s.find(id)], 200) << id;
   EXPECT_EQ(per_object[s.find("sugar")], 0);  // hidden behind box_2
+}
+
+TEST(DepthCamera, RotatedBoxSeenFromAboveIsADiamond) {
+  Scene s;
+  Object b = box("box", {0.2, 0.2, 0.1}, {0, 0, 0.05});
+  b.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 4, Eigen::Vector3d::UnitZ()));
+  s.objects.push_back(b);
+  const LabelledCloud c = render_depth(s, look_at({0, 0, 1}, {0, 0, 0}), small_camera(), ideal());
+  // Half-diagonal 0.1414 m at depth 0.9: 15.7 px along rows and columns, but the corners of the
+  // unrotated square (11.1 px in both directions) are outside the diamond.
+  EXPECT_EQ(c.label(50 + 15, 40), 0);
+  EXPECT_EQ(c.label(50, 40 - 15), 0);
+  EXPECT_EQ(c.label(50 + 10, 40 + 10), -1);
+  EXPECT_EQ(c.label(50 + 7, 40 + 7), 0);
+  EXPECT_NEAR(static_cast<double>(c.hit_count()), 2 * 15.71 * 15.71, 15);  // area of the diamond
+}
+
+TEST(DepthCamera, EveryExampleSceneGivesPointsOnTheSurfaceOfTheirObjectOnly) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(pileplan::test::source_path("examples/scenes")))
+    if (e.path().extension() == ".json" && !e.path().string().ends_with(".truth.json"))
+      files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_GT(files.size(), 10u);
+  CameraIntrinsics k;
+  k.width = 160;
+  k.height = 120;
+  k.fx = k.fy = 131;
+  k.cx = 79.5;
+  k.cy = 59.5;
+  for (const auto& file : files) {
+    const Scene s = load_scene(file.string());
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    int movable = 0;
+    for (const auto& o : s.objects)
+      if (!o.is_static) {
+        centre += o.position;
+        ++movable;
+      }
+    ASSERT_GT(movable, 0) << file;
+    centre /= movable;
+    const LabelledCloud c =
+        render_depth(s, look_at(centre + Eigen::Vector3d(-0.8, 0.1, 0.6), centre), k, ideal());
+    std::size_t hits = 0;
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+      const int l = c.labels[i];
+      if (l < 0) continue;
+      ++hits;
+      const Eigen::Vector3d p = c.camera_in_world * c.points[i].cast<double>();
+      ASSERT_NEAR(surface_distance(s.objects[l], p), 0, 1e-5) << file << " " << s.objects[l].id;
+      // A visible point is never inside another object: the ray would have entered it first.
+      for (std::size_t j = 0; j < s.objects.size(); ++j)
+        if (static_cast<int>(j) != l) {
+          ASSERT_GT(surface_distance(s.objects[j], p), -1e-5)
+              << file << ": point of " << s.objects[l].id << " inside " << s.objects[j].id;
+        }
+    }
+    EXPECT_GT(hits, c.points.size() / 20) << file;
+  }
 }
