@@ -5,6 +5,7 @@
 #   scripts/fuzz.sh --list              the targets
 #   scripts/fuzz.sh TARGET [SECONDS]    build and fuzz TARGET; extra libFuzzer flags in FUZZ_ARGS
 #   scripts/fuzz.sh --build-only TARGET build, generate the seed corpus, do not run
+#   FUZZ_NO_BUILD=1 scripts/fuzz.sh ... run the binary as built (e.g. while another run builds)
 #
 # Run from anywhere; paths are relative to the repository root. New corpus entries go to
 # build-fuzz/corpus/TARGET, crashes/leaks/timeouts to build-fuzz/artifacts/TARGET/.
@@ -43,7 +44,9 @@ if [[ ! -f build-fuzz/CMakeCache.txt ]]; then
   cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPILEPLAN_FUZZ=ON -DPILEPLAN_BUILD_BENCHMARKS=OFF
 fi
-cmake --build build-fuzz -j"${FUZZ_BUILD_JOBS:-2}" --target "fuzz_$target"
+if [[ -z ${FUZZ_NO_BUILD:-} ]]; then
+  cmake --build build-fuzz -j"${FUZZ_BUILD_JOBS:-2}" --target "fuzz_$target"
+fi
 
 # Seed corpus: the committed seeds plus inputs made from examples/, domains/ and ../shared.
 seeds=build-fuzz/seeds/$target
