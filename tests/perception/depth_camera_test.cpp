@@ -223,7 +223,8 @@ TEST(DepthCamera, StandingCylinderFromTheSide) {
 }
 
 TEST(DepthCamera, NoiseStatisticsFollowTheModel) {
-  for (double depth : {1.0, 2.0}) {
+  // σ(z) = 1.2 mm + 1.9 mm/m² (z − 0.4 m)², written out here rather than taken from DepthNoise.
+  for (const auto& [depth, sigma] : {std::pair{1.0, 0.001884}, std::pair{2.0, 0.006064}}) {
     Scene s;
     s.objects.push_back(box("floor", {20, 20, 0.1}, {0, 0, -0.05}));
     CameraIntrinsics k;
@@ -244,7 +245,7 @@ TEST(DepthCamera, NoiseStatisticsFollowTheModel) {
     const double count = static_cast<double>(c.points.size());
     const double mean = sum / count;
     const double sd = std::sqrt(sum2 / count - mean * mean);
-    const double sigma = n.sigma(depth);
+    EXPECT_NEAR(n.sigma(depth), sigma, 1e-12);
     EXPECT_NEAR(sd, sigma, 0.2 * sigma) << "depth " << depth;
     EXPECT_NEAR(sd, sigma, 0.03 * sigma) << "depth " << depth;  // 19200 samples: ~0.5 %
     EXPECT_NEAR(mean, 0, 5 * sigma / std::sqrt(count)) << "depth " << depth;
