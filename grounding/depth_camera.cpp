@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -94,7 +95,7 @@ double uniform01(std::mt19937_64& g) {  // in (0, 1]: safe for log
 
 double standard_normal(std::mt19937_64& g) {  // Box–Muller, the cosine branch
   const double u1 = uniform01(g), u2 = uniform01(g);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
 void check(bool ok, const std::string& what) {
