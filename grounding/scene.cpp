@@ -102,6 +102,39 @@ Object read_object(const JsonReader& r, const json& j, const std::string& field)
 
 }  // namespace
 
+void validate_scene(const Scene& scene, const std::string& source) {
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object& o = scene.objects[i];
+    const std::string f = "objects[" + std::to_string(i) + "] \"" + o.id + "\"";
+    auto fail = [&](const std::string& field, const std::string& m) {
+      throw Error(SourceLocation{source, 0, 0, f + "." + field}, m);
+    };
+    auto size = [&](const std::string& field, double v) {
+      if (!(v > 0) || !(v <= kMaxSize))
+        fail(field,
+             "must be positive and at most " + std::to_string(static_cast<int>(kMaxSize)) + " m");
+    };
+    switch (o.shape) {
+      case ShapeType::kBox:
+        for (int k = 0; k < 3; ++k) size("extents", o.extents[k]);
+        break;
+      case ShapeType::kCylinder:
+        size("radius", o.radius);
+        size("height", o.height);
+        break;
+      case ShapeType::kSphere:
+        size("radius", o.radius);
+        break;
+    }
+    for (int k = 0; k < 3; ++k)
+      if (!(std::abs(o.position[k]) <= kMaxCoordinate))
+        fail("position",
+             "must lie within ±" + std::to_string(static_cast<int>(kMaxCoordinate)) + " m");
+    if (!(std::abs(o.orientation.norm() - 1) < 1e-6))
+      fail("orientation", "must be a unit quaternion");
+  }
+}
+
 Scene parse_scene(const std::string& json_text, const std::string& source) {
   JsonReader r{source};
   const json doc = r.parse(json_text);
@@ -124,6 +157,7 @@ Scene parse_scene(const std::string& json_text, const std::string& source) {
     scene.camera_pose = read_pose(r, doc.at("camera_pose"), "camera_pose");
   if (doc.contains("description"))
     scene.description = r.string(doc.at("description"), "description");
+  validate_scene(scene, source);
   return scene;
 }
 

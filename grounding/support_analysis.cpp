@@ -86,6 +86,7 @@ void detect_uncertain_support(const Scene& scene, const SupportParams& params,
 
 SupportResult analyse_support(const Scene& scene, const SupportParams& params) {
   params.validate();
+  validate_scene(scene);  // FCL and CGAL misbehave far outside a scene's numeric range
   SupportResult result{SupportGraph(ids(scene)), {}};
   const double alpha_max = params.effective_alpha_max_deg();
   for (const ObjectContacts& c :

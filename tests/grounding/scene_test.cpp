@@ -105,6 +105,10 @@ INSTANTIATE_TEST_SUITE_P(
                  "extents[1]: must be a number"},
         BadScene{"overflow", BOX_PREFIX R"("extents": [1,1,1], "position": [0,0,1e999]}]})",
                  "s.json"},
+        BadScene{"huge_position", BOX_PREFIX R"("extents": [1,1,1], "position": [0,0,1E184]}]})",
+                 "objects[0] \"b\".position: must lie within"},
+        BadScene{"huge_extent", BOX_PREFIX R"("extents": [1,1e9,1], "position": [0,0,0]}]})",
+                 "objects[0] \"b\".extents: must be positive and at most"},
         BadScene{"short_position", BOX_PREFIX R"("extents": [1,1,1], "position": [0,0]}]})",
                  "position: must be an array of three numbers"},
         BadScene{

@@ -39,6 +39,15 @@ struct Scene {
   int find(const std::string& id) const;
 };
 
+// Limits that keep geometry libraries in their numeric range: coordinates within ±kMaxCoordinate,
+// sizes up to kMaxSize (metres).
+inline constexpr double kMaxCoordinate = 1e4;
+inline constexpr double kMaxSize = 1e3;
+
+// Checks every object: positive finite sizes up to kMaxSize, positions within kMaxCoordinate,
+// unit quaternions. Throws pileplan::Error naming `source`, the object and the field.
+void validate_scene(const Scene& scene, const std::string& source = "");
+
 // Parses a scene document. `source` names it in error messages (usually the file path).
 // Throws pileplan::Error naming the file and the field, e.g. `objects[2] "can": radius: ...`.
 Scene parse_scene(const std::string& json_text, const std::string& source);
