@@ -1,0 +1,11 @@
+(define (domain free)
+  (:requirements :strips :negative-preconditions :equality)
+  (:predicates (p ?x))
+  (:action a :parameters (?x1 ?x2 ?x3 ?x4 ?x5 ?x6 ?x7)
+    :precondition (and (not (= ?x1 ?x2)) (not (p ?x3)))
+    :effect (p ?x1)))
+%%%%
+(define (problem free-20) (:domain free)
+  (:objects o1 o2 o3 o4 o5 o6 o7 o8 o9 o10 o11 o12 o13 o14 o15 o16 o17 o18 o19 o20)
+  (:init)
+  (:goal (p o1)))
