@@ -24,6 +24,8 @@ if [ "$sanitize" = 1 ]; then
   pileplan_configure_and_build build-asan all -DPILEPLAN_SANITIZE=ON -DPILEPLAN_BUILD_TESTS=ON \
     -DPILEPLAN_BUILD_BENCHMARKS=OFF
   # halt_on_error: a sanitizer report fails the test that caused it.
+  # tests/lsan.supp names the one third-party leak (urdfdom, on a malformed URDF).
   ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp" \
     ctest --test-dir build-asan --output-on-failure -j2 --timeout 900
 fi
