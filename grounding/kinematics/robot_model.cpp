@@ -123,7 +123,32 @@ RobotModel RobotModel::from_urdf_file(const std::string& path) {
   return from_urdf_string(read_text_file(path), path);
 }
 
+namespace {
+// TinyXML, under urdfdom, parses elements recursively: a file nested thousands of levels deep
+// takes seconds or exhausts the stack. A URDF is a few levels deep, so deeper nesting is
+// rejected before parsing. Returns the line where the nesting passes `limit`, or 0.
+int deep_nesting_line(const std::string& xml, int limit) {
+  int depth = 0, line = 1;
+  for (std::size_t i = 0; i < xml.size(); ++i) {
+    if (xml[i] == '\n') ++line;
+    if (xml[i] != '<' || i + 1 >= xml.size()) continue;
+    const char next = xml[i + 1];
+    if (next == '!' || next == '?') continue;  // comments, declarations
+    const std::size_t close = xml.find('>', i);
+    if (close == std::string::npos) break;
+    if (next == '/')
+      --depth;
+    else if (xml[close - 1] != '/' && ++depth > limit)
+      return line;
+  }
+  return 0;
+}
+}  // namespace
+
 RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::string& source) {
+  if (const int line = deep_nesting_line(xml, 256))
+    throw Error(SourceLocation{source, line, 0, ""},
+                "malformed URDF: elements nested deeper than 256 levels");
   urdf::ModelInterfaceSharedPtr parsed;
   std::vector<std::string> messages;
   {

@@ -267,3 +267,18 @@ TEST(RobotModel, FloatingJointsAreRejected) {
 
 }  // namespace
 }  // namespace pileplan::grounding
+
+TEST(RobotModel, DeeplyNestedXmlIsRejectedBeforeParsing) {
+  // 100 000 nested elements took urdfdom's XML parser beyond 10 s.
+  std::string xml = "<robot name=\"r\">\n";
+  for (int i = 0; i < 100000; ++i) xml += "<a>";
+  for (int i = 0; i < 100000; ++i) xml += "</a>";
+  xml += "</robot>\n";
+  try {
+    RobotModel::from_urdf_string(xml, "deep.urdf");
+    FAIL();
+  } catch (const pileplan::Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "deep.urdf:2: error: malformed URDF: elements nested deeper than 256 levels");
+  }
+}
