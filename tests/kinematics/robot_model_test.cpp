@@ -275,7 +275,7 @@ TEST(RobotModel, DeeplyNestedXmlIsRejectedBeforeParsing) {
   for (int i = 0; i < 100000; ++i) xml += "</a>";
   xml += "</robot>\n";
   try {
-    RobotModel::from_urdf_string(xml, "deep.urdf");
+    pileplan::grounding::RobotModel::from_urdf_string(xml, "deep.urdf");
     FAIL();
   } catch (const pileplan::Error& e) {
     EXPECT_EQ(std::string(e.what()),
