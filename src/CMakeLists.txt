@@ -12,6 +12,6 @@ add_executable(pileplan
 
 
 )
-target_link_libraries(pileplan PRIVATE pileplan::grounding pileplan::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(pileplan PRIVATE pileplan::perception pileplan::grounding pileplan::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
 pileplan_target_options(pileplan)
 install(TARGETS pileplan EXPORT pileplanTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

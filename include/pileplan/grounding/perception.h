@@ -1,0 +1,56 @@
+// The perception pipeline: point cloud(s) → table plane and world frame → segments → fitted
+// primitives → a scene (ids box_1, cyl_2, sph_3, ... plus the static `table`), ready for
+// support analysis.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pileplan/grounding/point_cloud.h"
+#include "pileplan/grounding/scene.h"
+#include "pileplan/grounding/segmentation.h"
+#include "pileplan/grounding/shape_fitting.h"
+#include "pileplan/grounding/table_plane.h"
+#include "pileplan/grounding/view_registration.h"
+
+namespace pileplan::grounding {
+
+struct PerceptionParams {
+  TablePlaneParams table;
+  SegmentationParams segmentation;
+  ShapeFittingParams fitting;
+  RegistrationParams registration;
+  double min_height = 0.008;  // m above the table: lower points count as table
+  double max_height = 1.0;    // m above the table: higher points are ignored
+  double table_margin = 0.02; // m: points outside the table's footprint by more are ignored
+};
+
+struct StageTime {
+  std::string stage;
+  double seconds = 0;
+};
+
+struct PerceivedSegment {
+  Segment segment;        // indices into PerceptionResult::cloud
+  bool fitted = false;    // false: no model fitted (the scene omits it); see `reason`
+  FittedShape shape;      // when fitted; shape.object.id is the scene id
+  std::string reason;
+};
+
+struct PerceptionResult {
+  Scene scene;                 // objects in the world frame; camera_pose set
+  PointCloud cloud;            // the (merged) input cloud in the world frame
+  TablePlane table;            // in the input (first camera) frame
+  std::vector<PerceivedSegment> segments;
+  std::vector<StageTime> times;
+};
+
+// One organised or unorganised cloud in the camera frame.
+PerceptionResult perceive(const PointCloud& cloud, const PerceptionParams& params = {});
+// Several views with poses (registered and merged first; the poses give the world frame).
+PerceptionResult perceive(const std::vector<CameraView>& views, const PerceptionParams& params,
+                          const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace pileplan::grounding
