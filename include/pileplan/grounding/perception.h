@@ -39,11 +39,14 @@ struct PerceivedSegment {
   std::string reason;
 };
 
+// Everything but `table` is in the scene's world frame: the table's frame (z up, top at z = 0)
+// for one view, the poses' frame for several.
 struct PerceptionResult {
-  Scene scene;                 // objects in the world frame; camera_pose set
-  PointCloud cloud;            // the (merged) input cloud in the world frame
-  TablePlane table;            // in the input (first camera) frame
+  Scene scene;                 // objects, then the static table; camera_pose set
+  PointCloud cloud;            // the (merged) input cloud, same indices as the input
+  TablePlane table;            // as found, in the frame of the cloud it was found in
   std::vector<PerceivedSegment> segments;
+  std::vector<Eigen::Isometry3d> camera_poses;  // per view (registered), in the scene's frame
   std::vector<StageTime> times;
 };
 
