@@ -10,18 +10,23 @@
 
 namespace pileplan::grounding {
 
+// Defaults tuned on mOSD learn17–24, 33, 34 (Kinect, ~1 m): seed 0.04 and concavity 15° found
+// 23 of 28 objects against 21 with seed 0.03 / 10°; voxels of 5 mm were twice as slow and no
+// better. With single_camera_transform the resolutions hold at 1 m depth and scale with depth.
 struct SegmentationParams {
   double voxel_resolution = 0.0075;   // m, supervoxel voxel size
-  double seed_resolution = 0.03;      // m, supervoxel seed spacing
+  double seed_resolution = 0.04;      // m, supervoxel seed spacing
   double colour_importance = 0.0;
   double spatial_importance = 1.0;
   double normal_importance = 4.0;
   bool single_camera_transform = true;  // for one organised view in the camera frame
-  double concavity_tolerance_deg = 10;  // LCCP
-  double smoothness_threshold = 0.1;    // LCCP
+  double concavity_tolerance_deg = 15;  // LCCP
+  double smoothness_threshold = 0.1;    // LCCP; 0 switches the smoothness check off
   unsigned k_factor = 0;                // LCCP extended convexity (0 or 1)
   bool sanity_criterion = true;         // LCCP
-  unsigned min_supervoxel_segment_size = 3;  // LCCP merges smaller segments into neighbours
+  // Segments of at most this many supervoxels merge into their largest neighbour (LCCP's rule,
+  // done in label order here so that the result does not depend on heap addresses).
+  unsigned min_supervoxel_segment_size = 3;
   std::size_t min_points = 100;         // segments with fewer points are dropped
 };
 
@@ -35,6 +40,14 @@ struct Segment {
 std::vector<Segment> segment_objects(const PointCloud& cloud,
                                      const std::vector<std::size_t>& candidates,
                                      const SegmentationParams& params = {});
+
+// Selecting candidates by height (e.g. more than 8 mm above the table) loses the lowest part of
+// every object, which costs small objects much of their coverage. This gives each point of
+// `near_points` (indices into `cloud`, e.g. those 3–8 mm above the table) to the segment that
+// holds its nearest segment point, when that lies within `radius` [m]; other points stay out.
+// Segments stay ascending and ordered by their smallest index.
+void attach_near_points(const PointCloud& cloud, std::vector<Segment>& segments,
+                        const std::vector<std::size_t>& near_points, double radius = 0.01);
 
 // Segmentation against a per-point ground-truth mask: for every true object, the segment with
 // the largest overlap; coverage = overlap / object points, purity = overlap / segment points.
