@@ -329,6 +329,76 @@ TEST(PddlParserErrors, ProblemErrors) {
   expect_error_at([&] { parse_problem("", "p.pddl", d); }, 1, 1, "empty file");
 }
 
+// Names are ASCII letters, digits and - _ (plus ? : . + = < > * / for variables, keywords,
+// numbers and operators): a NUL, a control byte, a byte that is not UTF-8, a non-ASCII
+// character or a stray punctuation mark is reported at its own line and column.
+TEST(PddlParserErrors, InvalidBytesInNames) {
+  const std::string head = "(define (domain d)\n  (:predicates ";
+  auto domain_with = [&](const std::string& name) {
+    return head + name + " ?x))\n  (:action a :parameters (?x) :precondition (p ?x) :effect ()))";
+  };
+  // The byte after "(p" is on line 2, column 18.
+  expect_error_at([&] { parse_domain(domain_with(std::string("(p\0q", 4)), "d.pddl"); }, 2, 18,
+                  "invalid byte 0x00 (a control character) in a name");
+  expect_error_at([&] { parse_domain(domain_with("(p\x01q"), "d.pddl"); }, 2, 18,
+                  "invalid byte 0x01");
+  expect_error_at([&] { parse_domain(domain_with("(p\x7fq"), "d.pddl"); }, 2, 18,
+                  "invalid byte 0x7f");
+  expect_error_at([&] { parse_domain(domain_with("(p\xff\xfe"), "d.pddl"); }, 2, 18,
+                  "invalid byte 0xff (not UTF-8) in a name");
+  // A lone continuation byte, an overlong '/', a truncated sequence, a UTF-16 surrogate.
+  expect_error_at([&] { parse_domain(domain_with("(p\x80"), "d.pddl"); }, 2, 18,
+                  "invalid byte 0x80 (not UTF-8)");
+  expect_error_at([&] { parse_domain(domain_with("(p\xc0\xaf"), "d.pddl"); }, 2, 18,
+                  "invalid byte 0xc0 (not UTF-8)");
+  expect_error_at([&] { parse_domain(domain_with("(p\xc3"), "d.pddl"); }, 2, 18,
+                  "invalid byte 0xc3 (not UTF-8)");
+  expect_error_at([&] { parse_domain(domain_with("(p\xed\xa0\x80"), "d.pddl"); }, 2, 18,
+                  "invalid byte 0xed (not UTF-8)");
+  // Well-formed UTF-8 is named by its code point.
+  expect_error_at([&] { parse_domain(domain_with("(caf\xc3\xa9"), "d.pddl"); }, 2, 20,
+                  "non-ASCII character U+00E9 in a name");
+  expect_error_at([&] { parse_domain(domain_with("(p\xf0\x9f\x98\x80"), "d.pddl"); }, 2, 18,
+                  "non-ASCII character U+1F600");
+  expect_error_at([&] { parse_domain(domain_with("(p#"), "d.pddl"); }, 2, 18,
+                  "character '#' is not allowed in a name");
+  expect_error_at([&] { parse_domain(domain_with("(p\"q\""), "d.pddl"); }, 2, 18,
+                  "PDDL has no strings");
+  // A bad byte at the start of a token and in a problem.
+  const Domain d = parse_domain(domain_with("(p"), "d.pddl");
+  expect_error_at(
+      [&] {
+        parse_problem(
+            "(define (problem q) (:domain d)\n (:objects \xff"
+            "a))",
+            "p.pddl", d);
+      },
+      2, 12, "invalid byte 0xff");
+}
+
+TEST(PddlParser, CommentsMayHoldAnyUtf8) {
+  const Domain d = parse_domain(
+      "; caf\xc3\xa9 \xf0\x9f\x98\x80 and even \xff\xfe\n(define (domain d) ; \xe2\x82\xac\n"
+      "  (:predicates (p ?x)))",
+      "d.pddl");
+  EXPECT_EQ(d.name, "d");
+  ASSERT_EQ(d.predicates.size(), 1u);
+  EXPECT_EQ(d.predicates[0].name, "p");
+}
+
+TEST(PddlParser, NamesKeepEveryAllowedCharacter) {
+  const Domain d = parse_domain(
+      "(define (domain D-1_x) (:requirements :action-costs)\n"
+      "  (:predicates (At_2-b ?Pos-1_a)) (:functions (total-cost) - number)\n"
+      "  (:action GO-2_x :parameters (?P_1) :precondition (At_2-b ?P_1)\n"
+      "    :effect (and (not (At_2-b ?P_1)) (increase (total-cost) 5.0))))",
+      "d.pddl");
+  EXPECT_EQ(d.name, "d-1_x");
+  EXPECT_EQ(d.predicates[0].name, "at_2-b");
+  EXPECT_EQ(d.actions[0].name, "go-2_x");
+  EXPECT_EQ(d.actions[0].cost[0].constant, 5);
+}
+
 TEST(PddlParserErrors, ErrorTextHasFileLineColumn) {
   try {
     parse_domain(kHead + "(:action a :parameters (?x)\n  :precondition (r ?x)))", "dom.pddl");

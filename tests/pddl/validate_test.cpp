@@ -57,6 +57,13 @@ TEST(ValidatePlan, PlanSyntaxErrors) {
                         "nested parentheses");
   test::expect_error_at([] { parse_plan("\n ()\n", "p.txt"); }, 2, 2, "empty plan step");
   EXPECT_TRUE(parse_plan("; nothing\n", "p.txt").empty());
+  // Plan files share the PDDL reader: names are ASCII, comments anything.
+  test::expect_error_at(
+      [] { parse_plan(std::string("(pick-up a)\n(stack a\0 b)\n", 25), "p.txt"); }, 2, 9,
+      "invalid byte 0x00");
+  test::expect_error_at([] { parse_plan("(pick-up \xe2\x82\xac)\n", "p.txt"); }, 1, 10,
+                        "non-ASCII character U+20AC");
+  EXPECT_EQ(parse_plan("(pick-up a) ; caf\xc3\xa9 \xff\n", "p.txt").size(), 1u);
 }
 
 TEST(ValidatePlan, ValidBlocksPlan) {
