@@ -660,6 +660,7 @@ class ProblemParser : public ParserBase {
     const SExpr& pn = def.items[1];
     if (pn.items.size() != 2) fail(pn.pos, "expected '(problem NAME)'");
     p_.name = expect_symbol(pn.items[1], "the problem name");
+    p_.init_pos = def.pos;
 
     using Handler = void (ProblemParser::*)(const SExpr&);
     static const std::map<std::string, Handler> kSections = {
@@ -735,6 +736,7 @@ class ProblemParser : public ParserBase {
   }
 
   void parse_init(const SExpr& sec) {
+    p_.init_pos = sec.pos;
     Scope none;
     std::vector<TypedName> no_slots;
     none.slots = &no_slots;

@@ -203,8 +203,11 @@ class Validator {
       if (it == p_.function_values.end()) {
         std::string s = "(" + d_.functions[ct.function].name;
         for (ObjectId o : args) s += " " + p_.objects[o].name;
-        throw Error(SourceLocation{p_.file, 0, 0, ""},
-                    "cost " + s + ") of action '" + a.name + "' is not defined in :init");
+        // Where the value is missing, and where the action asks for it.
+        throw Error(SourceLocation{p_.file, p_.init_pos.line, p_.init_pos.column, ""},
+                    "cost " + s + ") of action '" + a.name + "' (" + d_.file + ":" +
+                        std::to_string(ct.pos.line) + ":" + std::to_string(ct.pos.column) +
+                        ") is not defined in :init");
       }
       cost += it->second;
     }

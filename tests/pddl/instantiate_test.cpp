@@ -447,6 +447,27 @@ TEST(Instantiate, MissingCostValueIsAnError) {
     FAIL() << "expected an error for the undefined (len x x)";
   } catch (const Error& e) {
     EXPECT_NE(e.message().find("(len x x)"), std::string::npos) << e.what();
+    // At the problem's :init, where the value is missing, naming where the action asks for it.
+    EXPECT_EQ(e.where().file, "c1.pddl");
+    EXPECT_EQ(e.where().line, 1);
+    EXPECT_EQ(e.where().column, 49);
+    EXPECT_NE(e.message().find("action 'go' (c.pddl:4:51)"), std::string::npos) << e.what();
+  }
+  // Without an :init section the problem's define is the place.
+  const Domain d2 = parse_domain(R"((define (domain c) (:requirements :action-costs)
+    (:predicates (at ?x)) (:functions (total-cost) - number (len ?a ?b) - number)
+    (:action go :parameters (?a ?b) :effect (and (at ?b) (increase (total-cost) (len ?a ?b))))))",
+                                 "c.pddl");
+  const Problem p2 = parse_problem(
+      "\n (define (problem c2) (:domain c) (:objects x)\n (:goal (at x)) (:metric minimize "
+      "(total-cost)))",
+      "c2.pddl", d2);
+  try {
+    instantiate(d2, p2);
+    FAIL() << "expected an error for the undefined (len x x)";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().line, 2) << e.what();
+    EXPECT_EQ(e.where().column, 2) << e.what();
   }
 }
 

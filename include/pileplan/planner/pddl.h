@@ -148,6 +148,9 @@ struct Problem {
   std::vector<TypedName> goal_variables;  // slots bound by quantifiers in the goal
   Condition goal;
   bool minimize_total_cost = false;  // :metric minimize (total-cost)
+  // The '(' of the :init section (of the define when there is none), where messages about
+  // missing initial values point.
+  TextPos init_pos;
 
   int find_object(const std::string& name) const;  // -1 if absent
 };
