@@ -8,8 +8,10 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <new>
 #include <unordered_map>
 
+#include "budget.h"
 #include "normalise.h"
 #include "pileplan/error.h"
 
@@ -36,6 +38,22 @@ struct VecHash {
 };
 
 constexpr int kGoalPredicate = -1;  // the fresh fact of a disjunctive goal
+
+using detail::Budget;
+
+// Estimated bytes of one AtomTable entry with a key of n ints: the hash node with its copy
+// of the key, a bucket, and the key kept in the deque (each vector with its malloc header).
+constexpr std::size_t atom_bytes(std::size_t n) {
+  return 64 + 8 + 2 * Budget::vector_bytes(n, sizeof(int));
+}
+// A binding (action, params...) kept in a vector of vectors that may have doubled.
+constexpr std::size_t binding_bytes(std::size_t n) {
+  return 2 * 24 + Budget::vector_bytes(n, sizeof(int));
+}
+// Heap bytes of a string beyond its object (short strings live inside it).
+std::size_t string_heap_bytes(const std::string& s) {
+  return s.size() > 15 ? s.size() + 1 + 16 : 0;
+}
 
 // Ground atoms met during instantiation, numbered in the order they are met. Key: predicate
 // followed by the arguments.
@@ -82,7 +100,7 @@ bool only_atoms(const Condition& c) {
 
 class Instantiator {
  public:
-  Instantiator(const Domain& d, const Problem& p) : d_(d), p_(p) {}
+  Instantiator(const Domain& d, const Problem& p, Budget* budget) : d_(d), p_(p), budget_(budget) {}
 
   GroundTask run(InstantiateStats* stats) {
     setup();
@@ -96,6 +114,7 @@ class Instantiator {
       stats->facts = task.num_facts();
       stats->static_predicates = 0;
       for (bool s : static_) stats->static_predicates += s;
+      stats->estimated_bytes = budget_->peak_bytes();
     }
     return task;
   }
@@ -117,7 +136,13 @@ class Instantiator {
       static_[d_.uncertainty->predicate] = false;
       static_[d_.uncertainty->free_hand_predicate] = false;
     }
-    for (const GroundAtom& g : p_.init) init_.intern(key(g.predicate, g.args));
+    for (const auto& objs : objects_of_type_)
+      budget_->charge(Budget::vector_bytes(objs.size(), sizeof(ObjectId)));
+    for (const GroundAtom& g : p_.init) {
+      budget_->tick();
+      if (init_.intern(key(g.predicate, g.args)).second)
+        budget_->charge(atom_bytes(g.args.size() + 1));
+    }
     by_pred_.assign(d_.predicates.size(), {});
     by_arg_.assign(d_.predicates.size(), {});
     top_atoms_.assign(d_.actions.size(), {});
@@ -139,9 +164,11 @@ class Instantiator {
     }
     // Only predicates that joins look at are indexed by argument.
     for (std::size_t i = 0; i < d_.predicates.size(); ++i)
-      if (!triggers_[i].empty())
-        by_arg_[i].assign(d_.predicates[i].params.size(),
-                          std::vector<std::vector<int>>(p_.objects.size()));
+      if (!triggers_[i].empty()) {
+        const std::size_t arity = d_.predicates[i].params.size();
+        budget_->charge(arity * Budget::vector_bytes(p_.objects.size(), 24));
+        by_arg_[i].assign(arity, std::vector<std::vector<int>>(p_.objects.size()));
+      }
   }
 
   static std::vector<int> key(int pred, const std::vector<ObjectId>& args) {
@@ -168,6 +195,9 @@ class Instantiator {
 
   void reach(const std::vector<int>& k) {
     if (reached_.find(k) >= 0) return;
+    // The atom, its queue entry, and its entries in the join indexes (vectors that may have
+    // doubled: 2 ints per index entry).
+    budget_->charge(atom_bytes(k.size()) + sizeof(int) + 2 * sizeof(int) * k.size());
     reached_.intern(k);
     queue_.push_back(static_cast<int>(reached_.size()) - 1);
   }
@@ -197,6 +227,7 @@ class Instantiator {
     by_pred_[pred].push_back(f);
     for (std::size_t i = 1; i < k.size(); ++i) by_arg_[pred][i - 1][k[i]].push_back(f);
     for (const auto& [a, i] : triggers_[pred]) {
+      budget_->tick();
       const Action& act = d_.actions[a];
       current_slots_ = &act.variables;
       std::vector<ObjectId> b(act.variables.size(), -1);
@@ -278,6 +309,7 @@ class Instantiator {
     const std::size_t n = best_list->size();
     std::vector<int> bound;
     for (std::size_t idx = 0; idx < n; ++idx) {
+      budget_->tick();
       const int f = (*best_list)[idx];
       if (!unify(*atoms[best], reached_.key(f), b, &bound)) continue;
       join(a, done, ndone + 1, b);
@@ -295,6 +327,7 @@ class Instantiator {
     }
     const int slot = uncovered_[a][k];
     for (ObjectId o : objects_of_type_[act.variables[slot].type]) {
+      budget_->tick();
       b[slot] = o;
       enumerate_uncovered(a, k + 1, b);
     }
@@ -309,23 +342,29 @@ class Instantiator {
     k.push_back(a);
     k.insert(k.end(), b.begin(), b.begin() + d_.actions[a].num_parameters);
     if (join_decides_[a] || relaxed(d_.actions[a].precondition, true, b)) {
+      budget_->charge(binding_bytes(k.size()));
       reachable_.push_back(std::move(k));
       fire_effects(a, b);
-    } else {
+    } else if (relaxed(d_.actions[a].precondition, true, b, true)) {
+      budget_->charge(binding_bytes(k.size()));
       pending_.push_back(std::move(k));
     }
+    // Otherwise the precondition fails on static atoms or equality and never becomes true:
+    // the binding is not kept.
   }
 
   // Truth in the relaxed state: fluent atoms are true when reached and their negations are
-  // always true; static atoms and equality are exact.
-  bool relaxed(const Condition& c, bool positive, std::vector<ObjectId>& b) const {
+  // always true; static atoms and equality are exact. `optimistic` takes every fluent atom as
+  // true: false then means false in every state the exploration can reach.
+  bool relaxed(const Condition& c, bool positive, std::vector<ObjectId>& b,
+               bool optimistic = false) const {
     using K = Condition::Kind;
     switch (c.kind) {
       case K::True:
         return positive;
       case K::Atom: {
         const bool is_static = static_[c.atom.predicate];
-        if (!positive && !is_static) return true;
+        if (!is_static && (!positive || optimistic)) return true;
         scratch_.assign(1, c.atom.predicate);
         for (const Term& t : c.atom.args)
           scratch_.push_back(t.kind == Term::Kind::Variable ? b[t.index] : t.index);
@@ -339,21 +378,24 @@ class Instantiator {
         return (val(c.atom.args[0]) == val(c.atom.args[1])) == positive;
       }
       case K::Not:
-        return relaxed(c.children[0], !positive, b);
+        return relaxed(c.children[0], !positive, b, optimistic);
       case K::And:
       case K::Or: {
         const bool all = (c.kind == K::And) == positive;
         for (const Condition& ch : c.children)
-          if (relaxed(ch, positive, b) != all) return !all;
+          if (relaxed(ch, positive, b, optimistic) != all) return !all;
         return all;
       }
       case K::Imply:
-        if (positive) return relaxed(c.children[0], false, b) || relaxed(c.children[1], true, b);
-        return relaxed(c.children[0], true, b) && relaxed(c.children[1], false, b);
+        if (positive)
+          return relaxed(c.children[0], false, b, optimistic) ||
+                 relaxed(c.children[1], true, b, optimistic);
+        return relaxed(c.children[0], true, b, optimistic) &&
+               relaxed(c.children[1], false, b, optimistic);
       case K::Exists:
       case K::Forall: {
         const bool all = (c.kind == K::Forall) == positive;
-        const bool r = quantified(c, 0, positive, b, all);
+        const bool r = quantified(c, 0, positive, b, all, optimistic);
         for (int s : c.variables) b[s] = -1;
         return r;
       }
@@ -362,12 +404,13 @@ class Instantiator {
   }
 
   bool quantified(const Condition& c, std::size_t k, bool positive, std::vector<ObjectId>& b,
-                  bool all) const {
-    if (k == c.variables.size()) return relaxed(c.children[0], positive, b);
+                  bool all, bool optimistic) const {
+    if (k == c.variables.size()) return relaxed(c.children[0], positive, b, optimistic);
     const int slot = c.variables[k];
     for (ObjectId o : objects_of_type_[(*current_slots_)[slot].type]) {
+      budget_->tick();
       b[slot] = o;
-      if (quantified(c, k + 1, positive, b, all) != all) return !all;
+      if (quantified(c, k + 1, positive, b, all, optimistic) != all) return !all;
     }
     return all;
   }
@@ -383,6 +426,7 @@ class Instantiator {
     if (k < eff.variables.size()) {
       const int slot = eff.variables[k];
       for (ObjectId o : objects_of_type_[d_.actions[a].variables[slot].type]) {
+        budget_->tick();
         b[slot] = o;
         fire_effect(a, e, k + 1, b);
       }
@@ -390,6 +434,8 @@ class Instantiator {
       return;
     }
     if (eff.condition.kind != Condition::Kind::True && !relaxed(eff.condition, true, b)) {
+      if (!relaxed(eff.condition, true, b, true)) return;  // can never fire
+      budget_->charge(binding_bytes(b.size()) + sizeof(PendingEffect));
       PendingEffect pe{a, e, b};
       pending_effects_.push_back(std::move(pe));
       return;
@@ -406,6 +452,7 @@ class Instantiator {
     bool progress = false;
     std::vector<std::vector<int>> still;
     for (std::vector<int>& k : pending_) {
+      budget_->tick();
       const int a = k[0];
       const Action& act = d_.actions[a];
       current_slots_ = &act.variables;
@@ -423,6 +470,7 @@ class Instantiator {
     std::vector<PendingEffect> effects = std::move(pending_effects_);
     pending_effects_.clear();
     for (PendingEffect& pe : effects) {
+      budget_->tick();
       const LiftedEffect& eff = d_.actions[pe.action].effects[pe.effect];
       current_slots_ = &d_.actions[pe.action].variables;
       if (relaxed(eff.condition, true, pe.binding)) {
@@ -446,7 +494,10 @@ class Instantiator {
     scratch_.assign(1, pred);
     scratch_.insert(scratch_.end(), args.begin(), args.end());
     int id = used_.find(scratch_);
-    if (id < 0) id = used_.intern(scratch_).first;
+    if (id < 0) {
+      budget_->charge(atom_bytes(scratch_.size()));
+      id = used_.intern(scratch_).first;
+    }
     return Literal{static_cast<FactId>(id), positive};
   }
 
@@ -459,6 +510,7 @@ class Instantiator {
     ctx.file = file;
     ctx.where = where;
     ctx.what = what;
+    ctx.budget = budget_;
     ctx.evaluate = [this, goal](int pred, const std::vector<ObjectId>& args,
                                 bool positive) -> AtomValue {
       if (static_[pred]) {
@@ -545,8 +597,22 @@ class Instantiator {
         if (possible) op.effects.push_back(std::move(eff));
       }
       simplify_effects(&op);
+      budget_->charge(operator_bytes(op));
       out->push_back(std::move(op));
     }
+  }
+
+  // Estimated bytes of an operator in the task: the object, its strings and vectors (the
+  // object itself twice: the operator vector may have doubled).
+  static std::size_t operator_bytes(const Operator& op) {
+    std::size_t n = 2 * sizeof(Operator) + string_heap_bytes(op.name) +
+                    Budget::vector_bytes(op.args.size(), sizeof(std::string)) +
+                    Budget::vector_bytes(op.precondition.size(), sizeof(Literal)) +
+                    Budget::vector_bytes(op.effects.size(), sizeof(Effect));
+    for (const std::string& a : op.args) n += string_heap_bytes(a);
+    for (const Effect& e : op.effects)
+      if (!e.conditions.empty()) n += Budget::vector_bytes(e.conditions.size(), sizeof(Literal));
+    return n;
   }
 
   void ground_effect(const LiftedEffect& e, std::size_t k, std::vector<ObjectId>& b,
@@ -554,6 +620,9 @@ class Instantiator {
     if (k < e.variables.size()) {
       const int slot = e.variables[k];
       for (ObjectId o : objects_of_type_[(*ctx.slots)[slot].type]) {
+        budget_->tick();
+        // The effects of one binding are held until its operators are built.
+        budget_->check_transient(out->capacity() * sizeof(GEffect));
         b[slot] = o;
         ground_effect(e, k + 1, b, ctx, out);
       }
@@ -621,9 +690,13 @@ class Instantiator {
                                  "effect condition of action '" + act.name + "'", false));
     }
     std::vector<Operator> ops;
+    // Operator objects are charged per operator (operator_bytes); reserving is checked first.
+    budget_->check_transient(reachable_.size() * sizeof(Operator));
     ops.reserve(reachable_.size());
-    for (const std::vector<int>& k : reachable_)
+    for (const std::vector<int>& k : reachable_) {
+      budget_->tick();
       build_operators(k[0], std::vector<ObjectId>(k.begin() + 1, k.end()), &ops);
+    }
 
     std::vector<ObjectId> gb(p_.goal_variables.size(), -1);
     current_slots_ = &p_.goal_variables;
@@ -650,9 +723,12 @@ class Instantiator {
 
     // Every reached fluent atom is a fact, whether an operator mentions it or not.
     for (std::size_t f = 0; f < reached_.size(); ++f) {
+      budget_->tick();
       const std::vector<int>& k = reached_.key(static_cast<int>(f));
-      if (!static_[k[0]]) used_.intern(k);
+      if (!static_[k[0]] && used_.intern(k).second) budget_->charge(atom_bytes(k.size()));
     }
+    // The renumbering below: order and new ids, then the task's names and initial state.
+    budget_->charge(used_.size() * (sizeof(int) + sizeof(FactId)));
 
     // Renumber: facts ordered by predicate, then arguments; the goal fact last.
     std::vector<int> order(used_.size());
@@ -677,6 +753,9 @@ class Instantiator {
       std::string name = "(" + d_.predicates[k[0]].name;
       for (std::size_t j = 1; j < k.size(); ++j) name += " " + p_.objects[k[j]].name;
       task.fact_names.push_back(name + ")");
+      budget_->charge(2 * sizeof(std::string) + string_heap_bytes(task.fact_names.back()) +
+                      sizeof(FactId));
+      budget_->tick();
       if (init_.find(k) >= 0) task.initial.push_back(static_cast<FactId>(i));
     }
     auto renumber = [&](std::vector<Literal>& ls) {
@@ -686,6 +765,7 @@ class Instantiator {
       });
     };
     for (Operator& op : ops) {
+      budget_->tick();
       renumber(op.precondition);
       for (Effect& e : op.effects) {
         e.literal.fact = new_id[e.literal.fact];
@@ -703,6 +783,7 @@ class Instantiator {
   std::vector<std::vector<ObjectId>> objects_of_type_;
   const Domain& d_;
   const Problem& p_;
+  Budget* budget_;  // a pointer: const members (relaxed()) tick it too
   std::vector<bool> static_;
   AtomTable init_;
   AtomTable reached_;
@@ -735,9 +816,17 @@ class Instantiator {
 
 }  // namespace
 
-GroundTask instantiate(const Domain& d, const Problem& p, InstantiateStats* stats) {
+GroundTask instantiate(const Domain& d, const Problem& p, InstantiateStats* stats,
+                       const InstantiateLimits& limits) {
   const auto start = std::chrono::steady_clock::now();
-  GroundTask task = Instantiator(d, p).run(stats);
+  detail::Budget budget(limits);
+  GroundTask task;
+  try {
+    task = Instantiator(d, p, &budget).run(stats);
+  } catch (const std::bad_alloc&) {
+    // The estimate stayed under the limit (or there was none) but the allocator gave up.
+    throw LimitReached(PlanStatus::kMemoryLimit, "instantiation ran out of memory");
+  }
   if (stats)
     stats->seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "budget.h"
 #include "pileplan/error.h"
 
 namespace pileplan::planner::detail {
@@ -129,6 +130,7 @@ class Converter {
     const int slot = c.variables[k];
     const TypeId t = binding_type(slot);
     for (ObjectId o : (*ctx_.objects_of_type)[t]) {
+      tick();
       b[slot] = o;
       if (!quantify(c, k + 1, positive, b, conj, acc)) return false;
     }
@@ -143,28 +145,45 @@ class Converter {
       for (Conjunction& c : d) acc.push_back(std::move(c));
       canonical(acc);
       check(acc);
+      check_memory(acc);
       return !(acc.size() == 1 && acc[0].empty());
     }
     if (d.size() == 1) {
       // The common case (one literal or a conjunction): extend every disjunct in place.
       std::erase_if(acc, [&](Conjunction& x) {
+        tick();
         x.insert(x.end(), d[0].begin(), d[0].end());
         return !canonical(x);
       });
       canonical(acc);
+      check_memory(acc);
       return !acc.empty();
     }
     Dnf out;
     for (const Conjunction& x : acc)
       for (const Conjunction& y : d) {
+        tick();
         Conjunction z = x;
         z.insert(z.end(), y.begin(), y.end());
         if (canonical(z)) out.push_back(std::move(z));
         check(out);
       }
     canonical(out);
+    check_memory(out);
     acc = std::move(out);
     return !acc.empty();
+  }
+
+  void tick() const {
+    if (ctx_.budget) ctx_.budget->tick();
+  }
+  // A normal form is held only while its operator is built: checked against the memory
+  // limit, not charged. Linear in the disjuncts, as is the combination that produced them.
+  void check_memory(const Dnf& d) const {
+    if (!ctx_.budget) return;
+    std::size_t bytes = Budget::vector_bytes(d.size(), sizeof(Conjunction));
+    for (const Conjunction& c : d) bytes += Budget::vector_bytes(c.size(), sizeof(Literal));
+    ctx_.budget->check_transient(bytes);
   }
 
   void check(const Dnf& d) const {

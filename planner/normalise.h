@@ -28,6 +28,8 @@ struct AtomValue {
 using AtomEvaluator =
     std::function<AtomValue(int predicate, const std::vector<ObjectId>& args, bool positive)>;
 
+class Budget;  // budget.h
+
 // Disjunct limit; beyond it the condition is rejected (an Error at `where`).
 inline constexpr std::size_t kMaxDisjuncts = 4096;
 
@@ -38,7 +40,8 @@ struct DnfContext {
   AtomEvaluator evaluate;
   std::string file;  // for the disjunct-limit error
   TextPos where;
-  std::string what;  // e.g. "precondition of action 'stop'"
+  std::string what;          // e.g. "precondition of action 'stop'"
+  Budget* budget = nullptr;  // ticked and checked while expanding; nullptr: unlimited
 };
 
 // `binding` maps slots to objects (-1 = unbound); quantifiers bind their slots temporarily.

@@ -60,7 +60,9 @@ struct TaskSource {
   double seconds = 0;  // time spent building the task
 };
 
-TaskSource load_pddl_task(const PlanOptions& o) {
+// `start`: when the run began, which --time-limit counts from. Instantiation throws
+// planner::LimitReached at the limits.
+TaskSource load_pddl_task(const PlanOptions& o, Clock::time_point start) {
   TaskSource src;
   const auto t0 = Clock::now();
   const planner::Domain domain = planner::load_domain(o.domain);
@@ -68,7 +70,10 @@ TaskSource load_pddl_task(const PlanOptions& o) {
   const double parse = seconds_since(t0);
   const auto t1 = Clock::now();
   planner::InstantiateStats is;
-  src.task = planner::instantiate(domain, problem, &is);
+  planner::InstantiateLimits limits;
+  if (o.time_limit > 0) limits.time_limit_seconds = o.time_limit - seconds_since(start);
+  limits.memory_limit_bytes = o.memory_limit * std::size_t{1024} * 1024;
+  src.task = planner::instantiate(domain, problem, &is, limits);
   const double inst = seconds_since(t1);
   src.seconds = seconds_since(t0);
   src.stats["parse_seconds"] = parse;
@@ -80,7 +85,7 @@ TaskSource load_pddl_task(const PlanOptions& o) {
 
 // The pile scene as a task: support analysis gives the facts, the grounding plugin the objects
 // and the feasibility of safe bimanual variants.
-TaskSource load_scene_task(const PlanOptions& o) {
+TaskSource load_scene_task(const PlanOptions& o, Clock::time_point /*start*/) {
   TaskSource src;
   const auto t0 = Clock::now();
   const planner::Domain domain = planner::load_domain(o.domain);
@@ -177,7 +182,7 @@ std::string format_scene_plan(const GroundTask& task, const PlanResult& r,
   return out.str();
 }
 
-int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&)) {
+int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&, Clock::time_point)) {
   const auto start = Clock::now();
   try {
     planner::parse_search_config(o.search);
@@ -187,14 +192,23 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&)) {
   }
   const double time_limit =
       o.time_limit > 0 ? o.time_limit : std::numeric_limits<double>::infinity();
-  TaskSource src = load(o);
+  PlanResult r;
+  r.config = planner::parse_search_config(o.search).canonical;
+  TaskSource src;
+  bool stopped_early = false;  // a limit was reached while building the task
+  try {
+    src = load(o, start);
+  } catch (const planner::LimitReached& e) {
+    r.status = e.status();
+    stopped_early = true;
+  }
   const GroundTask& task = src.task;
   std::size_t auxiliary = 0;
   for (const auto& op : task.operators) auxiliary += op.auxiliary ? 1 : 0;
 
-  PlanResult r;
-  r.config = planner::parse_search_config(o.search).canonical;
-  if (seconds_since(start) >= time_limit) {
+  if (stopped_early) {
+    // The statistics below report an empty task.
+  } else if (seconds_since(start) >= time_limit) {
     r.status = PlanStatus::kTimeLimit;  // the front end used up the time
   } else {
     planner::SearchOptions so;
@@ -284,13 +298,16 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&)) {
       std::cerr << "pileplan plan: search failed without a plan\n";
       break;
     case PlanStatus::kTimeLimit:
-      std::cerr << "pileplan plan: time limit of " << o.time_limit << " s reached\n";
+      std::cerr << "pileplan plan: time limit of " << o.time_limit << " s reached"
+                << (stopped_early ? " while instantiating the task" : "") << "\n";
       break;
     case PlanStatus::kMemoryLimit:
       if (o.memory_limit > 0)
-        std::cerr << "pileplan plan: memory limit of " << o.memory_limit << " MB reached\n";
+        std::cerr << "pileplan plan: memory limit of " << o.memory_limit << " MB reached"
+                  << (stopped_early ? " while instantiating the task" : "") << "\n";
       else
-        std::cerr << "pileplan plan: out of memory\n";
+        std::cerr << "pileplan plan: out of memory"
+                  << (stopped_early ? " while instantiating the task" : "") << "\n";
       break;
   }
   return planner::exit_code(r.status);
@@ -336,7 +353,8 @@ void register_plan(CLI::App& app, CommandTable& table) {
   sub->add_option("--plan-file", o->plan_file, "write the plan here instead of stdout");
   sub->add_option("--time-limit", o->time_limit, "seconds for the whole run (exit code 12)")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--memory-limit", o->memory_limit, "megabytes for the search (exit code 13)")
+  sub->add_option("--memory-limit", o->memory_limit,
+                  "megabytes for instantiation and for the search (exit code 13)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--stats", o->stats_file, "write statistics as JSON here instead of stderr");
   table.add(sub, [o]() {

@@ -15,19 +15,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const Domain domain = parse_domain(parts[0], "domain.pddl");
     if (parts.size() < 2) return 0;
     const Problem problem = parse_problem(parts[1], "problem.pddl", domain);
-    // Keep runs short: instantiation is exponential in the action arity. Known finding 7 of
-    // docs/fuzzing.md: it also ignores every limit, so tasks with more than 10^8 bindings of one
-    // action are not instantiated (tests/fuzz/findings/pddl/ holds such inputs).
-    if (problem.objects.size() > 40) return 0;
-    for (const Action& a : domain.actions) {
-      double bindings = 1;
-      for (int i = 0; i < a.num_parameters; ++i)
-        bindings *= static_cast<double>(problem.objects.size());
-      if (bindings > 1e8) return 0;
-    }
-    (void)instantiate(domain, problem);
+    // Instantiation is exponential in the action arity; the limits keep every input short
+    // (and check that instantiation honours them: a run past them is a libFuzzer timeout or
+    // out-of-memory report).
+    InstantiateLimits limits;
+    limits.time_limit_seconds = 0.25;
+    limits.memory_limit_bytes = std::size_t{64} << 20;
+    (void)instantiate(domain, problem, nullptr, limits);
   } catch (const pileplan::Error&) {
     // Rejected input: the expected outcome for most fuzz inputs.
+  } catch (const LimitReached&) {
+    // A valid task too large for the limits.
   }
   return 0;
 }

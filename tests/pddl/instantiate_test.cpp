@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <set>
+#include <type_traits>
 
 #include "pddl_test_util.h"
 #include "pileplan/planner/instantiate.h"
@@ -501,6 +503,121 @@ TEST(Instantiate, EveryIpcProblemParses) {
     }
   }
   EXPECT_EQ(problems, 526u);
+}
+
+// --- limits ----------------------------------------------------------------------------------
+
+// One action of `params` parameters whose precondition is `pre` (over ?x1 ... ?xN), and a
+// problem of `objects` objects: objects^params bindings to enumerate.
+Domain wide_domain(int params, const std::string& pre) {
+  std::string ps;
+  for (int i = 1; i <= params; ++i) ps += " ?x" + std::to_string(i);
+  return parse_domain(
+      "(define (domain wide) (:requirements :adl)\n"
+      "  (:predicates (p ?x) (q ?x))\n"
+      "  (:action a :parameters (" +
+          ps + ") :precondition " + pre + " :effect (and (p ?x1) (q ?x1))))",
+      "wide.pddl");
+}
+Problem objects_problem(const Domain& d, int objects) {
+  std::string os;
+  for (int i = 1; i <= objects; ++i) os += " o" + std::to_string(i);
+  return parse_problem(
+      "(define (problem w) (:domain wide) (:objects" + os + ") (:init) (:goal (p o1)))", "w.pddl",
+      d);
+}
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// Runs instantiate() under `limits`, expecting it to stop with `status` within `within` s.
+void expect_stop(const Domain& d, const Problem& p, const InstantiateLimits& limits,
+                 PlanStatus status, double within) {
+  const auto t0 = Clock::now();
+  try {
+    instantiate(d, p, nullptr, limits);
+    ADD_FAILURE() << "instantiation was expected to stop at a limit";
+  } catch (const LimitReached& e) {
+    EXPECT_EQ(e.status(), status) << e.what();
+  }
+  EXPECT_LT(seconds_since(t0), within);
+}
+
+static_assert(!std::is_base_of_v<Error, LimitReached>, "a limit is no input error");
+
+// Finding 7 of docs/fuzzing.md: 20^7 bindings, each relaxed-reachable (inequality and a
+// negative literal only), ran for minutes into gigabytes under any limit.
+TEST(InstantiateLimits, TimeLimitStopsABindingBlowUp) {
+  const Domain d = wide_domain(7, "(and (not (= ?x1 ?x2)) (not (p ?x3)))");
+  const Problem p = objects_problem(d, 20);
+  InstantiateLimits limits;
+  limits.time_limit_seconds = 0.3;
+  expect_stop(d, p, limits, PlanStatus::kTimeLimit, 0.3 + 0.7);
+}
+
+TEST(InstantiateLimits, TimeLimitStopsBindingsThatAreNeverTrue) {
+  // 20^8 bindings, all rejected by equality: nothing is stored, the enumeration is the cost.
+  const Domain d = wide_domain(8, "(not (= ?x1 ?x1))");
+  const Problem p = objects_problem(d, 20);
+  InstantiateLimits limits;
+  limits.time_limit_seconds = 0.3;
+  limits.memory_limit_bytes = std::size_t{16} << 20;
+  expect_stop(d, p, limits, PlanStatus::kTimeLimit, 0.3 + 0.7);
+}
+
+TEST(InstantiateLimits, TimeLimitStopsAQuantifierExpansion) {
+  // One binding whose precondition quantifies over 20^7 tuples, all true.
+  const Domain d = wide_domain(1, "(forall (?a ?b ?c ?e ?f ?g ?h) (not (q ?h)))");
+  const Problem p = objects_problem(d, 20);
+  InstantiateLimits limits;
+  limits.time_limit_seconds = 0.3;
+  expect_stop(d, p, limits, PlanStatus::kTimeLimit, 0.3 + 0.7);
+}
+
+TEST(InstantiateLimits, MemoryLimitStopsABindingBlowUp) {
+  const Domain d = wide_domain(7, "(and (not (= ?x1 ?x2)) (not (p ?x3)))");
+  const Problem p = objects_problem(d, 20);
+  InstantiateLimits limits;
+  limits.memory_limit_bytes = std::size_t{32} << 20;
+  expect_stop(d, p, limits, PlanStatus::kMemoryLimit, 10.0);
+}
+
+TEST(InstantiateLimits, NoTimeLeftStopsAtOnce) {
+  const Domain d = load_domain(test::ipc("blocks/domain.pddl"));
+  const Problem p = load_problem(test::ipc("blocks/probBLOCKS-4-0.pddl"), d);
+  InstantiateLimits limits;
+  limits.time_limit_seconds = 0;
+  expect_stop(d, p, limits, PlanStatus::kTimeLimit, 0.5);
+}
+
+// The memory estimate depends on the task only: a limit of exactly the reported estimate lets
+// the task through with the same result, one byte less stops it, on every run.
+TEST(InstantiateLimits, MemoryEstimateIsDeterministic) {
+  for (const auto& [dir, file] :
+       std::vector<std::pair<std::string, std::string>>{{"logistics00", "probLOGISTICS-5-0.pddl"},
+                                                        {"miconic-simpleadl", "s3-0.pddl"},
+                                                        {"depot", "p01.pddl"}}) {
+    SCOPED_TRACE(dir + "/" + file);
+    const Domain d = load_domain(test::ipc(dir + "/domain.pddl"));
+    const Problem p = load_problem(test::ipc(dir + "/" + file), d);
+    InstantiateStats s1, s2;
+    const GroundTask unlimited = instantiate(d, p, &s1);
+    instantiate(d, p, &s2);
+    ASSERT_GT(s1.estimated_bytes, 0u);
+    EXPECT_EQ(s1.estimated_bytes, s2.estimated_bytes);
+    InstantiateLimits limits;
+    limits.time_limit_seconds = 60;
+    limits.memory_limit_bytes = s1.estimated_bytes;
+    const GroundTask limited = instantiate(d, p, nullptr, limits);
+    EXPECT_EQ(limited.fact_names, unlimited.fact_names);
+    ASSERT_EQ(limited.operators.size(), unlimited.operators.size());
+    for (std::size_t i = 0; i < limited.operators.size(); ++i)
+      EXPECT_EQ(limited.operators[i].ipc_string(), unlimited.operators[i].ipc_string());
+    limits.memory_limit_bytes = s1.estimated_bytes - 1;
+    expect_stop(d, p, limits, PlanStatus::kMemoryLimit, 10.0);
+  }
 }
 
 }  // namespace

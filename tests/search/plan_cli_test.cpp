@@ -1,7 +1,15 @@
 // The `pileplan plan` command: plan output, plan and statistics files, exit codes.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <fcntl.h>
+#include <chrono>
 #include <fstream>
+#include <thread>
+#include <vector>
 
 #include "../common/run_cli.h"
 #include "../common/test_paths.h"
@@ -105,6 +113,160 @@ TEST(PlanCommand, ExitCodes) {
   EXPECT_EQ(run_cli("plan --domain /nonexistent.pddl --problem /nonexistent2.pddl", "plan_input")
                 .exit_code,
             3);
+}
+
+// --- limits during instantiation -------------------------------------------------------------
+
+// A run of the program with what the kernel measured: wall-clock time and peak resident size.
+struct MeasuredRun {
+  int exit_code = -1;  // -1: killed (by a signal, or by us at the deadline)
+  double seconds = 0;
+  long max_rss_mb = 0;
+  std::string err;
+};
+
+// Runs pileplan with `args` (no shell), killing it after `deadline` seconds; the address space
+// is capped at `max_address_mb` so that a broken limit cannot take the machine's memory.
+MeasuredRun run_measured(const std::vector<std::string>& args, double deadline, long max_address_mb,
+                         const std::string& tag) {
+  const std::string err_path = ::testing::TempDir() + "pileplan_" + tag + ".err";
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const rlimit as{static_cast<rlim_t>(max_address_mb) << 20, static_cast<rlim_t>(max_address_mb)
+                                                                   << 20};
+    setrlimit(RLIMIT_AS, &as);
+    const int null = open("/dev/null", O_WRONLY);
+    const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(null, 1);
+    dup2(err, 2);
+    std::vector<char*> argv;
+    const std::string bin = pileplan::test::pileplan_binary();
+    argv.push_back(const_cast<char*>(bin.c_str()));
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(bin.c_str(), argv.data());
+    _exit(127);
+  }
+  MeasuredRun r;
+  int status = 0;
+  rusage ru{};
+  while (true) {
+    const pid_t w = wait4(pid, &status, WNOHANG, &ru);
+    if (w == pid) break;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > deadline) {
+      kill(pid, SIGKILL);
+      wait4(pid, &status, 0, &ru);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  r.max_rss_mb = ru.ru_maxrss / 1024;  // kilobytes on Linux
+  r.err = slurp(err_path);
+  return r;
+}
+
+// Finding 7 of docs/fuzzing.md: one action of 7 parameters constrained only by an inequality and
+// a negative literal; all 20^7 bindings are relaxed-reachable.
+const char* kFreeDomain = R"((define (domain free)
+  (:requirements :strips :negative-preconditions :equality)
+  (:predicates (p ?x))
+  (:action a :parameters (?x1 ?x2 ?x3 ?x4 ?x5 ?x6 ?x7)
+    :precondition (and (not (= ?x1 ?x2)) (not (p ?x3)))
+    :effect (p ?x1))))";
+// 20^8 bindings that equality rejects: pure enumeration time, nothing stored.
+const char* kNeverDomain = R"((define (domain free)
+  (:requirements :strips :negative-preconditions :equality)
+  (:predicates (p ?x))
+  (:action a :parameters (?x1 ?x2 ?x3 ?x4 ?x5 ?x6 ?x7 ?x8)
+    :precondition (not (= ?x1 ?x1))
+    :effect (p ?x1))))";
+const char* kFreeProblem = R"((define (problem free-20) (:domain free)
+  (:objects o1 o2 o3 o4 o5 o6 o7 o8 o9 o10 o11 o12 o13 o14 o15 o16 o17 o18 o19 o20)
+  (:init)
+  (:goal (p o1))))";
+
+std::vector<std::string> plan_args(const char* domain, const char* tag) {
+  return {"plan", "--domain", write_temp(std::string(tag) + "_domain.pddl", domain), "--problem",
+          write_temp("free_problem.pddl", kFreeProblem)};
+}
+
+// The program on a tiny task: its start-up time and resident size (the shared libraries it
+// loads), measured once, so that the bounds below count only what the task adds.
+const MeasuredRun& baseline() {
+  static const MeasuredRun r = [] {
+    MeasuredRun best;
+    for (int i = 0; i < 2; ++i) {  // the faster of two: the first may load files from disk
+      const MeasuredRun m = run_measured({"plan", "--domain", ipc("blocks/domain.pddl"),
+                                          "--problem", ipc("blocks/probBLOCKS-4-0.pddl")},
+                                         60, 8192, "baseline");
+      EXPECT_EQ(m.exit_code, 0) << m.err;
+      if (i == 0 || m.seconds < best.seconds) best = m;
+    }
+    return best;
+  }();
+  return r;
+}
+
+// Slack for a loaded machine and sanitizer builds; before the fix these runs did not end.
+constexpr double kStopMarginSeconds = 2.0;
+constexpr long kRssMarginMb = 24;
+
+TEST(PlanCommand, InstantiationStopsAtTheTimeLimit) {
+  const MeasuredRun& base = baseline();
+  auto args = plan_args(kNeverDomain, "never");
+  args.insert(args.end(), {"--time-limit", "1"});
+  const MeasuredRun r = run_measured(args, 60, 2048, "inst_time");
+  EXPECT_EQ(r.exit_code, 12) << r.err;
+  EXPECT_NE(r.err.find("time limit of 1 s reached while instantiating the task"), std::string::npos)
+      << r.err;
+  EXPECT_GE(r.seconds, 1.0);
+  EXPECT_LT(r.seconds, base.seconds + 1.0 + kStopMarginSeconds);
+  // Rejected bindings are not kept: nothing grows.
+  EXPECT_LT(r.max_rss_mb, base.max_rss_mb + kRssMarginMb);
+}
+
+TEST(PlanCommand, InstantiationStopsAtTheMemoryLimit) {
+  const MeasuredRun& base = baseline();
+  auto args = plan_args(kFreeDomain, "free");
+  args.insert(args.end(), {"--memory-limit", "100"});
+  // The address-space cap is far above the limit (and the ~110 MB the libraries map): the
+  // limit, not the cap, has to stop it.
+  const MeasuredRun r = run_measured(args, 60, 2048, "inst_mem");
+  EXPECT_EQ(r.exit_code, 13) << r.err;
+  EXPECT_NE(r.err.find("memory limit of 100 MB reached while instantiating the task"),
+            std::string::npos)
+      << r.err;
+  EXPECT_LT(r.max_rss_mb, base.max_rss_mb + 100 + kRssMarginMb);
+  EXPECT_LT(r.seconds, base.seconds + 10.0);
+}
+
+TEST(PlanCommand, InstantiationStopsAtWhicheverLimitComesFirst) {
+  const MeasuredRun& base = baseline();
+  // The same blow-up with a time limit that comes first and a memory limit that comes first.
+  const auto args = plan_args(kFreeDomain, "free");
+  auto timed = args;
+  timed.insert(timed.end(), {"--time-limit", "0.5", "--memory-limit", "2000"});
+  const MeasuredRun t = run_measured(timed, 60, 4096, "inst_both_time");
+  EXPECT_EQ(t.exit_code, 12) << t.err;
+  EXPECT_LT(t.seconds, base.seconds + 0.5 + kStopMarginSeconds);
+  EXPECT_LT(t.max_rss_mb, base.max_rss_mb + 2000 + kRssMarginMb);
+  auto capped = args;
+  capped.insert(capped.end(), {"--time-limit", "60", "--memory-limit", "50"});
+  const MeasuredRun m = run_measured(capped, 60, 2048, "inst_both_mem");
+  EXPECT_EQ(m.exit_code, 13) << m.err;
+  EXPECT_LT(m.max_rss_mb, base.max_rss_mb + 50 + kRssMarginMb);
+  EXPECT_LT(m.seconds, base.seconds + 10.0);
+}
+
+TEST(PlanCommand, LimitsLeaveSmallTasksAlone) {
+  const CliResult r =
+      run_cli("plan --domain " + ipc("blocks/domain.pddl") + " --problem " +
+                  ipc("blocks/probBLOCKS-4-0.pddl") + " --time-limit 30 --memory-limit 50",
+              "plan_small_limits");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
 TEST(PlanCommand, SameInputSamePlan) {
