@@ -19,8 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // (and check that instantiation honours them: a run past them is a libFuzzer timeout or
     // out-of-memory report).
     InstantiateLimits limits;
-    limits.time_limit_seconds = 0.25;
-    limits.memory_limit_bytes = std::size_t{64} << 20;
+    limits.time_limit_seconds = 0.05;
+    limits.memory_limit_bytes = std::size_t{32} << 20;
     (void)instantiate(domain, problem, nullptr, limits);
   } catch (const pileplan::Error&) {
     // Rejected input: the expected outcome for most fuzz inputs.
