@@ -21,8 +21,8 @@ struct SExpr {
 
 // Reads every top-level expression of `text`. Throws pileplan::Error on unbalanced
 // parentheses, nesting deeper than kMaxNesting, or a token byte that PDDL names cannot hold
-// (letters, digits and - _ ? : . + = < > * / only; comments may hold anything but a newline). `eof` receives the position just after the
-// last character (for "unexpected end of file" messages).
+// (letters, digits and - _ ? : . + = < > * / only; comments may hold any byte). `eof`
+// receives the position just after the last character (for "unexpected end of file" messages).
 std::vector<SExpr> read_sexprs(const std::string& text, const std::string& file,
                                TextPos* eof = nullptr);
 
