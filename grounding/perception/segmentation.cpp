@@ -3,7 +3,6 @@
 // Determinism: both run serially and keep their supervoxels in std::map / boost lists keyed by
 // label, and the octree's order depends only on the input order, which is fixed here by sorting
 // the candidate indices. No random numbers are drawn.
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/segmentation/lccp_segmentation.h>
@@ -11,9 +10,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <set>
 #include <string>
+#include <unordered_map>
+#include <utility>
 
 #include "pileplan/error.h"
 #include "pileplan/grounding/segmentation.h"
@@ -193,39 +195,55 @@ void attach_near_points(const PointCloud& cloud, std::vector<Segment>& segments,
   if (!(radius > 0) || !std::isfinite(radius)) {
     throw Error("attach_near_points: radius must be positive");
   }
-  auto tree_points = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  std::vector<std::size_t> owner;  // segment of each tree point
+  // Segment points in a hash grid of cells `radius` wide: a point's neighbours within radius lie
+  // in its 27 cells. The grid is only looked up, never iterated, and ties go to the smaller point
+  // index, so the hash order does not reach the result. (A k-d tree took 3× longer to build.)
+  const double cell = radius;
+  auto key = [cell](const Eigen::Vector3f& p, int dx, int dy, int dz) {
+    const auto c = [cell](float v, int d) {
+      return static_cast<std::int64_t>(std::floor(v / cell)) + d + (1 << 20);
+    };
+    return (c(p.x(), dx) << 42) ^ (c(p.y(), dy) << 21) ^ c(p.z(), dz);
+  };
+  std::unordered_map<std::int64_t, std::vector<std::pair<std::size_t, std::size_t>>> grid;
   std::vector<char> taken(cloud.points.size(), 0);
   for (std::size_t s = 0; s < segments.size(); ++s) {
     for (std::size_t i : segments[s].indices) {
       if (i >= cloud.points.size()) throw Error("attach_near_points: segment index out of range");
-      const auto& p = cloud.points[i];
-      tree_points->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-      owner.push_back(s);
+      if (!cloud.points[i].allFinite()) continue;
+      grid[key(cloud.points[i], 0, 0, 0)].emplace_back(i, s);
       taken[i] = 1;
     }
   }
-  if (tree_points->empty()) return;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(tree_points);
-  pcl::Indices nearest(1);
-  std::vector<float> sqr_distance(1);
-  const auto r2 = static_cast<float>(radius * radius);
-  bool added = false;
+  const double r2 = radius * radius;
+  std::vector<std::pair<std::size_t, std::size_t>> attached;  // (point, segment)
   for (std::size_t i : near_points) {
     if (i >= cloud.points.size()) throw Error("attach_near_points: point index out of range");
-    const auto& p = cloud.points[i];
+    const Eigen::Vector3f& p = cloud.points[i];
     if (taken[i] || !p.allFinite()) continue;
     taken[i] = 1;  // a duplicate in near_points is attached once
-    // Only against the segments' own points, not against points attached here, so that the
-    // result does not depend on the order of near_points.
-    if (tree.nearestKSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), 1, nearest, sqr_distance) == 1 &&
-        sqr_distance[0] <= r2) {
-      segments[owner[static_cast<std::size_t>(nearest[0])]].indices.push_back(i);
-      added = true;
+    // Against the segments' own points only, not those attached here, so that the order of
+    // near_points does not matter.
+    double best = r2;
+    std::size_t best_point = 0, best_segment = segments.size();
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find(key(p, dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (const auto& [j, s] : it->second) {
+            const double d2 = (cloud.points[j] - p).cast<double>().squaredNorm();
+            if (d2 < best || (d2 == best && best_segment < segments.size() && j < best_point)) {
+              best = d2, best_point = j, best_segment = s;
+            }
+          }
+        }
+      }
     }
+    if (best_segment < segments.size()) attached.emplace_back(i, best_segment);
   }
-  if (!added) return;
+  if (attached.empty()) return;
+  for (const auto& [i, s] : attached) segments[s].indices.push_back(i);
   for (Segment& s : segments) std::sort(s.indices.begin(), s.indices.end());
   std::sort(segments.begin(), segments.end(), [](const Segment& a, const Segment& b) {
     if (a.indices.empty() || b.indices.empty()) return !a.indices.empty() && b.indices.empty();

@@ -97,7 +97,10 @@ std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> pts) {
                                                 ext[4], ext[5], ext[6], ext[7]};
     std::erase_if(pts, [&](const Eigen::Vector2d& p) {
       for (int k = 0; k < 8; ++k) {
-        if (cross(oct[k], oct[(k + 1) % 8], p) <= 0) return false;
+        const auto& a = oct[k];
+        const auto& b = oct[(k + 1) % 8];
+        // Coinciding extremes (a corner that is extreme in two directions) make no edge.
+        if (a != b && cross(a, b, p) <= 0) return false;
       }
       return true;
     });

@@ -25,8 +25,9 @@ struct SegmentationParams {
   unsigned k_factor = 0;                // LCCP extended convexity (0 or 1)
   bool sanity_criterion = true;         // LCCP
   // Segments of at most this many supervoxels merge into their largest neighbour (LCCP's rule,
-  // done in label order here so that the result does not depend on heap addresses).
-  unsigned min_supervoxel_segment_size = 3;
+  // done in label order here so that the result does not depend on heap addresses). 4, not 3:
+  // a box side seen at a grazing angle (perception scene s04) otherwise stays a segment.
+  unsigned min_supervoxel_segment_size = 4;
   std::size_t min_points = 100;         // segments with fewer points are dropped
 };
 

@@ -20,6 +20,7 @@ struct TablePlaneParams {
   int max_planes = 4;                // planes tried, largest first, until one is horizontal-ish
   double min_inlier_fraction = 0.05; // of the finite points; below: "no plane"
   double thickness = 0.02;           // m, of the static table box below the plane
+  // Seeds the RANSAC sampler (PCL's model-owned boost::mt19937, otherwise fixed at 12345).
   std::uint64_t seed = 1;
 };
 
@@ -30,12 +31,19 @@ struct TablePlane {
   // The world frame found from the plane: z = n, origin on the plane below the inliers'
   // centroid, x = the camera's viewing direction projected onto the plane.
   Eigen::Isometry3d world_from_cloud = Eigen::Isometry3d::Identity();
-  Object table;  // static box in that world frame, top face at z = 0, footprint = inliers' extent
+  // Static box in that world frame, top face at z = 0. Footprint: the minimum-area rectangle
+  // around the inliers' xy (not axis-aligned: a table seen at an angle to its edges keeps a
+  // tight box), its x axis the rectangle side closest to world x (yaw in (−45°, 45°]).
+  Object table;
 };
 
 // `up_in_cloud`: the up direction in the cloud's frame when known (multi-view input whose poses
-// give the world frame); otherwise the camera's −y axis (image up) serves as the hint. Throws
-// pileplan::Error("no table plane ...") when no plane passes the tests.
+// give the world frame); otherwise the camera's −y axis (image up) serves as the hint. Without
+// `up_in_cloud` the normal is first turned towards the camera (the origin) and the tilt test is
+// signed, so a wall behind the table fails it at any camera pitch; a camera pitched down by more
+// than max_tilt_deg (e.g. straight down) needs `up_in_cloud`. Each RANSAC plane is refitted by
+// least squares to its full-resolution inliers. Throws pileplan::Error("no table plane ...")
+// when no plane passes the tests, or for invalid parameters.
 TablePlane find_table_plane(const PointCloud& cloud, const TablePlaneParams& params = {},
                             const std::optional<Eigen::Vector3d>& up_in_cloud = std::nullopt);
 
