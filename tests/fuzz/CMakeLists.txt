@@ -3,12 +3,13 @@
 #    on the seed inputs under corpus/<name>/ and the regression inputs under regressions/<name>/;
 #  - with -DPILEPLAN_FUZZ=ON (clang): fuzz_<name>, a libFuzzer binary with ASan+UBSan
 #    (scripts/fuzz.sh builds and runs it; see docs/fuzzing.md).
-set(PILEPLAN_FUZZ_TARGETS pddl scene plan support_graph force_trace)
+set(PILEPLAN_FUZZ_TARGETS pddl scene plan support_graph force_trace point_cloud)
 set(fuzz_libs_pddl pileplan::planner)
 set(fuzz_libs_plan pileplan::planner)
 set(fuzz_libs_scene pileplan::grounding)
 set(fuzz_libs_support_graph pileplan::grounding)
 set(fuzz_libs_force_trace pileplan::grounding)
+set(fuzz_libs_point_cloud pileplan::perception)
 
 foreach(name IN LISTS PILEPLAN_FUZZ_TARGETS)
   add_executable(fuzz_${name}_replay fuzz_${name}.cpp replay_main.cpp)
