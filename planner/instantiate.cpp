@@ -682,7 +682,14 @@ class Instantiator {
   }
 
   GroundTask build() {
-    std::sort(reachable_.begin(), reachable_.end());
+    // This sort and the facts' below take as long as the task is large: their comparisons
+    // tick the clock too (an exception from a comparison leaves the vector valid, and the
+    // instantiator is dropped anyway).
+    std::sort(reachable_.begin(), reachable_.end(),
+              [this](const std::vector<int>& x, const std::vector<int>& y) {
+                budget_->tick();
+                return x < y;
+              });
     for (const Action& act : d_.actions) {
       pre_ctx_.push_back(context(&act.variables, d_.file, act.pos,
                                  "precondition of action '" + act.name + "'", false));
@@ -734,6 +741,7 @@ class Instantiator {
     std::vector<int> order(used_.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
     std::sort(order.begin(), order.end(), [&](int x, int y) {
+      budget_->tick();
       const std::vector<int>& kx = used_.key(x);
       const std::vector<int>& ky = used_.key(y);
       const bool gx = kx[0] == kGoalPredicate;
