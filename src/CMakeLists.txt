@@ -9,6 +9,7 @@ add_executable(pileplan
   cmd_plan.cpp
   cmd_validate.cpp
   cmd_render.cpp
+  cmd_perceive.cpp
 
 
 )

@@ -28,5 +28,6 @@ void register_correct(CLI::App& app, CommandTable& table);
 void register_plan(CLI::App& app, CommandTable& table);
 void register_validate(CLI::App& app, CommandTable& table);
 void register_render(CLI::App& app, CommandTable& table);
+void register_perceive(CLI::App& app, CommandTable& table);
 
 }  // namespace pileplan::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   cli::register_plan(app, table);
   cli::register_validate(app, table);
   cli::register_render(app, table);
+  cli::register_perceive(app, table);
 
   try {
     app.parse(argc, argv);

@@ -30,7 +30,9 @@ class StageTimer {
   Clock::time_point start_;
 };
 
-bool finite(const Eigen::Vector3f& p) { return p.allFinite(); }
+bool finite(const Eigen::Vector3f& p) {
+  return p.allFinite();
+}
 
 PointCloud transformed(const PointCloud& cloud, const Eigen::Isometry3d& t) {
   PointCloud out = cloud;
@@ -81,9 +83,15 @@ struct Footprint {
 Footprint bounds_of(const Object& o) {
   Eigen::Vector3d half = Eigen::Vector3d::Zero();
   switch (o.shape) {
-    case ShapeType::kBox: half = o.extents / 2; break;
-    case ShapeType::kCylinder: half = {o.radius, o.radius, o.height / 2}; break;
-    case ShapeType::kSphere: half = Eigen::Vector3d::Constant(o.radius); break;
+    case ShapeType::kBox:
+      half = o.extents / 2;
+      break;
+    case ShapeType::kCylinder:
+      half = {o.radius, o.radius, o.height / 2};
+      break;
+    case ShapeType::kSphere:
+      half = Eigen::Vector3d::Constant(o.radius);
+      break;
   }
   Footprint f;
   const Eigen::Isometry3d pose = o.pose();
@@ -97,9 +105,12 @@ Footprint bounds_of(const Object& o) {
 
 const char* id_prefix(ShapeType t) {
   switch (t) {
-    case ShapeType::kBox: return "box_";
-    case ShapeType::kCylinder: return "cyl_";
-    case ShapeType::kSphere: return "sph_";
+    case ShapeType::kBox:
+      return "box_";
+    case ShapeType::kCylinder:
+      return "cyl_";
+    case ShapeType::kSphere:
+      return "sph_";
   }
   return "obj_";
 }
@@ -114,8 +125,20 @@ Pose to_pose(const Eigen::Isometry3d& t) {
 // Segments → fitted objects, lowest segments first: a segment rests on the highest fitted
 // object (or the table) beneath its footprint, which is where a box seen only from above and a
 // standing cylinder are extruded down to.
-void fit_segments(PerceptionResult& r, const PointCloud& world_cloud,
-                  const Eigen::Vector3d& viewpoint, const PerceptionParams& params) {
+// Where the points of each view start in the cloud (the last entry is its size), with the
+// view's camera position in the fitting frame. One view: {0, size} and its camera.
+struct ViewRanges {
+  std::vector<std::size_t> start;
+  std::vector<Eigen::Vector3d> viewpoint;
+  std::size_t view_of(std::size_t i) const {
+    return static_cast<std::size_t>(std::upper_bound(start.begin(), start.end(), i) -
+                                    start.begin()) -
+           1;
+  }
+};
+
+void fit_segments(PerceptionResult& r, const PointCloud& world_cloud, const ViewRanges& views,
+                  const PerceptionParams& params) {
   struct Pending {
     std::size_t index;
     Footprint bounds;
@@ -123,12 +146,12 @@ void fit_segments(PerceptionResult& r, const PointCloud& world_cloud,
   std::vector<Pending> order;
   for (std::size_t s = 0; s < r.segments.size(); ++s) {
     Footprint f;
-    for (std::size_t i : r.segments[s].segment.indices)
-      f.add(world_cloud.points[i].cast<double>());
+    for (std::size_t i : r.segments[s].segment.indices) f.add(world_cloud.points[i].cast<double>());
     order.push_back({s, f});
   }
-  std::stable_sort(order.begin(), order.end(),
-                   [](const Pending& a, const Pending& b) { return a.bounds.zmin < b.bounds.zmin; });
+  std::stable_sort(order.begin(), order.end(), [](const Pending& a, const Pending& b) {
+    return a.bounds.zmin < b.bounds.zmin;
+  });
 
   constexpr double kRestTolerance = 0.02;  // m: a supporter's top may reach this far into S
   std::vector<Footprint> fitted_bounds;
@@ -140,11 +163,18 @@ void fit_segments(PerceptionResult& r, const PointCloud& world_cloud,
     for (const Footprint& below : fitted_bounds)
       if (below.overlap_area(p.bounds) > 0 && below.zmax <= p.bounds.zmin + kRestTolerance)
         support = std::max(support, below.zmax);
+    // The fit reads the segment as the view that sees most of it saw it: normals are turned
+    // towards one viewpoint, which faces seen only from another view would contradict.
+    std::vector<std::size_t> per_view(views.viewpoint.size(), 0);
+    for (std::size_t i : seg.segment.indices) ++per_view[views.view_of(i)];
+    const std::size_t best = static_cast<std::size_t>(
+        std::max_element(per_view.begin(), per_view.end()) - per_view.begin());
     std::vector<Eigen::Vector3f> pts;
-    pts.reserve(seg.segment.indices.size());
-    for (std::size_t i : seg.segment.indices) pts.push_back(world_cloud.points[i]);
+    pts.reserve(per_view[best]);
+    for (std::size_t i : seg.segment.indices)
+      if (views.view_of(i) == best) pts.push_back(world_cloud.points[i]);
     try {
-      seg.shape = fit_shape(pts, viewpoint, support, params.fitting);
+      seg.shape = fit_shape(pts, views.viewpoint[best], support, params.fitting);
       seg.fitted = true;
       seg.shape.object.id = id_prefix(seg.shape.object.shape) + std::to_string(next_id++);
       fitted_bounds.push_back(bounds_of(seg.shape.object));
@@ -160,7 +190,7 @@ void fit_segments(PerceptionResult& r, const PointCloud& world_cloud,
 // Everything after the table plane is known: `seg_cloud` is what segmentation reads (the camera
 // frame for one view), `world_from_seg` maps it into the world frame used for fitting.
 void perceive_above_table(PerceptionResult& r, const PointCloud& seg_cloud,
-                          const Eigen::Isometry3d& world_from_seg, const Eigen::Vector3d& viewpoint,
+                          const Eigen::Isometry3d& world_from_seg, const ViewRanges& views,
                           const PerceptionParams& params, const SegmentationParams& seg_params,
                           StageTimer& timer) {
   r.cloud = transformed(seg_cloud, world_from_seg);
@@ -169,7 +199,7 @@ void perceive_above_table(PerceptionResult& r, const PointCloud& seg_cloud,
   for (Segment& s : segment_objects(seg_cloud, candidates, seg_params))
     r.segments.push_back({std::move(s), false, {}, {}});
   timer.lap("segmentation");
-  fit_segments(r, r.cloud, viewpoint, params);
+  fit_segments(r, r.cloud, views, params);
   timer.lap("fitting");
 }
 
@@ -200,8 +230,8 @@ PerceptionResult perceive(const PointCloud& cloud, const PerceptionParams& param
   r.table = find_table_plane(cloud, params.table);
   timer.lap("table plane");
   const Eigen::Isometry3d& world_from_camera = r.table.world_from_cloud;
-  perceive_above_table(r, cloud, world_from_camera, world_from_camera.translation(), params,
-                       params.segmentation, timer);
+  const ViewRanges one{{0, cloud.size()}, {world_from_camera.translation()}};
+  perceive_above_table(r, cloud, world_from_camera, one, params, params.segmentation, timer);
   finish_scene(r, Eigen::Isometry3d::Identity(), world_from_camera);
   r.camera_poses = {world_from_camera};
   r.scene.description = "perceived from one view";
@@ -225,18 +255,27 @@ PerceptionResult perceive(const std::vector<CameraView>& views, const Perception
   const PointCloud merged = merge_views(views, poses);
   timer.lap("merge");
   if (progress)
-    progress("merged " + std::to_string(views.size()) + " views: " +
-             std::to_string(merged.size()) + " points");
+    progress("merged " + std::to_string(views.size()) + " views: " + std::to_string(merged.size()) +
+             " points");
 
   // The poses give the world frame (z up); the table plane is found with that hint, and the
   // fitting runs in the table's frame (top at z = 0), mapped back into the poses' frame after.
   r.table = find_table_plane(merged, params.table, Eigen::Vector3d::UnitZ());
   timer.lap("table plane");
   const Eigen::Isometry3d table_from_world = r.table.world_from_cloud;
+  // Segmentation runs in the first camera's frame: LCCP judges convexity with normals that
+  // PCL's supervoxels turn towards the origin, which must therefore be a viewpoint.
+  const PointCloud in_first_camera = transformed(merged, poses[0].inverse());
   SegmentationParams seg = params.segmentation;
-  seg.single_camera_transform = false;  // a merged cloud has no single viewpoint
-  perceive_above_table(r, merged, table_from_world, table_from_world * poses[0].translation(),
-                       params, seg, timer);
+  seg.single_camera_transform = false;  // points of other views may lie behind camera 0
+  const Eigen::Isometry3d table_from_camera = table_from_world * poses[0];
+  ViewRanges ranges;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    ranges.start.push_back(v == 0 ? 0 : ranges.start.back() + views[v - 1].cloud.finite_count());
+    ranges.viewpoint.push_back(table_from_world * poses[v].translation());
+  }
+  ranges.start.push_back(merged.size());
+  perceive_above_table(r, in_first_camera, table_from_camera, ranges, params, seg, timer);
   if (progress) progress(std::to_string(r.segments.size()) + " segments fitted");
   finish_scene(r, table_from_world.inverse(), poses[0]);
   r.camera_poses = poses;

@@ -11,3 +11,10 @@ target_link_libraries(ik_benchmark PRIVATE pileplan::grounding benchmark::benchm
   ${orocos_kdl_LIBRARIES})
 target_compile_definitions(ik_benchmark PRIVATE PILEPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pileplan_target_options(ik_benchmark)
+
+# Perception: a 640×480 cloud to a scene, with per-stage times as counters.
+add_executable(perception_bench perception_bench.cpp)
+target_link_libraries(perception_bench PRIVATE pileplan::perception pileplan::grounding
+  benchmark::benchmark)
+target_compile_definitions(perception_bench PRIVATE PILEPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+pileplan_target_options(perception_bench)
