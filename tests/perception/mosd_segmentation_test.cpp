@@ -6,9 +6,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <numbers>
 #include <set>
 #include <string>
@@ -30,9 +30,12 @@ bool is_table_label(std::uint32_t l) {
   return l >= 1 && l <= 9;
 }
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
+// Stage times as processor time of this (single-threaded) process: on a shared machine the
+// wall clock mostly measures the other jobs.
+struct Stopwatch {
+  std::clock_t start = std::clock();
+  double ms() const { return 1e3 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC; }
+};
 
 double signed_height(const TablePlane& t, const Eigen::Vector3f& p) {
   return t.coefficients.head<3>().dot(p.cast<double>()) + t.coefficients[3];
@@ -48,9 +51,9 @@ TEST(TablePlane, MosdFitsTheLabelledTable) {
   for (const char* name : {"learn17", "learn33"}) {
     SCOPED_TRACE(name);
     const PointCloud cloud = load_mosd(name);
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch watch;
     const TablePlane table = find_table_plane(cloud);
-    const double t_table = ms_since(t0);
+    const double t_table = watch.ms();
 
     std::vector<std::size_t> labelled;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -98,7 +101,7 @@ TEST(TablePlane, MosdFitsTheLabelledTable) {
     EXPECT_TRUE(table.table.is_static);
     EXPECT_NEAR(table.table.position.z() + table.table.extents.z() / 2, 0, 1e-9);
     std::printf(
-        "%s: table plane %.1f ms, %zu inliers, %.2f deg from the labelled fit, %.2f x %.2f m\n",
+        "%s: table plane %.1f CPU ms, %zu inliers, %.2f deg from the labelled fit, %.2f x %.2f m\n",
         name, t_table, table.inliers.size(), angle_deg, table.table.extents.x(),
         table.table.extents.y());
   }
@@ -122,14 +125,14 @@ TEST(MosdSegmentation, TablePlaneCandidatesSegmentsScore) {
   std::size_t total_objects = 0, total_found = 0;
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
-    auto t0 = std::chrono::steady_clock::now();
+    Stopwatch watch;
     const PointCloud cloud = load_mosd(c.name);
-    const double t_load = ms_since(t0);
+    const double t_load = watch.ms();
     ASSERT_TRUE(cloud.has_labels());
 
-    t0 = std::chrono::steady_clock::now();
+    watch = {};
     const TablePlane table = find_table_plane(cloud);
-    const double t_table = ms_since(t0);
+    const double t_table = watch.ms();
 
     std::vector<std::size_t> candidates, near;
     std::vector<int> truth(cloud.size(), -1);
@@ -144,19 +147,19 @@ TEST(MosdSegmentation, TablePlaneCandidatesSegmentsScore) {
       }
     }
 
-    t0 = std::chrono::steady_clock::now();
+    watch = {};
     std::vector<Segment> segments = segment_objects(cloud, candidates);
-    const double t_segment = ms_since(t0);
-    t0 = std::chrono::steady_clock::now();
+    const double t_segment = watch.ms();
+    watch = {};
     attach_near_points(cloud, segments, near);
-    const double t_attach = ms_since(t0);
+    const double t_attach = watch.ms();
 
     const SegmentationScore score = score_segmentation(truth, segments);
     total_objects += score.objects.size();
     total_found += score.found;
     std::printf(
-        "%s: %zu objects, %zu found, %zu segments; %zu candidates; load %.0f ms, table "
-        "%.1f ms, segment %.1f ms, attach %.1f ms\n",
+        "%s: %zu objects, %zu found, %zu segments; %zu candidates; CPU ms: load %.0f, table "
+        "%.1f, segment %.1f, attach %.1f\n",
         c.name, score.objects.size(), score.found, segments.size(), candidates.size(), t_load,
         t_table, t_segment, t_attach);
     for (const auto& o : score.objects) {
