@@ -309,6 +309,7 @@ double score(const Object& obj, const Context& ctx) {
 
 // Angle of the minimum-area rectangle around 2-D points (rotating calipers over the hull).
 double min_area_rect_angle(std::vector<Vec2> pts) {
+  if (pts.size() < 3) return 0;
   std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
@@ -399,6 +400,8 @@ std::optional<Object> assemble_box(std::array<Vec3, 3> ax, const std::array<bool
   if (vertical >= 0 && ax[vertical].z() > 0 && lo[vertical] > ctx.support_height - thr &&
       hi[vertical] > ctx.support_height)
     lo[vertical] = ctx.support_height;
+  // A side whose depth is unseen (a single non-horizontal face) becomes a plate of min_extent
+  // behind the face: the points give no thickness, and inventing one would be a guess.
   for (int j = 0; j < 3; ++j)
     if (hi[j] - lo[j] < ctx.params.min_extent) lo[j] = hi[j] - ctx.params.min_extent;
 

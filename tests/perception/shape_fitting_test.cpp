@@ -181,8 +181,9 @@ TEST(ShapeFitting, BoxWithThreeFacesVisible) {
 TEST(ShapeFitting, BoxWithTwoFacesVisible) {
   // Yaw 0 straight ahead: the top and the front face only.
   expect_box(with({box({0.20, 0.10, 0.06}, 0.6, 0.0, 0)}), 1, kEye, "box 20x10x6 top+front");
-  // Two sides and no top: the camera looks from below the box's top.
-  const Eigen::Vector3d low_eye(0.15, -0.25, 0.86);
+  // Two sides and no top: the camera, below the box's top, looks at its vertical edge, both
+  // sides at about 45 degrees.
+  const Eigen::Vector3d low_eye(0.556, -0.5, 0.86);
   expect_box(with({box({0.14, 0.10, 0.12}, 0.6, 0.0, 40)}), 1, low_eye, "box 14x10x12 two sides");
 }
 
@@ -204,6 +205,14 @@ TEST(ShapeFitting, UprightBoxIsSnappedExactlyVertical) {
   EXPECT_EQ(r.col(2), Eigen::Vector3d::UnitZ());
   EXPECT_EQ(r(2, 0), 0.0);
   EXPECT_EQ(r(2, 1), 0.0);
+}
+
+TEST(ShapeFitting, TiltedBoxKeepsItsTilt) {
+  // Tipped by 20 degrees, well beyond the vertical snap: its axes come out tilted as they are.
+  Object b = box({0.15, 0.10, 0.08}, 0.6, 0.0, 30);
+  b.orientation = yaw(30) * Eigen::AngleAxisd(20 * kPi / 180, Eigen::Vector3d::UnitX());
+  b.position.z() += 0.03;
+  expect_box(with({b}), 1, kEye, "box 15x10x8 tilted 20");
 }
 
 TEST(ShapeFitting, StandingAndLyingCylinders) {
@@ -238,6 +247,13 @@ TEST(ShapeFitting, ExampleSceneCylinders) {
   for (const char* id : {"can_2", "can_3", "roll_1", "roll_2"})
     expect_cylinder(s, s.find(id), kEye, (std::string("cylinders_standing_lying ") + id).c_str());
   expect_box(s, s.find("box_2"), kEye, "cylinders_standing_lying box_2");
+}
+
+TEST(ShapeFitting, ExampleSceneBoxOnABox) {
+  // B rests on A: its support height is A's top, not the table's.
+  const Scene s = load_scene(test::source_path("examples/scenes/fig3c_side_by_side.json"));
+  expect_box(s, s.find("B"), kEye, "fig3c_side_by_side B");
+  expect_box(s, s.find("A"), kEye, "fig3c_side_by_side A");
 }
 
 TEST(ShapeFitting, ExampleSceneSpheres) {
