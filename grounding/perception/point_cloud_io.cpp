@@ -3,12 +3,14 @@
 // data with it, and assert() on inconsistent PLY vertex properties), so a malformed file could
 // crash, abort or exhaust memory. Everything that PCL would trust is checked here first.
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/common/io.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +19,7 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -184,34 +187,6 @@ void check_known_fields(const std::string& path, int line, const std::vector<Pcd
       fail(path, line, "field label must be an integer of at most 4 bytes (TYPE U or I, COUNT 1)");
   }
   if (!x || !y || !z) fail(path, line, "the cloud has no x y z fields");
-}
-
-// PCL keeps reading "header" lines after DATA until a line that is not a comment or VERSION;
-// for binary data that line is binary. Refuse data that PCL would take for a header line.
-void check_data_not_header_like(const std::string& path, const PcdHeader& h,
-                                std::string_view bytes) {
-  std::size_t pos = h.data_offset;
-  while (pos < bytes.size()) {
-    const Line l = line_at(bytes, pos);
-    if (!l.text.empty()) {
-      // operator>> skips and stops at isspace characters.
-      std::size_t b = 0;
-      while (b < l.text.size() && std::isspace(static_cast<unsigned char>(l.text[b]))) ++b;
-      std::size_t e = b;
-      while (e < l.text.size() && !std::isspace(static_cast<unsigned char>(l.text[e]))) ++e;
-      const std::string_view word = l.text.substr(b, e - b);
-      if (word.substr(0, 1) != "#" && word.substr(0, 7) != "VERSION") {
-        for (const char* k : {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
-                              "VIEWPOINT", "POINTS", "DATA"})
-          if (word.substr(0, std::strlen(k)) == k)
-            fail(path, h.data_line,
-                 "the binary data begins like a header line (" + quoted(word) +
-                     "); PCL would misread it");
-        return;
-      }
-    }
-    pos = l.next;
-  }
 }
 
 void check_ascii_data(const std::string& path, const PcdHeader& h, std::string_view bytes,
@@ -420,7 +395,6 @@ PcdHeader validate_pcd(const std::string& path, std::string_view bytes) {
              "the data section (" + std::to_string(avail) + " bytes) is too short for " +
                  std::to_string(h.points) + " points");
       check_ascii_data(path, h, bytes, h.data_line + 1);
-      check_data_not_header_like(path, h, bytes);  // padding fields '_' may hold any word
       break;
     }
     case PcdData::kBinary:
@@ -428,7 +402,6 @@ PcdHeader validate_pcd(const std::string& path, std::string_view bytes) {
         fail(path, h.data_line,
              "the binary data has " + std::to_string(avail) + " bytes, the header needs " +
                  std::to_string(data_bytes) + " (POINTS x point size)");
-      check_data_not_header_like(path, h, bytes);
       break;
     case PcdData::kCompressed: {
       for (const PcdField& f : h.fields)
@@ -450,7 +423,6 @@ PcdHeader validate_pcd(const std::string& path, std::string_view bytes) {
         fail(path, h.data_line,
              "uncompressed size " + std::to_string(uncompressed) +
                  " is impossible for LZF data of " + std::to_string(compressed) + " bytes");
-      check_data_not_header_like(path, h, bytes);
       break;
     }
   }
@@ -903,6 +875,28 @@ PointCloud convert(const std::string& path, const pcl::PCLPointCloud2& c) {
   return out;
 }
 
+// PCL's cloud for a validated PCD header, data sized but not filled.
+pcl::PCLPointCloud2 pcd_shell(const PcdHeader& h) {
+  pcl::PCLPointCloud2 c;
+  std::uint32_t offset = 0;
+  for (const PcdField& f : h.fields) {
+    pcl::PCLPointField pf;
+    pf.name = f.name;
+    pf.offset = offset;
+    pf.datatype = static_cast<std::uint8_t>(pcl::getFieldType(f.size, f.type));
+    pf.count = static_cast<std::uint32_t>(f.count);
+    offset += static_cast<std::uint32_t>(f.count) * static_cast<std::uint32_t>(f.size);
+    c.fields.push_back(pf);
+  }
+  c.point_step = offset;
+  c.width = static_cast<std::uint32_t>(h.width);
+  c.height = static_cast<std::uint32_t>(h.height);
+  c.row_step = c.point_step * c.width;
+  c.is_bigendian = false;
+  c.data.resize(static_cast<std::size_t>(h.points * h.point_step));
+  return c;
+}
+
 bool ends_with_ci(const std::string& s, const char* suffix) {
   const std::size_t n = std::strlen(suffix);
   if (s.size() < n) return false;
@@ -919,25 +913,36 @@ PointCloud load_point_cloud(const std::string& path) {
   const bool ply =
       ends_with_ci(path, ".ply") || (!ends_with_ci(path, ".pcd") && bytes.substr(0, 3) == "ply");
   int data_line = 0;
-  if (ply)
-    data_line = validate_ply(path, bytes).data_line;
-  else
-    data_line = validate_pcd(path, bytes).data_line;
-
   pcl::PCLPointCloud2 cloud;
   int rc = -1;
   try {
     const QuietPcl quiet;
-    Eigen::Vector4f origin;
-    Eigen::Quaternionf orientation;
-    int version = 0;
     if (ply) {
+      data_line = validate_ply(path, bytes).data_line;
+      Eigen::Vector4f origin;
+      Eigen::Quaternionf orientation;
+      int version = 0;
       pcl::PLYReader reader;
       rc = reader.read(path, cloud, origin, orientation, version);
     } else {
+      // PCL decodes the body from our header, not its own: its header parser goes on reading
+      // "header" lines after DATA, so binary data that happens to begin with "\nSIZE" or
+      // "POINTS" (as a valid file's floats may) would be taken for header lines.
+      const PcdHeader h = validate_pcd(path, bytes);
+      data_line = h.data_line;
+      cloud = pcd_shell(h);
       pcl::PCDReader reader;
-      rc = reader.read(path, cloud, origin, orientation, version);
+      if (h.data == PcdData::kAscii) {
+        std::istringstream body(std::string(bytes.substr(h.data_offset)));
+        rc = reader.readBodyASCII(body, cloud, pcl::PCDReader::PCD_V7);
+      } else {
+        rc = reader.readBodyBinary(reinterpret_cast<const unsigned char*>(bytes.data()), cloud,
+                                   pcl::PCDReader::PCD_V7, h.data == PcdData::kCompressed,
+                                   static_cast<unsigned int>(h.data_offset));
+      }
     }
+  } catch (const Error&) {
+    throw;
   } catch (const std::exception& e) {
     fail(path, data_line, std::string("PCL could not read the file: ") + e.what());
   } catch (...) {

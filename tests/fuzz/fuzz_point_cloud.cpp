@@ -69,7 +69,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       __builtin_trap();
     for (std::size_t i = 0; i < n; ++i)
       if (!same_point(back.points[i], cloud.points[i])) __builtin_trap();
-  } catch (const pileplan::Error&) {
+  } catch (const pileplan::Error& e) {
+    std::fprintf(stderr, "round trip failed: %s\n", e.what());
     __builtin_trap();  // a cloud we loaded must save and load again
   }
   std::remove(saved.c_str());

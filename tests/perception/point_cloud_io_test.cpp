@@ -175,6 +175,20 @@ TEST_F(PointCloudIo, BinaryWithPackedRgbAndPadding) {
   EXPECT_EQ(c.points[1], Eigen::Vector3f(2, 2, 3));
 }
 
+// PCL's own header parser reads on after DATA and would take this binary data for a POINTS
+// line; found by fuzzing (a saved cloud whose floats began with "\nSIZE").
+TEST_F(PointCloudIo, BinaryDataThatLooksLikeAHeaderLine) {
+  const std::string path =
+      write("hdr.pcd", std::string(kXyzHeader) +
+                           "WIDTH 2\nPOINTS 2\nDATA binary\nPOINTS 9999\n\nSIZE 4 4 4\n");
+  const PointCloud c = load_point_cloud(path);
+  ASSERT_EQ(c.size(), 2u);
+  float x = 0;
+  std::memcpy(&x, "POIN", 4);
+  EXPECT_EQ(c.points[0].x(), x);
+  EXPECT_TRUE(c.points[1].allFinite());
+}
+
 TEST_F(PointCloudIo, TinyBinaryCompressedFile) {
   const PointCloud c = load_point_cloud(source_path("tests/perception/data/tiny_compressed.pcd"));
   ASSERT_EQ(c.size(), 3u);
@@ -330,8 +344,6 @@ TEST_F(PointCloudIo, MalformedPcdHeadersNameFileAndLine) {
        " error: the cloud has no finite point"},
       {"short_binary", xyz + "WIDTH 2\nPOINTS 2\nDATA binary\n0123456789",
        "9: error: the binary data has 10 bytes, the header needs 24"},
-      {"binary_header_like", xyz + "WIDTH 1\nPOINTS 1\nDATA binary\nPOINTS 99999\n",
-       "9: error: the binary data begins like a header line"},
       {"blank_line", xyz + "WIDTH 1\n \nPOINTS 1\nDATA ascii\n1 2 3\n",
        "8: error: blank line of spaces"},
       {"nul", xyz + std::string("WID\0TH 1\n", 9), "7: error: control character in the header"},
