@@ -200,12 +200,15 @@ void attach_near_points(const PointCloud& cloud, std::vector<Segment>& segments,
   // index, so the hash order does not reach the result. (A k-d tree took 3× longer to build.)
   const double cell = radius;
   auto key = [cell](const Eigen::Vector3f& p, int dx, int dy, int dz) {
+    // Cell coordinates clamped and wrapped into 21 bits each: far-out points share cells, which
+    // costs only time (the distance test decides), and the arithmetic cannot overflow.
     const auto c = [cell](float v, int d) {
-      return static_cast<std::int64_t>(std::floor(v / cell)) + d + (1 << 20);
+      const double k = std::clamp(std::floor(v / cell), -1e9, 1e9) + d;
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(k)) & 0x1FFFFFu;
     };
-    return (c(p.x(), dx) << 42) ^ (c(p.y(), dy) << 21) ^ c(p.z(), dz);
+    return (c(p.x(), dx) << 42) | (c(p.y(), dy) << 21) | c(p.z(), dz);
   };
-  std::unordered_map<std::int64_t, std::vector<std::pair<std::size_t, std::size_t>>> grid;
+  std::unordered_map<std::uint64_t, std::vector<std::pair<std::size_t, std::size_t>>> grid;
   std::vector<char> taken(cloud.points.size(), 0);
   for (std::size_t s = 0; s < segments.size(); ++s) {
     for (std::size_t i : segments[s].indices) {

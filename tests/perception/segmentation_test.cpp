@@ -147,6 +147,8 @@ TEST(Segmentation, EmptyAndNonFiniteCandidatesGiveNoSegments) {
   PointCloud nan = c;
   for (auto& p : nan.points) p = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
   EXPECT_TRUE(segment_objects(nan, all_indices(nan)).empty());
+  // Three points: too few for a supervoxel seed, no segment and no crash.
+  EXPECT_TRUE(segment_objects(c, {0, 1, 2}).empty());
 }
 
 TEST(Segmentation, SmallSegmentsAreDropped) {
