@@ -40,7 +40,8 @@ PointColours colour_points(const PerceptionResult& r) {
 
 class Projector {
  public:
-  Projector(const DebugView& v) : camera_from_world_(v.camera_in_world.inverse()), k_(v.intrinsics) {}
+  Projector(const DebugView& v)
+      : camera_from_world_(v.camera_in_world.inverse()), k_(v.intrinsics) {}
   // Pixel and depth of a world point; false behind the camera.
   bool project(const Eigen::Vector3d& world, int& u, int& v, double& depth) const {
     const Eigen::Vector3d p = camera_from_world_ * world;
@@ -154,12 +155,24 @@ std::array<std::uint8_t, 3> segment_colour(std::size_t i) {
   const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   double rgb[3];
   switch (sector) {
-    case 0: rgb[0] = v, rgb[1] = t, rgb[2] = p; break;
-    case 1: rgb[0] = q, rgb[1] = v, rgb[2] = p; break;
-    case 2: rgb[0] = p, rgb[1] = v, rgb[2] = t; break;
-    case 3: rgb[0] = p, rgb[1] = q, rgb[2] = v; break;
-    case 4: rgb[0] = t, rgb[1] = p, rgb[2] = v; break;
-    default: rgb[0] = v, rgb[1] = p, rgb[2] = q; break;
+    case 0:
+      rgb[0] = v, rgb[1] = t, rgb[2] = p;
+      break;
+    case 1:
+      rgb[0] = q, rgb[1] = v, rgb[2] = p;
+      break;
+    case 2:
+      rgb[0] = p, rgb[1] = v, rgb[2] = t;
+      break;
+    case 3:
+      rgb[0] = p, rgb[1] = q, rgb[2] = v;
+      break;
+    case 4:
+      rgb[0] = t, rgb[1] = p, rgb[2] = v;
+      break;
+    default:
+      rgb[0] = v, rgb[1] = p, rgb[2] = q;
+      break;
   }
   return {static_cast<std::uint8_t>(std::lround(rgb[0] * 255)),
           static_cast<std::uint8_t>(std::lround(rgb[1] * 255)),

@@ -22,9 +22,9 @@ struct PerceptionParams {
   SegmentationParams segmentation;
   ShapeFittingParams fitting;
   RegistrationParams registration;
-  double min_height = 0.008;  // m above the table: lower points count as table
-  double max_height = 1.0;    // m above the table: higher points are ignored
-  double table_margin = 0.02; // m: points outside the table's footprint by more are ignored
+  double min_height = 0.008;   // m above the table: lower points count as table
+  double max_height = 1.0;     // m above the table: higher points are ignored
+  double table_margin = 0.02;  // m: points outside the table's footprint by more are ignored
 };
 
 struct StageTime {
@@ -33,18 +33,18 @@ struct StageTime {
 };
 
 struct PerceivedSegment {
-  Segment segment;        // indices into PerceptionResult::cloud
-  bool fitted = false;    // false: no model fitted (the scene omits it); see `reason`
-  FittedShape shape;      // when fitted; shape.object.id is the scene id
+  Segment segment;      // indices into PerceptionResult::cloud
+  bool fitted = false;  // false: no model fitted (the scene omits it); see `reason`
+  FittedShape shape;    // when fitted; shape.object.id is the scene id
   std::string reason;
 };
 
 // Everything but `table` is in the scene's world frame: the table's frame (z up, top at z = 0)
 // for one view, the poses' frame for several.
 struct PerceptionResult {
-  Scene scene;                 // objects, then the static table; camera_pose set
-  PointCloud cloud;            // the (merged) input cloud, same indices as the input
-  TablePlane table;            // as found, in the frame of the cloud it was found in
+  Scene scene;       // objects, then the static table; camera_pose set
+  PointCloud cloud;  // the (merged) input cloud, same indices as the input
+  TablePlane table;  // as found, in the frame of the cloud it was found in
   std::vector<PerceivedSegment> segments;
   std::vector<Eigen::Isometry3d> camera_poses;  // per view (registered), in the scene's frame
   std::vector<StageTime> times;

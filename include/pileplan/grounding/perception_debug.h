@@ -14,7 +14,7 @@
 namespace pileplan::grounding {
 
 struct DebugView {
-  std::string name;  // file stem of the image
+  std::string name;                                                   // file stem of the image
   Eigen::Isometry3d camera_in_world = Eigen::Isometry3d::Identity();  // in the scene's frame
   CameraIntrinsics intrinsics;
 };
