@@ -367,6 +367,8 @@ std::optional<Object> assemble_box(std::array<Vec3, 3> ax, const std::array<bool
                                    const std::array<pcl::Indices, 3>& members, int vertical,
                                    const Context& ctx) {
   const double thr = ctx.params.distance_threshold;
+  // An unseen vertical axis (two sides, no top) has no outward sign: make it point up.
+  if (vertical >= 0 && !visible[vertical] && ax[vertical].z() < 0) ax[vertical] = -ax[vertical];
   std::array<double, 3> offset{};
   for (int k = 0; k < 3; ++k) {
     if (!visible[k]) continue;

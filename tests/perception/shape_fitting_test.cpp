@@ -187,6 +187,16 @@ TEST(ShapeFitting, BoxWithTwoFacesVisible) {
   expect_box(with({box({0.14, 0.10, 0.12}, 0.6, 0.0, 40)}), 1, low_eye, "box 14x10x12 two sides");
 }
 
+TEST(ShapeFitting, UprightBoxWithHiddenBottomReachesTheSupport) {
+  // The same two sides, their lower part hidden behind a low wall: the box still stands on the
+  // table.
+  Object wall = box({0.30, 0.02, 0.05}, 0.578, -0.25, -5);
+  wall.id = "wall";
+  const Scene s = with({box({0.14, 0.10, 0.12}, 0.6, 0.0, 40), wall});
+  const Eigen::Vector3d low_eye(0.556, -0.5, 0.86);
+  expect_box(s, 1, low_eye, "box 14x10x12 bottom hidden");
+}
+
 TEST(ShapeFitting, BoxSeenOnlyFromAboveIsExtrudedToTheSupport) {
   const Scene s = with({box({0.16, 0.10, 0.07}, 0.6, 0.05, 25)});
   const Eigen::Vector3d above(0.6, 0.05, 1.5);
