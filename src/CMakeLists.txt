@@ -1,6 +1,10 @@
+add_library(pileplan_cli STATIC cli_main.cpp cli_util.cpp)
+target_link_libraries(pileplan_cli PUBLIC pileplan::grounding CLI11::CLI11
+  PRIVATE nlohmann_json::nlohmann_json)
+pileplan_target_options(pileplan_cli)
+
 add_executable(pileplan
   main.cpp
-  cli_util.cpp
   cmd_support.cpp
   cmd_eval.cpp
   cmd_ik.cpp
@@ -9,10 +13,14 @@ add_executable(pileplan
   cmd_plan.cpp
   cmd_validate.cpp
   cmd_render.cpp
-  cmd_perceive.cpp
-
-
 )
-target_link_libraries(pileplan PRIVATE pileplan::perception pileplan::grounding pileplan::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(pileplan PRIVATE pileplan_cli pileplan::grounding pileplan::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
 pileplan_target_options(pileplan)
-install(TARGETS pileplan EXPORT pileplanTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# `pileplan perceive` runs this program (beside pileplan): only it links PCL.
+add_executable(pileplan-perceive perceive_main.cpp cmd_perceive.cpp)
+target_link_libraries(pileplan-perceive PRIVATE pileplan_cli pileplan::perception pileplan::grounding CLI11::CLI11)
+pileplan_target_options(pileplan-perceive)
+add_dependencies(pileplan pileplan-perceive)
+
+install(TARGETS pileplan pileplan-perceive EXPORT pileplanTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -255,18 +255,30 @@ void register_perceive(CLI::App& app, CommandTable& table) {
   table.add(sub, [o]() {
     grounding::PerceptionParams& p = o->params;
     p.table.seed = p.fitting.seed;
+    // Errors of the pipeline (no table plane, ...) are about the input: name it.
+    const auto named = [&](const auto& run) {
+      try {
+        run();
+      } catch (const Error& e) {
+        if (!e.where().file.empty()) throw;
+        throw Error(SourceLocation{o->input, 0, 0, ""}, e.message());
+      }
+    };
     grounding::PerceptionResult r;
     std::vector<grounding::DebugView> debug_views;
     if (is_views_file(o->input)) {
       const std::vector<grounding::CameraView> views = grounding::load_views(o->input);
       std::cerr << o->input << ": " << views.size() << " views\n";
-      r = grounding::perceive(views, p, [](const std::string& line) { std::cerr << line << "\n"; });
+      named([&] {
+        r = grounding::perceive(views, p,
+                                [](const std::string& line) { std::cerr << line << "\n"; });
+      });
       for (std::size_t i = 0; i < views.size(); ++i)
         debug_views.push_back(
             {"view_" + std::to_string(i), r.camera_poses[i], intrinsics_for(views[i].cloud)});
     } else {
       const grounding::PointCloud cloud = grounding::load_point_cloud(o->input);
-      r = grounding::perceive(cloud, p);
+      named([&] { r = grounding::perceive(cloud, p); });
       debug_views.push_back({"view_0", r.camera_poses[0], intrinsics_for(cloud)});
     }
     write_output(o->output, grounding::scene_to_json(r.scene));

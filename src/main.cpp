@@ -1,13 +1,44 @@
 // pileplan: the command-line program. A thin layer that wires files to the libraries.
-#include <exception>
-#include <iostream>
+//
+// `pileplan perceive` runs the program pileplan-perceive installed beside this one: only it
+// links PCL, whose I/O library loads VTK and OpenNI at start-up (about 0.1 s of CPU), a cost
+// that every planning call would otherwise pay.
+#include <unistd.h>
 
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli_main.h"
 #include "commands.h"
-#include "pileplan/error.h"
 #include "pileplan/exit_codes.h"
+
+namespace {
+
+int run_perceive(int argc, char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path helper =
+      (ec ? std::filesystem::path(argv[0]) : self).parent_path() / "pileplan-perceive";
+  const std::string path = helper.string();
+  std::vector<char*> args;
+  args.push_back(const_cast<char*>(path.c_str()));
+  for (int i = 1; i < argc; ++i) args.push_back(argv[i]);  // "perceive" and its arguments
+  args.push_back(nullptr);
+  ::execv(path.c_str(), args.data());
+  std::cerr << "pileplan: error: perceive needs the program " << path << ": "
+            << std::strerror(errno) << "\n";
+  return pileplan::kExitToolMissing;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace pileplan;
+  if (argc >= 2 && std::strcmp(argv[1], "perceive") == 0) return run_perceive(argc, argv);
+
   CLI::App app{"pileplan: support relations and safe bimanual manipulation planning for piles"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "pileplan 0.1.0");
@@ -20,30 +51,10 @@ int main(int argc, char** argv) {
   cli::register_plan(app, table);
   cli::register_validate(app, table);
   cli::register_render(app, table);
-  cli::register_perceive(app, table);
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? kExitOk : kExitUsage;
-  }
-  try {
-    for (const auto& [sub, run] : table.entries())
-      if (sub->parsed()) return run();
-    std::cerr << "pileplan: error: no subcommand given\n";
-    return kExitUsage;
-  } catch (const Error& e) {
-    std::cerr << e.what() << "\n";
-    return kExitInputError;
-  } catch (const CLI::Error& e) {  // a combination of options that parsing alone cannot reject
-    std::cerr << "pileplan: error: " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "pileplan: error: out of memory\n";
-    return kExitMemoryLimit;
-  } catch (const std::exception& e) {
-    std::cerr << "pileplan: internal error: " << e.what() << "\n";
-    return kExitInternalError;
-  }
+  // Listed for --help only; main() hands it to pileplan-perceive before parsing.
+  app.add_subcommand("perceive",
+                     "Point cloud(s) to a scene: table plane, segmentation, box/cylinder/sphere "
+                     "fitting (pileplan perceive --help)")
+      ->allow_extras();
+  return cli::run_main(app, table, argc, argv);
 }
