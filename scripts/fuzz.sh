@@ -12,7 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-TARGETS=(pddl scene plan support_graph force_trace)
+TARGETS=(pddl scene plan support_graph force_trace point_cloud)
 SHARED_PDDL=../shared/data/pddl/ipc
 SEP=$'\n%%%%\n'
 
@@ -92,6 +92,9 @@ case $target in
     dict=tests/fuzz/json.dict
     ;;
   force_trace)
+    dict=
+    ;;
+  point_cloud)
     dict=
     ;;
 esac
