@@ -24,6 +24,8 @@ pileplan_ensure_deps() {
 # pileplan_configure_and_build DIR TARGET [CMAKE ARGS...]: TARGET "all" builds everything.
 pileplan_configure_and_build() {
   local dir="$1" target="$2"; shift 2
+  # Paths relative to the checkout in ccache's keys: another clone of the same code hits.
+  export CCACHE_BASEDIR="$PWD"
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@"
   cmake --build "$dir" -j2 --target "$target"
 }
