@@ -91,6 +91,17 @@ void add_perception_options(CLI::App* sub, grounding::PerceptionParams& p) {
       ->check(pos)
       ->capture_default_str()
       ->group("Table plane");
+  sub->add_option("--attach-min-height", p.attach_min_height,
+                  "points from here up to --min-height join the nearest segment [m]; "
+                  ">= --min-height: off")
+      ->check(nonneg)
+      ->capture_default_str()
+      ->group("Table plane");
+  sub->add_option("--attach-radius", p.attach_radius,
+                  "how near a segment point such a point must be [m]")
+      ->check(pos)
+      ->capture_default_str()
+      ->group("Table plane");
   sub->add_option("--table-margin", p.table_margin,
                   "points farther outside the table's footprint are ignored [m]")
       ->check(nonneg)

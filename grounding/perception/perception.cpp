@@ -42,17 +42,17 @@ PointCloud transformed(const PointCloud& cloud, const Eigen::Isometry3d& t) {
   return out;
 }
 
-// Indices of the finite points between min_height and max_height above the table (world frame,
-// table top at z = 0) and over the table's footprint (with a margin).
-std::vector<std::size_t> candidates_above(const PointCloud& world_cloud, const Object& table,
-                                          const PerceptionParams& params) {
+// Indices of the finite points between `low` and `high` above the table (world frame, table
+// top at z = 0) and over the table's footprint (with a margin).
+std::vector<std::size_t> points_above(const PointCloud& world_cloud, const Object& table,
+                                      double low, double high, double margin) {
   const Eigen::Isometry3d table_from_world = table.pose().inverse();
-  const double hx = table.extents.x() / 2 + params.table_margin;
-  const double hy = table.extents.y() / 2 + params.table_margin;
+  const double hx = table.extents.x() / 2 + margin;
+  const double hy = table.extents.y() / 2 + margin;
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < world_cloud.points.size(); ++i) {
     const Eigen::Vector3f& p = world_cloud.points[i];
-    if (!finite(p) || p.z() <= params.min_height || p.z() > params.max_height) continue;
+    if (!finite(p) || p.z() <= low || p.z() > high) continue;
     const Eigen::Vector3d local = table_from_world * p.cast<double>();
     if (std::abs(local.x()) > hx || std::abs(local.y()) > hy) continue;
     out.push_back(i);
@@ -194,11 +194,18 @@ void perceive_above_table(PerceptionResult& r, const PointCloud& seg_cloud,
                           const PerceptionParams& params, const SegmentationParams& seg_params,
                           StageTimer& timer) {
   r.cloud = transformed(seg_cloud, world_from_seg);
-  const std::vector<std::size_t> candidates = candidates_above(r.cloud, r.table.table, params);
+  const std::vector<std::size_t> candidates = points_above(
+      r.cloud, r.table.table, params.min_height, params.max_height, params.table_margin);
   timer.lap("candidates");
-  for (Segment& s : segment_objects(seg_cloud, candidates, seg_params))
-    r.segments.push_back({std::move(s), false, {}, {}});
+  std::vector<Segment> segments = segment_objects(seg_cloud, candidates, seg_params);
   timer.lap("segmentation");
+  if (params.attach_min_height < params.min_height) {
+    const std::vector<std::size_t> near = points_above(
+        r.cloud, r.table.table, params.attach_min_height, params.min_height, params.table_margin);
+    attach_near_points(seg_cloud, segments, near, params.attach_radius);
+    timer.lap("attach");
+  }
+  for (Segment& s : segments) r.segments.push_back({std::move(s), false, {}, {}});
   fit_segments(r, r.cloud, views, params);
   timer.lap("fitting");
 }

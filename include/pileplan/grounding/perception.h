@@ -25,6 +25,10 @@ struct PerceptionParams {
   double min_height = 0.008;   // m above the table: lower points count as table
   double max_height = 1.0;     // m above the table: higher points are ignored
   double table_margin = 0.02;  // m: points outside the table's footprint by more are ignored
+  // Points between attach_min_height and min_height above the table join the segment of their
+  // nearest segment point within attach_radius (they are object bottoms more than table).
+  double attach_min_height = 0.003;  // m; >= min_height switches attaching off
+  double attach_radius = 0.01;       // m
 };
 
 struct StageTime {
