@@ -65,7 +65,8 @@ PluginTask build_plugin_task(const Domain& domain, GroundingPlugin& plugin, cons
 
 PluginTask build_plugin_task(const Domain& domain, GroundingPlugin& plugin, const std::string& goal,
                              const std::string& goal_source, const std::string& extra_problem_text,
-                             const std::string& extra_problem_file) {
+                             const std::string& extra_problem_file,
+                             const InstantiateLimits& limits) {
   PluginTask t;
   const Extra extra = read_extra(extra_problem_text, extra_problem_file, domain);
   std::string text = "(define (problem plugin-task) (:domain " + domain.name + ")\n(:objects";
@@ -102,7 +103,7 @@ PluginTask build_plugin_task(const Domain& domain, GroundingPlugin& plugin, cons
       throw Error(SourceLocation{goal_source, 1, e.where().column, ""}, e.message());
     throw;
   }
-  t.task = instantiate(domain, t.problem);
+  t.task = instantiate(domain, t.problem, nullptr, limits);
   std::map<std::string, FactId> ids;
   for (FactId f = 0; f < t.task.fact_names.size(); ++f) ids.emplace(t.task.fact_names[f], f);
   for (const auto& n : uncertain_names)

@@ -85,7 +85,7 @@ TaskSource load_pddl_task(const PlanOptions& o, Clock::time_point start) {
 
 // The pile scene as a task: support analysis gives the facts, the grounding plugin the objects
 // and the feasibility of safe bimanual variants.
-TaskSource load_scene_task(const PlanOptions& o, Clock::time_point /*start*/) {
+TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
   TaskSource src;
   const auto t0 = Clock::now();
   const planner::Domain domain = planner::load_domain(o.domain);
@@ -114,8 +114,11 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point /*start*/) {
   }
   const auto t1 = Clock::now();
   const std::string extra = o.problem.empty() ? std::string() : planner::read_text_file(o.problem);
+  planner::InstantiateLimits limits;
+  if (o.time_limit > 0) limits.time_limit_seconds = o.time_limit - seconds_since(start);
+  limits.memory_limit_bytes = o.memory_limit * std::size_t{1024} * 1024;
   planner::PluginTask pt =
-      planner::build_plugin_task(domain, plugin, goal, "--goal", extra, o.problem);
+      planner::build_plugin_task(domain, plugin, goal, "--goal", extra, o.problem, limits);
   src.task = std::move(pt.task);
   src.expansion = std::make_shared<planner::SafeExpansion>(std::move(pt.expansion));
   src.seconds = seconds_since(t0);

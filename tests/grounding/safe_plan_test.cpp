@@ -6,8 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "../common/random_pile.h"
 #include "../common/run_cli.h"
 #include "../common/test_paths.h"
+#include "pileplan/exit_codes.h"
 #include "pileplan/grounding/pile_plugin.h"
 #include "pileplan/grounding/robot_model.h"
 #include "pileplan/grounding/support_analysis.h"
@@ -189,4 +191,19 @@ TEST(SafePlanCli, AProblemFileAddsObjectsFactsAndGoals) {
   const auto bad = pileplan::test::run_cli(base, "extra3");
   EXPECT_EQ(bad.exit_code, 3);
   EXPECT_NE(bad.err.find(extra + ":1:1: error:"), std::string::npos) << bad.err;
+}
+
+// The limits hold for scene tasks too: a pile of 400 objects grounds far more than 1 MB of
+// actions, and instantiation stops at the bound with its exit code instead of growing.
+TEST(SafePlanCli, SceneTaskInstantiationStopsAtTheMemoryLimit) {
+  const std::string scene = ::testing::TempDir() + "pile_400.json";
+  std::ofstream(scene) << pileplan::grounding::scene_to_json(pileplan::test::random_pile(400, 3));
+  const std::string base = "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
+                           scene + " --robot " +
+                           source_path("examples/robots/armar3_upper_body.urdf") + " --clear";
+  const auto r = pileplan::test::run_cli(base + " --memory-limit 1", "scene_memory_limit");
+  EXPECT_EQ(r.exit_code, pileplan::kExitMemoryLimit) << r.err;
+  EXPECT_NE(r.err.find("instantiating"), std::string::npos) << r.err;
+  const auto t = pileplan::test::run_cli(base + " --time-limit 0.001", "scene_time_limit");
+  EXPECT_EQ(t.exit_code, pileplan::kExitTimeLimit) << t.err;
 }

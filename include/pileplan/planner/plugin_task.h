@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pileplan/planner/grounding_plugin.h"
+#include "pileplan/planner/instantiate.h"
 #include "pileplan/planner/pddl.h"
 #include "pileplan/planner/safe_variants.h"
 #include "pileplan/planner/task.h"
@@ -29,9 +30,10 @@ PluginTask build_plugin_task(const Domain& domain, GroundingPlugin& plugin, cons
 
 // The same, with a PDDL problem file that adds objects (:objects), facts (:init) and goals
 // (:goal, joined with `goal` by `and`; `goal` may be empty then). Syntax errors of the extra
-// problem name its file, line and column.
+// problem name its file, line and column. Instantiation stops at `limits` (LimitReached).
 PluginTask build_plugin_task(const Domain& domain, GroundingPlugin& plugin, const std::string& goal,
                              const std::string& goal_source, const std::string& extra_problem_text,
-                             const std::string& extra_problem_file);
+                             const std::string& extra_problem_file,
+                             const InstantiateLimits& limits = {});
 
 }  // namespace pileplan::planner
