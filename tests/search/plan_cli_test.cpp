@@ -117,6 +117,21 @@ TEST(PlanCommand, ExitCodes) {
 
 // --- limits during instantiation -------------------------------------------------------------
 
+// AddressSanitizer reserves terabytes of shadow address space (an address-space cap stops it
+// at start-up) and keeps freed memory in quarantine (peak sizes say nothing about the limit):
+// under ASan the cap is off and peak sizes are not compared. The Release suite checks both.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 // A run of the program with what the kernel measured: wall-clock time and peak resident size.
 struct MeasuredRun {
   int exit_code = -1;  // -1: killed (by a signal, or by us at the deadline)
@@ -135,7 +150,7 @@ MeasuredRun run_measured(const std::vector<std::string>& args, double deadline, 
   if (pid == 0) {
     const rlimit as{static_cast<rlim_t>(max_address_mb) << 20, static_cast<rlim_t>(max_address_mb)
                                                                    << 20};
-    setrlimit(RLIMIT_AS, &as);
+    if (!kAddressSanitizer) setrlimit(RLIMIT_AS, &as);
     const int null = open("/dev/null", O_WRONLY);
     const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(null, 1);
@@ -163,7 +178,7 @@ MeasuredRun run_measured(const std::vector<std::string>& args, double deadline, 
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  r.max_rss_mb = ru.ru_maxrss / 1024;  // kilobytes on Linux
+  r.max_rss_mb = kAddressSanitizer ? 0 : ru.ru_maxrss / 1024;  // kilobytes on Linux
   r.err = slurp(err_path);
   return r;
 }
