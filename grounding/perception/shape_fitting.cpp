@@ -552,8 +552,6 @@ bool plausible_round(const std::vector<Vec3>& p, const std::vector<Vec3>& nrm, d
   double ss = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     ss += (p[i] - x.head<dim>() - r * nrm[i]).squaredNorm();
-  std::fprintf(stderr, "round test n=%zu r=%.4f rel=%.3f\n", p.size(), r,
-               std::sqrt(ss / double(p.size())) / r);
   return std::sqrt(ss / double(p.size())) < 0.3 * r;
 }
 

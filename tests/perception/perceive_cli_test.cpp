@@ -66,13 +66,15 @@ TEST(PerceiveCli, RenderedPileToSceneToSupportGraph) {
 }
 
 TEST(PerceiveCli, SceneGoesToStdoutWithoutOutputFile) {
+  // A box, a cylinder and a sphere: every model is tried, and none of them talks on stderr.
   const std::string cloud =
-      render("examples/perception/scenes/s01_single_box.json", kCamera, temp("single.pcd"));
+      render("examples/perception/scenes/s12_three_shapes.json", kCamera, temp("shapes.pcd"));
   const auto r = run_cli("perceive " + cloud, "perceive_stdout");
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // nothing dropped, nothing to say
   const pileplan::grounding::Scene s = pileplan::grounding::parse_scene(r.out, "stdout");
-  ASSERT_EQ(s.objects.size(), 2u);
-  EXPECT_EQ(s.objects[0].id, "box_1");
+  ASSERT_EQ(s.objects.size(), 4u);
+  EXPECT_EQ(s.objects.back().id, "table");
 }
 
 // Two simulated views of one pile with their camera poses: the views file path.
