@@ -21,6 +21,5 @@ pileplan_target_options(pileplan)
 add_executable(pileplan-perceive perceive_main.cpp cmd_perceive.cpp)
 target_link_libraries(pileplan-perceive PRIVATE pileplan_cli pileplan::perception pileplan::grounding CLI11::CLI11)
 pileplan_target_options(pileplan-perceive)
-add_dependencies(pileplan pileplan-perceive)
 
 install(TARGETS pileplan pileplan-perceive EXPORT pileplanTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
