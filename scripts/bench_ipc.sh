@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Plans the first ten problems of each IPC domain in ../shared/data/pddl/ipc and prints a table:
+# Plans the first ten problems of each IPC domain in tests/data/pddl/ipc and prints a table:
 # domain, problem, solved, time, plan length, cost, expansions. Not a test: it takes minutes.
 #
 #   scripts/bench_ipc.sh [TIME_LIMIT_SECONDS] [SEARCH]     (defaults: 30 s, the default search)
@@ -11,7 +11,7 @@ limit=${1:-30}
 search=${2:-}
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin=${PILEPLAN:-$root/build/src/pileplan}
-ipc=${IPC_DIR:-$root/../shared/data/pddl/ipc}
+ipc=${IPC_DIR:-$root/tests/data/pddl/ipc}
 mem=${MEMORY_LIMIT:-4096}
 domains="blocks depot elevators-sat08-strips gripper logistics00 miconic miconic-simpleadl mprime satellite visitall-sat11-strips"
 

@@ -13,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 TARGETS=(pddl scene plan support_graph force_trace point_cloud)
-SHARED_PDDL=../shared/data/pddl/ipc
+IPC_PDDL=tests/data/pddl/ipc
 SEP=$'\n%%%%\n'
 
 usage() {
@@ -48,7 +48,7 @@ if [[ -z ${FUZZ_NO_BUILD:-} ]]; then
   cmake --build build-fuzz -j"${FUZZ_BUILD_JOBS:-2}" --target "fuzz_$target"
 fi
 
-# Seed corpus: the committed seeds plus inputs made from examples/, domains/ and ../shared.
+# Seed corpus: the committed seeds plus inputs made from examples/, domains/ and tests/data.
 seeds=build-fuzz/seeds/$target
 rm -rf "$seeds"
 mkdir -p "$seeds" "build-fuzz/corpus/$target" "build-fuzz/artifacts/$target"
@@ -58,8 +58,8 @@ cp tests/fuzz/regressions/"$target"/* "$seeds"/ 2>/dev/null || true
 # The two smallest problems of every IPC folder, each joined to its domain.
 pddl_pairs() {
   local dir prob dom
-  [[ -d $SHARED_PDDL ]] || return 0
-  for dir in "$SHARED_PDDL"/*/; do
+  [[ -d $IPC_PDDL ]] || return 0
+  for dir in "$IPC_PDDL"/*/; do
     # shellcheck disable=SC2012
     for prob in $(ls -S -r "$dir" | grep -v '^domain' | head -2); do
       dom=$dir/domain.pddl

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds pileplan (Release) and runs the whole CTest suite.
-#   scripts/test.sh                    Release build in build/, all tests
+#   scripts/test.sh                    Release build in build/, all tests, then the install check
 #   scripts/test.sh --with-sanitizers  also an ASan+UBSan build in build-asan/, all tests again
 #   scripts/test.sh --sanitizers-only  only the ASan+UBSan build and its run
 set -euo pipefail
@@ -19,6 +19,8 @@ pileplan_ensure_deps
 if [ "$release" = 1 ]; then
   pileplan_configure_and_build build all -DPILEPLAN_BUILD_TESTS=ON -DPILEPLAN_BUILD_BENCHMARKS=ON
   ctest --test-dir build --output-on-failure -j2 --timeout 600
+  # The installed package builds and runs in a consumer (examples/embed).
+  bash scripts/install_check.sh build
 fi
 if [ "$sanitize" = 1 ]; then
   pileplan_configure_and_build build-asan all -DPILEPLAN_SANITIZE=ON -DPILEPLAN_BUILD_TESTS=ON \

@@ -62,7 +62,7 @@ BENCHMARK(BM_PerceiveSimulatedThreeShapes)->Unit(benchmark::kMillisecond)->UseRe
 // A real Kinect frame of mOSD: stacked boxes.
 void BM_PerceiveMosd(benchmark::State& state, const char* name) {
   const PointCloud cloud =
-      load_point_cloud(source(std::string("../shared/data/pointclouds/mosd/") + name + ".pcd"));
+      load_point_cloud(source(std::string("tests/data/pointclouds/mosd/") + name + ".pcd"));
   run(state, cloud);
 }
 BENCHMARK_CAPTURE(BM_PerceiveMosd, learn20, "learn20")

@@ -473,8 +473,8 @@ TEST(Instantiate, MissingCostValueIsAnError) {
   }
 }
 
-// Every problem of the ten IPC domains parses; the five smallest files of each instantiate to a
-// task whose goal is not trivially reached.
+// Every problem of the ten IPC domains (the whole collection) parses; the five smallest files of
+// each instantiate to a task whose goal is not trivially reached.
 TEST(Instantiate, EveryIpcProblemParses) {
   namespace fs = std::filesystem;
   std::size_t problems = 0;
@@ -482,9 +482,9 @@ TEST(Instantiate, EveryIpcProblemParses) {
        {"blocks", "depot", "elevators-sat08-strips", "gripper", "logistics00", "miconic",
         "miconic-simpleadl", "mprime", "satellite", "visitall-sat11-strips"}) {
     SCOPED_TRACE(dir);
-    const Domain d = load_domain(test::ipc(std::string(dir) + "/domain.pddl"));
+    const Domain d = load_domain(test::ipc_collection_path(std::string(dir) + "/domain.pddl"));
     std::vector<std::pair<std::uintmax_t, std::string>> files;
-    for (const auto& e : fs::directory_iterator(test::ipc(dir)))
+    for (const auto& e : fs::directory_iterator(test::ipc_collection_path(dir)))
       if (e.path().filename() != "domain.pddl" && e.path().extension() == ".pddl")
         files.emplace_back(e.file_size(), e.path().string());
     std::sort(files.begin(), files.end());

@@ -12,7 +12,7 @@
 namespace pileplan::test {
 
 inline std::string ipc(const std::string& rel) {
-  return shared_path("data/pddl/ipc/" + rel);
+  return data_path("pddl/ipc/" + rel);
 }
 
 // Runs `f`, expecting a pileplan::Error at line:col whose message contains `needle`.

@@ -1,5 +1,5 @@
 // Table plane and segmentation on real Kinect clouds of the modified Object Segmentation Database
-// (../shared/data/pointclouds/mosd, README there): stacked boxes (learn17–24) and cylindrical
+// (tests/data/pointclouds/mosd, NOTICE there): stacked boxes (learn17–24) and cylindrical
 // objects (learn33, learn34). Per cloud: table plane → points more than 8 mm above it → supervoxels
 // + LCCP → the 3–8 mm band attached → score against the labels (label / 10 = k, k >= 2 objects).
 #include <gtest/gtest.h>
@@ -23,7 +23,7 @@ using namespace pileplan::grounding;
 namespace {
 
 PointCloud load_mosd(const std::string& name) {
-  return load_point_cloud(pileplan::test::shared_path("data/pointclouds/mosd/" + name + ".pcd"));
+  return load_point_cloud(pileplan::test::data_path("pointclouds/mosd/" + name + ".pcd"));
 }
 
 bool is_table_label(std::uint32_t l) {

@@ -12,7 +12,7 @@
 #include "pileplan/grounding/scene.h"
 
 using pileplan::test::run_cli;
-using pileplan::test::shared_path;
+using pileplan::test::data_path;
 using pileplan::test::source_path;
 
 namespace {
@@ -126,7 +126,7 @@ TEST(PerceiveCli, ViewsFileWithPosesIsRegisteredAndMerged) {
 TEST(PerceiveCli, RealKinectCloudToSupportGraph) {
   const std::string out = temp("learn20.json");
   const auto r =
-      run_cli("perceive " + shared_path("data/pointclouds/mosd/learn20.pcd") + " -o " + out,
+      run_cli("perceive " + data_path("pointclouds/mosd/learn20.pcd") + " -o " + out,
               "perceive_mosd");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const pileplan::grounding::Scene s = pileplan::grounding::load_scene(out);

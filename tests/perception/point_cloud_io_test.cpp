@@ -15,7 +15,7 @@
 #include "pileplan/grounding/point_cloud.h"
 
 using namespace pileplan::grounding;
-using pileplan::test::shared_path;
+using pileplan::test::data_path;
 using pileplan::test::source_path;
 
 namespace {
@@ -63,7 +63,7 @@ const char* kXyzHeader =
     "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
 
 TEST_F(PointCloudIo, LoadsMosdOrganisedCompressedCloudWithLabelsAndColours) {
-  const PointCloud c = load_point_cloud(shared_path("data/pointclouds/mosd/learn17.pcd"));
+  const PointCloud c = load_point_cloud(data_path("pointclouds/mosd/learn17.pcd"));
   EXPECT_EQ(c.width, 640);
   EXPECT_EQ(c.height, 480);
   EXPECT_TRUE(c.organised());
@@ -94,7 +94,7 @@ TEST_F(PointCloudIo, LoadsMosdOrganisedCompressedCloudWithLabelsAndColours) {
 }
 
 TEST_F(PointCloudIo, LoadsPairwiseXyzCapture) {
-  const PointCloud c = load_point_cloud(shared_path("data/pointclouds/pairwise/capture0001.pcd"));
+  const PointCloud c = load_point_cloud(data_path("pointclouds/pairwise/capture0001.pcd"));
   EXPECT_EQ(c.width * c.height, static_cast<int>(c.size()));
   EXPECT_FALSE(c.has_colours());
   EXPECT_FALSE(c.has_labels());

@@ -15,7 +15,7 @@
 #include "pileplan/error.h"
 
 using namespace pileplan::grounding;
-using pileplan::test::shared_path;
+using pileplan::test::data_path;
 
 namespace {
 
@@ -45,7 +45,7 @@ const PointCloud& capture(int i) {
   if (clouds.empty())
     for (int k = 1; k <= 5; ++k)
       clouds.push_back(load_point_cloud(
-          shared_path("data/pointclouds/pairwise/capture000" + std::to_string(k) + ".pcd")));
+          data_path("pointclouds/pairwise/capture000" + std::to_string(k) + ".pcd")));
   return clouds.at(static_cast<std::size_t>(i));
 }
 

@@ -86,7 +86,7 @@ Solved solve_and_validate(const std::string& dir, const std::string& problem,
 
 TEST(IpcDomains, DefaultSearchSolvesTheFirstProblemsWithValidPlans) {
   for (const char* domain : kDomains) {
-    const std::string dir = test::shared_path(std::string("data/pddl/ipc/") + domain);
+    const std::string dir = test::data_path(std::string("pddl/ipc/") + domain);
     for (const auto& problem : first_problems(dir, 5)) {
       SCOPED_TRACE(std::string(domain) + "/" + problem);
       const Solved s = solve_and_validate(dir, problem, SearchOptions{}.search);
@@ -99,7 +99,7 @@ TEST(IpcDomains, DefaultSearchSolvesTheFirstProblemsWithValidPlans) {
 
 TEST(IpcDomains, OtherConfigurationsGiveValidPlans) {
   for (const char* domain : {"blocks", "gripper", "miconic-simpleadl", "elevators-sat08-strips"}) {
-    const std::string dir = test::shared_path(std::string("data/pddl/ipc/") + domain);
+    const std::string dir = test::data_path(std::string("pddl/ipc/") + domain);
     const std::string problem = first_problems(dir, 1).front();
     for (const char* search : {"gbfs-ff", "eager-gbfs-ff", "wastar-ff:w=3", "gbfs-add"}) {
       SCOPED_TRACE(std::string(domain) + "/" + problem + " " + search);
@@ -119,7 +119,7 @@ TEST(IpcDomains, AStarCostsAreOptimalOnSmallTasks) {
       {"mprime", "prob01.pddl"}};
   for (const auto& [domain, problem] : small) {
     SCOPED_TRACE(std::string(domain) + "/" + problem);
-    const std::string dir = test::shared_path(std::string("data/pddl/ipc/") + domain);
+    const std::string dir = test::data_path(std::string("pddl/ipc/") + domain);
     const Solved blind = solve_and_validate(dir, problem, "blind");
     ASSERT_EQ(blind.result.status, PlanStatus::kSolved);
     for (const char* search : {"astar-lmcut", "astar-hmax"}) {

@@ -18,7 +18,7 @@ namespace pileplan::test {
 namespace {
 
 std::string ipc(const std::string& rel) {
-  return shared_path("data/pddl/ipc/" + rel);
+  return data_path("pddl/ipc/" + rel);
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {
