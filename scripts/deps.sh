@@ -6,7 +6,7 @@ PILEPLAN_APT_PACKAGES=(
   build-essential cmake ccache pkg-config git
   libeigen3-dev libfcl-dev libcgal-dev libgmp-dev libmpfr-dev libboost-graph-dev
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
-  coinor-libipopt-dev liburdfdom-dev liborocos-kdl-dev libpcl-dev libpng-dev libbullet-dev libcairo2-dev
+  coinor-libipopt-dev liburdfdom-dev liborocos-kdl-dev libpcl-dev libpng-dev libbullet-dev libcairo2-dev coinor-libclp-dev
   graphviz clang libclang-rt-14-dev
 )
 
