@@ -6,6 +6,7 @@
 #include <map>
 
 #include "pileplan/error.h"
+#include "pileplan/grounding/safe_manipulation.h"
 
 namespace pileplan::cli {
 
@@ -80,6 +81,33 @@ void add_fall_detector_options(CLI::App* sub, grounding::FallDetectorParams& p,
       ->expected(3)
       ->delimiter(' ')
       ->default_str("0 0 -1");
+}
+
+void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot, CLI::Option* needs) {
+  // --hip has no `needs`: plan took it without --scene before.
+  auto need = [&](CLI::Option* opt) {
+    if (needs) opt->needs(needs);
+  };
+  if (with_robot)
+    need(sub->add_option("--robot", o.robot, "robot model (URDF) for the safe steps' IK"));
+  need(sub->add_option("--config", o.config, "robot config (JSON); default: beside the URDF"));
+  need(sub->add_option("--robot-pose", o.pose, "the robot base in the scene: \"x y z yaw\"")
+           ->expected(4)
+           ->delimiter(' '));
+  sub->add_option("--hip", o.hip, "hip joints free in safe-step IK: full (3) or yaw")
+      ->check(CLI::IsMember({"full", "yaw"}))
+      ->capture_default_str();
+}
+
+LoadedRobot load_robot(const RobotOptions& o) {
+  LoadedRobot r{
+      grounding::RobotModel::from_urdf_file(o.robot),
+      grounding::BimanualConfig::from_json_file(
+          o.config.empty() ? grounding::BimanualConfig::default_path_for(o.robot) : o.config),
+      {},
+      grounding::robot_pose(o.pose[0], o.pose[1], o.pose[2], o.pose[3])};
+  r.ik.hip = grounding::hip_mode_from_string(o.hip);
+  return r;
 }
 
 Eigen::Vector3d gravity_vector(const std::vector<double>& g) {

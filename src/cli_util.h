@@ -4,7 +4,9 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "pileplan/grounding/bimanual_ik.h"
 #include "pileplan/grounding/fall_detection.h"
+#include "pileplan/grounding/robot_model.h"
 #include "pileplan/grounding/support_analysis.h"
 
 namespace pileplan::cli {
@@ -18,6 +20,25 @@ void write_output(const std::string& path, const std::string& text);
 // leaves out --strategy and --ud (eval --table runs all of them).
 void add_support_options(CLI::App* sub, grounding::SupportParams& params,
                          bool with_strategy = true);
+
+// The robot of scene planning: a URDF, its config, where its base stands, the hip's joints.
+struct RobotOptions {
+  std::string robot, config, hip = "full";
+  std::vector<double> pose{0, 0, 0, 0};  // x y z yaw
+};
+// Registers --robot (when `with_robot`), --config, --robot-pose and --hip; all but --hip need
+// `needs` when it is given.
+void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot = true,
+                       CLI::Option* needs = nullptr);
+
+struct LoadedRobot {
+  grounding::RobotModel model;
+  grounding::BimanualConfig config;
+  grounding::IkOptions ik;
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  // in the scene's world frame
+};
+// Reads the URDF and its config (beside it unless --config); throws pileplan::Error.
+LoadedRobot load_robot(const RobotOptions& o);
 
 // Registers --short-window, --long-window, --threshold and --gravity (fall detection).
 void add_fall_detector_options(CLI::App* sub, grounding::FallDetectorParams& params,

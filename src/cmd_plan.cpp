@@ -17,6 +17,7 @@
 #include "pileplan/exit_codes.h"
 #include "pileplan/grounding/pile_plugin.h"
 #include "pileplan/grounding/robot_model.h"
+#include "pileplan/grounding/scene_planning.h"
 #include "pileplan/grounding/support_analysis.h"
 #include "pileplan/grounding/support_graph_io.h"
 #include "pileplan/planner/ground_validate.h"
@@ -37,10 +38,9 @@ using Clock = std::chrono::steady_clock;
 struct PlanOptions {
   std::string domain, problem;
   // A pile scene as the task source (instead of --problem).
-  std::string scene, robot, robot_config, goal, format = "text", graph;
-  std::vector<double> robot_pose{0, 0, 0, 0};
+  std::string scene, goal, format = "text", graph;
+  RobotOptions robot;
   bool clear = false;
-  std::string hip = "full";
   grounding::SupportParams support;
   std::string search = planner::SearchOptions{}.search;
   std::string plan_file, stats_file;
@@ -95,39 +95,28 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
                                             ? grounding::analyse_support(scene, o.support).graph
                                             : grounding::load_support_graph(o.graph);
   const double analysis = seconds_since(t0);
-  const grounding::RobotModel robot = grounding::RobotModel::from_urdf_file(o.robot);
-  const grounding::BimanualConfig config = grounding::BimanualConfig::from_json_file(
-      o.robot_config.empty() ? grounding::BimanualConfig::default_path_for(o.robot)
-                             : o.robot_config);
-  grounding::IkOptions ik;
-  ik.hip = grounding::hip_mode_from_string(o.hip);
-  const auto base =
-      grounding::robot_pose(o.robot_pose[0], o.robot_pose[1], o.robot_pose[2], o.robot_pose[3]);
-  grounding::PilePlugin pile(scene, graph, robot, config, ik, base);
-  planner::CachingPlugin plugin(pile);
-  std::string goal = o.goal;
-  if (o.clear) {
-    goal = "(and";
-    for (const auto& obj : pile.objects())
-      if (obj.type == grounding::PilePluginOptions{}.item_type) goal += " (away " + obj.name + ")";
-    goal += ")";
-  }
+  const LoadedRobot robot = load_robot(o.robot);
+  grounding::ScenePlanningOptions so;
+  so.ik = robot.ik;
+  so.base_in_world = robot.base;
+  so.goal = o.goal;
+  so.clear = o.clear;
   const auto t1 = Clock::now();
-  const std::string extra = o.problem.empty() ? std::string() : planner::read_text_file(o.problem);
-  planner::InstantiateLimits limits;
-  if (o.time_limit > 0) limits.time_limit_seconds = o.time_limit - seconds_since(start);
-  limits.memory_limit_bytes = o.memory_limit * std::size_t{1024} * 1024;
-  planner::PluginTask pt =
-      planner::build_plugin_task(domain, plugin, goal, "--goal", extra, o.problem, limits);
-  src.task = std::move(pt.task);
-  src.expansion = std::make_shared<planner::SafeExpansion>(std::move(pt.expansion));
+  if (!o.problem.empty()) so.extra_problem_text = planner::read_text_file(o.problem);
+  so.extra_problem_file = o.problem;
+  if (o.time_limit > 0) so.limits.time_limit_seconds = o.time_limit - seconds_since(start);
+  so.limits.memory_limit_bytes = o.memory_limit * std::size_t{1024} * 1024;
+  grounding::SceneTask st =
+      grounding::build_scene_task(domain, scene, graph, robot.model, robot.config, so);
+  src.task = std::move(st.task);
+  src.expansion = std::make_shared<planner::SafeExpansion>(std::move(st.expansion));
   src.seconds = seconds_since(t0);
   src.stats["support_analysis_seconds"] = analysis;
   src.stats["task_and_safe_variants_seconds"] = seconds_since(t1);
-  src.stats["uncertain_facts"] = pt.uncertain.size();
+  src.stats["uncertain_facts"] = st.uncertain_facts;
   src.stats["safe_variant_candidates"] = src.expansion->candidates;
   src.stats["safe_variants"] = src.expansion->variants.size();
-  src.stats["ik_solves"] = pile.ik_solves();
+  src.stats["ik_solves"] = st.ik_solves;
   for (const auto& [q, why] : src.expansion->rejected) {
     std::string step = "(" + q.action;
     for (const auto& a : q.args) step += " " + a;
@@ -140,49 +129,9 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
 // The plan for people (IPC lines; safe steps preceded by a comment) or as JSON.
 std::string format_scene_plan(const GroundTask& task, const PlanResult& r,
                               const planner::SafeExpansion& x, const std::string& format) {
-  if (format == "json") {
-    nlohmann::ordered_json j;
-    j["steps"] = nlohmann::ordered_json::array();
-    for (std::size_t k = 0; k < r.plan.size(); ++k) {
-      const auto& op = task.operators[r.plan[k]];
-      if (op.auxiliary) continue;
-      nlohmann::ordered_json s;
-      s["action"] = op.name;
-      s["arguments"] = op.args;
-      const planner::SafeVariant* v = x.find(r.plan[k]);
-      s["safe"] = v != nullptr;
-      s["branch_point"] = v != nullptr;
-      if (v) {
-        s["acting_hand"] = v->acting_hand;
-        s["securing_hand"] = v->securing_hand;
-        s["secured"] = v->secured;
-        s["details"] = nlohmann::ordered_json::parse(v->details);
-      } else {
-        s["acting_hand"] = nullptr;
-        s["securing_hand"] = nullptr;
-        s["secured"] = nullptr;
-      }
-      j["steps"].push_back(std::move(s));
-    }
-    j["cost"] = r.cost;
-    return j.dump(2) + "\n";
-  }
-  std::ostringstream out;
-  for (std::size_t k = 0; k < r.plan.size(); ++k) {
-    const auto& op = task.operators[r.plan[k]];
-    if (op.auxiliary) continue;
-    if (const planner::SafeVariant* v = x.find(r.plan[k])) {
-      const auto d = nlohmann::json::parse(v->details);
-      out << "; safe bimanual step (branch point): " << v->acting_hand << " hand acts, "
-          << v->securing_hand << " hand secures " << v->secured << "; IK joints";
-      for (double q : d["ik"]["joint_values"]) out << " " << std::round(q * 1e4) / 1e4;
-      out << "\n";
-    }
-    out << op.ipc_string() << "\n";
-  }
-  out << "; cost = " << r.cost << (task.uses_action_costs ? " (general cost)" : " (unit cost)")
-      << "\n";
-  return out.str();
+  const auto steps = grounding::scene_plan_steps(task, x, r.plan);
+  return format == "json" ? grounding::scene_plan_to_json(steps, r.cost)
+                          : grounding::scene_plan_to_text(steps, r.cost, task.uses_action_costs);
 }
 
 int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&, Clock::time_point)) {
@@ -327,13 +276,7 @@ void register_plan(CLI::App& app, CommandTable& table) {
                   "PDDL problem file; with --scene it adds objects, facts and goals");
   auto* scene =
       sub->add_option("--scene", o->scene, "pile scene (JSON): objects and support facts");
-  sub->add_option("--robot", o->robot, "robot model (URDF) for the safe steps' IK")->needs(scene);
-  sub->add_option("--config", o->robot_config, "robot config (JSON); default: beside the URDF")
-      ->needs(scene);
-  sub->add_option("--robot-pose", o->robot_pose, "the robot base in the scene: \"x y z yaw\"")
-      ->expected(4)
-      ->delimiter(' ')
-      ->needs(scene);
+  add_robot_options(sub, o->robot, true, scene);
   sub->add_option("--graph", o->graph,
                   "use this support graph (JSON) instead of analysing the scene, e.g. one "
                   "corrected by pileplan correct --emit resulting")
@@ -342,9 +285,6 @@ void register_plan(CLI::App& app, CommandTable& table) {
       sub->add_option("--goal", o->goal, "PDDL goal over scene ids, e.g. \"(away box_4)\"");
   auto* clear = sub->add_flag("--clear", o->clear, "put every movable object away");
   goal->excludes(clear);
-  sub->add_option("--hip", o->hip, "hip joints free in safe-step IK: full (3) or yaw")
-      ->check(CLI::IsMember({"full", "yaw"}))
-      ->capture_default_str();
   sub->add_option("--format", o->format, "plan output of scene tasks")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();
@@ -365,7 +305,7 @@ void register_plan(CLI::App& app, CommandTable& table) {
       if (o->problem.empty()) throw CLI::ValidationError("plan", "needs --problem or --scene");
       return run_plan(*o, load_pddl_task);
     }
-    if (o->robot.empty()) throw CLI::ValidationError("plan", "--scene needs --robot");
+    if (o->robot.robot.empty()) throw CLI::ValidationError("plan", "--scene needs --robot");
     if (o->goal.empty() && !o->clear && o->problem.empty())
       throw CLI::ValidationError("plan",
                                  "--scene needs --goal, --clear or a --problem with a goal");

@@ -1,0 +1,217 @@
+#include "pileplan/grounding/scene_planning.h"
+
+#include <cctype>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "json_util.h"
+#include "pileplan/planner/ground_validate.h"
+#include "pileplan/planner/plugin_task.h"
+
+namespace pileplan::grounding {
+
+namespace {
+
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// The pile plugin, with its safe-step answers looked up in and added to a cache that outlives
+// the task.
+class SceneCachingPlugin : public planner::GroundingPlugin {
+ public:
+  SceneCachingPlugin(PilePlugin& inner, const Scene& scene, SafeStepCache& cache)
+      : inner_(inner), scene_(scene), cache_(cache) {}
+  std::vector<planner::PluginObject> objects() const override { return inner_.objects(); }
+  std::vector<planner::PluginFact> initial_facts() const override { return inner_.initial_facts(); }
+  planner::StepAnnotation check_safe_step(const planner::SafeStepQuery& q) override {
+    std::string key = q.action;
+    for (const auto& a : q.args) key += " " + a;
+    key += "|" + q.acting_hand + "|" + q.securing_hand + "|" + pose_key(q.supporter) + "|" +
+           pose_key(q.secured);
+    if (auto it = cache_.answers.find(key); it != cache_.answers.end()) {
+      ++cache_.hits;
+      return it->second;
+    }
+    return cache_.answers.emplace(key, inner_.check_safe_step(q)).first->second;
+  }
+
+ private:
+  // The object's name and its pose on a grid of 1 mm and 0.001 (quaternion components).
+  std::string pose_key(const std::string& name) const {
+    std::string k = name;
+    for (const auto& o : scene_.objects) {
+      if (lower(o.id) != name) continue;
+      Eigen::Quaterniond q = o.orientation.normalized();
+      if (q.w() < 0) q.coeffs() = -q.coeffs();
+      for (int i = 0; i < 3; ++i) k += " " + std::to_string(std::llround(o.position[i] * 1e3));
+      for (int i = 0; i < 4; ++i) k += " " + std::to_string(std::llround(q.coeffs()[i] * 1e3));
+      break;
+    }
+    return k;
+  }
+
+  PilePlugin& inner_;
+  const Scene& scene_;
+  SafeStepCache& cache_;
+};
+
+}  // namespace
+
+std::string clear_goal(const Scene& scene) {
+  // The names the pile plugin declares: lower-case ids of the movable (non-static) objects.
+  std::string goal = "(and";
+  for (const auto& o : scene.objects)
+    if (!o.is_static) goal += " (away " + lower(o.id) + ")";
+  return goal + ")";
+}
+
+SceneTask build_scene_task(const planner::Domain& domain, const Scene& scene,
+                           const SupportGraph& graph, const RobotModel& robot,
+                           const BimanualConfig& config, const ScenePlanningOptions& o) {
+  PilePlugin pile(scene, graph, robot, config, o.ik, o.base_in_world, o.plugin);
+  std::optional<SceneCachingPlugin> cached;
+  if (o.cache) cached.emplace(pile, scene, *o.cache);
+  planner::CachingPlugin plugin(cached ? static_cast<planner::GroundingPlugin&>(*cached) : pile);
+  SceneTask st;
+  st.goal = o.clear ? clear_goal(scene) : o.goal;
+  planner::PluginTask pt = planner::build_plugin_task(
+      domain, plugin, st.goal, "--goal", o.extra_problem_text, o.extra_problem_file, o.limits);
+  st.task = std::move(pt.task);
+  st.expansion = std::move(pt.expansion);
+  st.uncertain_facts = pt.uncertain.size();
+  st.ik_solves = pile.ik_solves();
+  return st;
+}
+
+std::string ScenePlanStep::ipc() const {
+  std::string s = "(" + action;
+  for (const auto& a : arguments) s += " " + a;
+  return s + ")";
+}
+
+std::vector<ScenePlanStep> scene_plan_steps(const planner::GroundTask& task,
+                                            const planner::SafeExpansion& expansion,
+                                            const std::vector<std::size_t>& plan) {
+  std::vector<ScenePlanStep> steps;
+  for (std::size_t op : plan) {
+    const auto& o = task.operators[op];
+    if (o.auxiliary) continue;
+    ScenePlanStep s;
+    s.action = o.name;
+    s.arguments = o.args;
+    if (const planner::SafeVariant* v = expansion.find(op)) {
+      s.safe = true;
+      s.acting_hand = v->acting_hand;
+      s.securing_hand = v->securing_hand;
+      s.supporter = v->supporter;
+      s.secured = v->secured;
+      s.details = v->details;
+    }
+    steps.push_back(std::move(s));
+  }
+  return steps;
+}
+
+ScenePlan plan_scene(const SceneTask& t, const planner::SearchOptions& search) {
+  ScenePlan p;
+  p.result = planner::plan(t.task, search);
+  if (p.result.status != planner::PlanStatus::kSolved) return p;
+  // Every plan is checked against the determinised task it was searched in.
+  const auto check = planner::validate_ground_plan(t.task, p.result.plan);
+  if (!check.valid) throw std::logic_error("plan fails its own task: " + check.message);
+  p.steps = scene_plan_steps(t.task, t.expansion, p.result.plan);
+  return p;
+}
+
+std::string scene_plan_to_text(const std::vector<ScenePlanStep>& steps, std::int64_t cost,
+                               bool general_cost) {
+  std::ostringstream out;
+  for (const auto& s : steps) {
+    if (s.safe) {
+      const auto d = nlohmann::json::parse(s.details);
+      out << "; safe bimanual step (branch point): " << s.acting_hand << " hand acts, "
+          << s.securing_hand << " hand secures " << s.secured << "; IK joints";
+      for (double q : d["ik"]["joint_values"]) out << " " << std::round(q * 1e4) / 1e4;
+      out << "\n";
+    }
+    out << s.ipc() << "\n";
+  }
+  out << "; cost = " << cost << (general_cost ? " (general cost)" : " (unit cost)") << "\n";
+  return out.str();
+}
+
+std::string scene_plan_to_json(const std::vector<ScenePlanStep>& steps, std::int64_t cost) {
+  nlohmann::ordered_json j;
+  j["steps"] = nlohmann::ordered_json::array();
+  for (const auto& step : steps) {
+    nlohmann::ordered_json s;
+    s["action"] = step.action;
+    s["arguments"] = step.arguments;
+    s["safe"] = step.safe;
+    s["branch_point"] = step.safe;
+    if (step.safe) {
+      s["acting_hand"] = step.acting_hand;
+      s["securing_hand"] = step.securing_hand;
+      s["secured"] = step.secured;
+      s["details"] = nlohmann::ordered_json::parse(step.details);
+    } else {
+      s["acting_hand"] = nullptr;
+      s["securing_hand"] = nullptr;
+      s["secured"] = nullptr;
+    }
+    j["steps"].push_back(std::move(s));
+  }
+  j["cost"] = cost;
+  return j.dump(2) + "\n";
+}
+
+std::vector<ScenePlanStep> parse_scene_plan_json(const std::string& text,
+                                                 const std::string& source) {
+  JsonReader r{source};
+  const auto doc = r.parse(text);
+  r.require_object(doc, "(document)");
+  r.allow_keys(doc, "(document)", {"steps", "cost"});
+  const auto& arr = r.at(doc, "steps", "(document)");
+  if (!arr.is_array()) r.fail("steps", "must be an array");
+  std::vector<ScenePlanStep> steps;
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const std::string f = "steps[" + std::to_string(i) + "]";
+    const auto& j = arr[i];
+    r.require_object(j, f);
+    r.allow_keys(j, f,
+                 {"action", "arguments", "safe", "branch_point", "acting_hand", "securing_hand",
+                  "secured", "details"});
+    ScenePlanStep s;
+    s.action = r.string(r.at(j, "action", f), f + ".action");
+    if (s.action.empty()) r.fail(f + ".action", "must not be empty");
+    const auto& args = r.at(j, "arguments", f);
+    if (!args.is_array()) r.fail(f + ".arguments", "must be an array of names");
+    for (std::size_t k = 0; k < args.size(); ++k)
+      s.arguments.push_back(r.string(args[k], f + ".arguments[" + std::to_string(k) + "]"));
+    s.safe = r.boolean(r.at(j, "safe", f), f + ".safe");
+    if (s.safe) {
+      s.acting_hand = r.string(r.at(j, "acting_hand", f), f + ".acting_hand");
+      s.securing_hand = r.string(r.at(j, "securing_hand", f), f + ".securing_hand");
+      s.secured = r.string(r.at(j, "secured", f), f + ".secured");
+      const auto& d = r.at(j, "details", f);
+      r.require_object(d, f + ".details");
+      // The supporter of the secured edge: the step's target (details.target).
+      s.supporter = r.string(r.at(d, "target", f + ".details"), f + ".details.target");
+      s.supporter = lower(s.supporter);
+      s.details = d.dump();
+    }
+    steps.push_back(std::move(s));
+  }
+  return steps;
+}
+
+std::vector<ScenePlanStep> load_scene_plan_json(const std::string& path) {
+  return parse_scene_plan_json(read_text_file(path), path);
+}
+
+}  // namespace pileplan::grounding
