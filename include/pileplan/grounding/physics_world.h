@@ -80,6 +80,10 @@ class PhysicsWorld {
   // the object [N] as Bullet's joint feedback reports it for the last step: what a force/torque
   // sensor in the wrist reads, with the sign flipped.
   void hold(int object, const Eigen::Vector3d& hand_point);
+  // A grip on the object's centre of mass: its position is held, it may turn. A rigid hold can
+  // carry a tipping object by torque alone, which a force reading does not see; this grip
+  // carries every load as force, so hold_force() is all the hand takes (plan execution).
+  void hold_centre(int object);
   bool held(int object) const;
   Eigen::Vector3d hold_force(int object) const;
   void release(int object);

@@ -1,0 +1,38 @@
+#include "pileplan/grounding/reach_check.h"
+
+namespace pileplan::grounding {
+
+ReachCheck::ReachCheck(const RobotModel& robot, const BimanualConfig& config, const IkOptions& ik,
+                       const Eigen::Isometry3d& base_in_world, const ManipulationParams& params)
+    : base_(base_in_world),
+      params_(params),
+      solver_(std::make_unique<BimanualIkSolver>(robot, config, ik)) {
+  params_.validate();
+}
+
+ReachCheck::~ReachCheck() = default;
+
+std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& target,
+                                                   Approach approach, const Object* secured) {
+  const HandTarget act = pre_pose(target_pose(target, approach, base_, params_), params_);
+  const IkTarget a = to_ik_target(act, base_);
+  IkTarget b;
+  if (secured) {
+    b = to_ik_target(secure_pose(*secured, base_, params_), base_);
+  } else {
+    // The idle hand stays where the rest posture puts it (position only: it may turn).
+    const Eigen::VectorXd& rest = solver_->rest_posture();
+    const Eigen::Isometry3d idle =
+        acting == Hand::kLeft ? solver_->right_pose(rest) : solver_->left_pose(rest);
+    b = IkTarget::position_only(idle.translation());
+  }
+  const IkResult r = acting == Hand::kLeft ? solver_->solve(a, b) : solver_->solve(b, a);
+  if (r.feasible) return std::nullopt;
+  std::string why = std::string("no IK solution for the ") + to_string(acting) +
+                    " hand at the pre-pose of " + target.id;
+  if (secured)
+    why += " with the " + std::string(to_string(other(acting))) + " hand securing " + secured->id;
+  return why + " (" + r.status + ")";
+}
+
+}  // namespace pileplan::grounding
