@@ -30,3 +30,4 @@ install(TARGETS pileplan_grounding EXPORT pileplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 add_subdirectory(kinematics)
 add_subdirectory(perception)
+add_subdirectory(drawing)

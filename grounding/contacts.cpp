@@ -1,5 +1,7 @@
 #include "contacts.h"
 
+#include "support/convex_solid.h"
+
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -16,6 +18,8 @@ namespace {
 
 // Box-box contacts come as the clipped contact polygon (up to 8 points); keep all of them.
 constexpr std::size_t kMaxContacts = 16;
+// The prism that stands in for a cylinder in the separating-axis test.
+constexpr int kPrismSides = 32;
 
 std::shared_ptr<fcl::CollisionGeometryd> inflated_geometry(const Object& o, double margin) {
   switch (o.shape) {
@@ -99,6 +103,18 @@ std::vector<ObjectContacts> find_contacts(const Scene& scene, double margin, boo
   std::sort(out.begin(), out.end(), [](const ObjectContacts& x, const ObjectContacts& y) {
     return std::pair(x.a, x.b) < std::pair(y.a, y.b);
   });
+  // FCL's GJK/EPA normal between a cylinder and a box or another cylinder can point sideways
+  // (a lying cylinder in the middle of a table got a horizontal normal); the separating-axis
+  // test on the cylinder's prism gives the normal of the faces that really meet.
+  for (ObjectContacts& c : out) {
+    const Object& oa = scene.objects[static_cast<std::size_t>(c.a)];
+    const Object& ob = scene.objects[static_cast<std::size_t>(c.b)];
+    if (oa.shape == ShapeType::kSphere || ob.shape == ShapeType::kSphere) continue;
+    if (oa.shape != ShapeType::kCylinder && ob.shape != ShapeType::kCylinder) continue;
+    const Eigen::Vector3d n =
+        separating_axis(convex_solid(oa, 0, kPrismSides), convex_solid(ob, 0, kPrismSides), 1e-3);
+    for (auto& k : c.normals) k = n;
+  }
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -33,6 +34,23 @@ Eigen::Isometry3d Object::pose() const {
   t.linear() = orientation.toRotationMatrix();
   t.translation() = position;
   return t;
+}
+
+double Object::volume() const {
+  switch (shape) {
+    case ShapeType::kBox:
+      return extents.prod();
+    case ShapeType::kCylinder:
+      return std::numbers::pi * radius * radius * height;
+    case ShapeType::kSphere:
+      return 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  }
+  return 0;
+}
+
+double Object::mass_or(double default_density) const {
+  if (mass) return *mass;
+  return density.value_or(default_density) * volume();
 }
 
 int Scene::find(const std::string& id) const {
@@ -77,18 +95,22 @@ Object read_object(const JsonReader& r, const json& j, const std::string& field)
   const std::string shape = r.string(r.at(j, "shape", f), f + ".shape");
   if (shape == "box") {
     o.shape = ShapeType::kBox;
-    r.allow_keys(j, f, {"id", "shape", "extents", "position", "orientation", "static"});
+    r.allow_keys(
+        j, f, {"id", "shape", "extents", "position", "orientation", "static", "mass", "density"});
     o.extents = r.vector3(r.at(j, "extents", f), f + ".extents");
     for (int k = 0; k < 3; ++k)
       if (!(o.extents[k] > 0)) r.fail(f + ".extents", "every extent must be positive");
   } else if (shape == "cylinder") {
     o.shape = ShapeType::kCylinder;
-    r.allow_keys(j, f, {"id", "shape", "radius", "height", "position", "orientation", "static"});
+    r.allow_keys(j, f,
+                 {"id", "shape", "radius", "height", "position", "orientation", "static", "mass",
+                  "density"});
     o.radius = r.positive(r.at(j, "radius", f), f + ".radius");
     o.height = r.positive(r.at(j, "height", f), f + ".height");
   } else if (shape == "sphere") {
     o.shape = ShapeType::kSphere;
-    r.allow_keys(j, f, {"id", "shape", "radius", "position", "orientation", "static"});
+    r.allow_keys(j, f,
+                 {"id", "shape", "radius", "position", "orientation", "static", "mass", "density"});
     o.radius = r.positive(r.at(j, "radius", f), f + ".radius");
   } else {
     r.fail(f + ".shape", "unknown shape \"" + shape + "\" (expected box, cylinder or sphere)");
@@ -97,6 +119,9 @@ Object read_object(const JsonReader& r, const json& j, const std::string& field)
   if (j.contains("orientation"))
     o.orientation = r.quaternion(j.at("orientation"), f + ".orientation");
   if (j.contains("static")) o.is_static = r.boolean(j.at("static"), f + ".static");
+  if (j.contains("mass")) o.mass = r.positive(j.at("mass"), f + ".mass");
+  if (j.contains("density")) o.density = r.positive(j.at("density"), f + ".density");
+  if (o.mass && o.density) r.fail(f + ".mass", "give mass or density, not both");
   return o;
 }
 
@@ -189,6 +214,8 @@ std::string scene_to_json(const Scene& scene) {
                         {"y", o.orientation.y()},
                         {"z", o.orientation.z()}};
     if (o.is_static) j["static"] = true;
+    if (o.mass) j["mass"] = *o.mass;
+    if (o.density) j["density"] = *o.density;
     objs.push_back(std::move(j));
   }
   json doc;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "contacts.h"
 #include "pileplan/error.h"
@@ -18,6 +19,8 @@ const char* to_string(SupportStrategy s) {
       return "a10n";
     case SupportStrategy::kAlphaSupport:
       return "a10s";
+    case SupportStrategy::kEquilibrium:
+      return "eq";
   }
   return "?";
 }
@@ -32,6 +35,7 @@ void SupportParams::validate() const {
   if (!std::isfinite(min_support_ratio) || min_support_ratio < 0 || min_support_ratio > 1)
     bad("min_support_ratio", "must be between 0 and 1");
   if (polygon_sides < 3 || polygon_sides > 1024) bad("polygon_sides", "must be between 3 and 1024");
+  if (strategy == SupportStrategy::kEquilibrium) equilibrium.validate();
 }
 
 namespace {
@@ -88,6 +92,22 @@ SupportResult analyse_support(const Scene& scene, const SupportParams& params) {
   params.validate();
   validate_scene(scene);  // FCL and CGAL misbehave far outside a scene's numeric range
   SupportResult result{SupportGraph(ids(scene)), {}};
+  if (params.strategy == SupportStrategy::kEquilibrium) {
+    EquilibriumSupportParams ep = params.equilibrium;
+    ep.patches.margin = params.contact_margin;
+    ep.patches.broad_phase = params.use_broad_phase;
+    EquilibriumSupport eq = equilibrium_support(scene, ep);
+    result.graph = std::move(eq.graph);
+    for (const ContactPatch& p : eq.patches) {
+      ContactPair pair{p.a, p.b, p.points, Eigen::Vector3d::Zero(), p.normal, 90};
+      for (const auto& q : p.points) pair.plane_point += q / static_cast<double>(p.points.size());
+      if (pair.plane_normal.z() < 0) pair.plane_normal = -pair.plane_normal;
+      pair.plane_angle_deg =
+          90 - std::acos(std::min(1.0, pair.plane_normal.z())) * 180 / std::numbers::pi;
+      result.contacts.push_back(std::move(pair));
+    }
+    return result;
+  }
   const double alpha_max = params.effective_alpha_max_deg();
   for (const ObjectContacts& c :
        find_contacts(scene, params.contact_margin, params.use_broad_phase)) {

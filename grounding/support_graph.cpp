@@ -33,6 +33,7 @@ struct VertexProps {
 struct EdgeProps {
   SupportLabel label = SupportLabel::kCertain;
   std::optional<double> support_ratio;
+  std::string reason;
 };
 using Graph =
     boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS, VertexProps, EdgeProps>;
@@ -80,7 +81,7 @@ bool SupportGraph::add_edge(const SupportEdge& e) {
     throw std::out_of_range("support graph edge");
   if (has_edge(e.from, e.to)) return false;
   boost::add_edge(static_cast<std::size_t>(e.from), static_cast<std::size_t>(e.to),
-                  EdgeProps{e.label, e.support_ratio}, impl_->g);
+                  EdgeProps{e.label, e.support_ratio, e.reason}, impl_->g);
   return true;
 }
 
@@ -99,7 +100,7 @@ std::optional<SupportEdge> SupportGraph::edge(int from, int to) const {
   if (!has_edge(from, to)) return std::nullopt;
   const auto e =
       boost::edge(static_cast<std::size_t>(from), static_cast<std::size_t>(to), impl_->g).first;
-  return SupportEdge{from, to, impl_->g[e].label, impl_->g[e].support_ratio};
+  return SupportEdge{from, to, impl_->g[e].label, impl_->g[e].support_ratio, impl_->g[e].reason};
 }
 
 std::vector<SupportEdge> SupportGraph::edges() const {
@@ -107,7 +108,8 @@ std::vector<SupportEdge> SupportGraph::edges() const {
   for (auto [it, end] = boost::edges(impl_->g); it != end; ++it) {
     const auto& p = impl_->g[*it];
     out.push_back({static_cast<int>(boost::source(*it, impl_->g)),
-                   static_cast<int>(boost::target(*it, impl_->g)), p.label, p.support_ratio});
+                   static_cast<int>(boost::target(*it, impl_->g)), p.label, p.support_ratio,
+                   p.reason});
   }
   std::sort(out.begin(), out.end(), [](const SupportEdge& a, const SupportEdge& b) {
     return std::pair(a.from, a.to) < std::pair(b.from, b.to);
@@ -168,8 +170,10 @@ SupportGraph SupportGraph::transitive_closure() const {
         e.label = SupportLabel::kCertain;
       else if (known[u][v])
         e.label = SupportLabel::kUnknown;
-      if (auto direct = edge(e.from, e.to); direct && direct->label == e.label)
+      if (auto direct = edge(e.from, e.to); direct && direct->label == e.label) {
         e.support_ratio = direct->support_ratio;
+        e.reason = direct->reason;
+      }
       out.add_edge(e);
     }
   }

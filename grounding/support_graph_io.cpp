@@ -32,6 +32,7 @@ std::string support_graph_to_json(const SupportGraph& g, const SupportParams* pa
     nlohmann::ordered_json j = {
         {"from", g.name(e.from)}, {"to", g.name(e.to)}, {"label", to_string(e.label)}};
     if (e.support_ratio) j["support_ratio"] = *e.support_ratio;
+    if (!e.reason.empty()) j["reason"] = e.reason;
     doc["edges"].push_back(std::move(j));
   }
   return doc.dump(2) + "\n";
@@ -56,7 +57,7 @@ SupportGraph parse_support_graph_json(const std::string& json_text, const std::s
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const std::string f = "edges[" + std::to_string(i) + "]";
     r.require_object(edges[i], f);
-    r.allow_keys(edges[i], f, {"from", "to", "label", "support_ratio"});
+    r.allow_keys(edges[i], f, {"from", "to", "label", "support_ratio", "reason"});
     SupportEdge e;
     const std::string from = r.string(r.at(edges[i], "from", f), f + ".from");
     const std::string to = r.string(r.at(edges[i], "to", f), f + ".to");
@@ -70,6 +71,7 @@ SupportGraph parse_support_graph_json(const std::string& json_text, const std::s
     e.label = *l;
     if (edges[i].contains("support_ratio"))
       e.support_ratio = r.number(edges[i].at("support_ratio"), f + ".support_ratio");
+    if (edges[i].contains("reason")) e.reason = r.string(edges[i].at("reason"), f + ".reason");
     if (!g.add_edge(e)) r.fail(f, "duplicate edge " + from + " -> " + to);
   }
   return g;
@@ -122,6 +124,7 @@ std::string support_graph_to_text(const SupportGraph& g) {
     out << g.name(e.from) << " -> " << g.name(e.to) << "  " << to_string(e.label);
     if (e.support_ratio)
       out << "  (r_s = " << std::fixed << std::setprecision(3) << *e.support_ratio << ")";
+    if (!e.reason.empty()) out << "  (" << e.reason << ")";
     out << "\n";
   }
   return out.str();

@@ -38,10 +38,12 @@ void add_support_options(CLI::App* sub, grounding::SupportParams& p, bool with_s
     static const std::map<std::string, SupportStrategy> names{
         {"a0", SupportStrategy::kAlpha0},
         {"a10n", SupportStrategy::kAlphaNoSupport},
-        {"a10s", SupportStrategy::kAlphaSupport}};
+        {"a10s", SupportStrategy::kAlphaSupport},
+        {"eq", SupportStrategy::kEquilibrium}};
     sub->add_option("--strategy", p.strategy,
                     "a0: no angle threshold; a10n: near-vertical contacts give no support; "
-                    "a10s: they give unknown support both ways")
+                    "a10s: they give unknown support both ways; eq: static equilibrium "
+                    "(removal test; --ud and --alpha-max do not apply)")
         ->transform(CLI::CheckedTransformer(names, CLI::ignore_case))
         ->default_str("a10n");
     sub->add_flag("--ud,!--no-ud", p.uncertainty_detection,
@@ -63,6 +65,28 @@ void add_support_options(CLI::App* sub, grounding::SupportParams& p, bool with_s
                   "sides of the polygons that approximate round outlines")
       ->capture_default_str()
       ->check(CLI::Range(3, 1024));
+  auto& eq = p.equilibrium;
+  sub->add_option("--friction-low", eq.friction_low,
+                  "eq: the lowest friction coefficient the pile may have")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--friction-high", eq.friction_high,
+                  "eq: the highest; an edge found at one and not the other is uncertain")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--mass-perturbation", eq.mass_perturbation,
+                  "eq: masses also scaled by 1 ± this, heavier at the top or at the bottom "
+                  "(0: nominal masses only)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.99));
+  sub->add_option("--density", eq.equilibrium.default_density,
+                  "eq: density of objects without mass or density [kg/m³]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->parse_complete_callback([&eq]() {
+    if (eq.friction_high < eq.friction_low)
+      throw CLI::ValidationError("--friction-high", "must be at least --friction-low");
+  });
 }
 
 void add_fall_detector_options(CLI::App* sub, grounding::FallDetectorParams& p,

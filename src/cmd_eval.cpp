@@ -1,5 +1,6 @@
 // pileplan eval: precision and recall of support hypotheses against ground truth (eq. 6), for
-// one scene or, with --table, for every scene of a folder under all six strategies (Table I).
+// one scene or, with --table, for every scene of a folder under all seven strategies (Table I and
+// eq).
 #include <algorithm>
 #include <filesystem>
 #include <iomanip>
@@ -33,6 +34,7 @@ constexpr Strategy kTableStrategies[] = {
     {"a0+UD", SupportStrategy::kAlpha0, true},
     {"a10N+UD", SupportStrategy::kAlphaNoSupport, true},
     {"a10S+UD", SupportStrategy::kAlphaSupport, true},
+    {"eq", SupportStrategy::kEquilibrium, false},
 };
 
 std::string fixed2(double v) {
@@ -186,7 +188,7 @@ void register_eval(CLI::App& app, CommandTable& table) {
   sub->add_option("SCENE", o->scene, "scene file (JSON)");
   sub->add_option("TRUTH", o->truth, "ground-truth file (JSON)");
   sub->add_option("--table", o->table_dir,
-                  "run every scene X.json with X.truth.json in this folder under all six "
+                  "run every scene X.json with X.truth.json in this folder under all seven "
                   "strategies and print a table like the paper's Table I");
   add_support_options(sub, o->params);
   sub->add_option("--format", o->format, "output format")

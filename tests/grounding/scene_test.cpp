@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "pileplan/error.h"
 
 using namespace pileplan;
@@ -59,6 +62,23 @@ TEST(Scene, RoundTripsThroughJson) {
   EXPECT_TRUE(t.objects[0].is_static);
   ASSERT_TRUE(t.camera_pose.has_value());
   EXPECT_DOUBLE_EQ(t.camera_pose->orientation.x(), 1.0);
+}
+
+// Masses: given, from a density, or from the default density; written back as given.
+TEST(Scene, MassFromMassDensityOrDefault) {
+  const Scene s = parse_scene(R"({"objects": [
+    {"id": "m", "shape": "box", "extents": [0.1, 0.2, 0.5], "position": [0,0,0], "mass": 2.5},
+    {"id": "d", "shape": "sphere", "radius": 0.1, "position": [1,0,0], "density": 1000},
+    {"id": "n", "shape": "cylinder", "radius": 0.1, "height": 0.2, "position": [2,0,0]}]})",
+                              "s.json");
+  EXPECT_DOUBLE_EQ(s.objects[0].mass_or(500), 2.5);
+  EXPECT_NEAR(s.objects[1].mass_or(500), 1000 * 4.0 / 3.0 * std::numbers::pi * 0.001, 1e-12);
+  EXPECT_NEAR(s.objects[2].mass_or(500), 500 * std::numbers::pi * 0.01 * 0.2, 1e-12);
+  EXPECT_NEAR(s.objects[0].volume(), 0.01, 1e-15);
+  const Scene back = parse_scene(scene_to_json(s), "back.json");
+  EXPECT_EQ(back.objects[0].mass, 2.5);
+  EXPECT_EQ(back.objects[1].density, 1000);
+  EXPECT_FALSE(back.objects[2].mass || back.objects[2].density);
 }
 
 struct BadScene {
@@ -135,6 +155,12 @@ INSTANTIATE_TEST_SUITE_P(
                  "[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]]]]]]"
                  "]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]",
                  "nesting deeper"},
+        BadScene{"mass_and_density",
+                 BOX_PREFIX
+                 R"("extents": [1,1,1], "position": [0,0,0], "mass": 1, "density": 2}]})",
+                 "objects[0] \"b\".mass: give mass or density, not both"},
+        BadScene{"zero_mass", BOX_PREFIX R"("extents": [1,1,1], "position": [0,0,0], "mass": 0}]})",
+                 "objects[0] \"b\".mass: must be positive"},
         BadScene{"bad_utf8", "{\"objects\": [{\"id\": \"\xff\xfe\"}]}", "invalid JSON"}),
     [](const auto& info) { return std::string(info.param.name); });
 

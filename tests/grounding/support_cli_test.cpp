@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/run_cli.h"
+#include "../common/test_paths.h"
 #include "pileplan/exit_codes.h"
 
 using pileplan::test::run_cli;
@@ -149,8 +150,11 @@ TEST(EvalCli, TableCoversEveryStrategyAndScene) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["scenes"], nlohmann::json::array({"one"}));
-  EXPECT_EQ(j["strategies"].size(), 6u);
+  EXPECT_EQ(j["strategies"].size(), 7u);
   EXPECT_DOUBLE_EQ(j["strategies"]["a10N+UD"]["mean_recall"], 1.0);
+  // This A cannot rest at all (its centre 15 cm beyond C, B pressing its far end down): eq
+  // reports no support for it, where the rules read some from the geometry.
+  EXPECT_DOUBLE_EQ(j["strategies"]["eq"]["mean_recall"], 0.5);
   EXPECT_DOUBLE_EQ(j["strategies"]["a10N"]["mean_recall"], 5.0 / 6.0);
   const auto text = run_cli("eval --table " + dir, "eval_table_text");
   EXPECT_NE(text.out.find("a10N+UD"), std::string::npos);
@@ -158,4 +162,71 @@ TEST(EvalCli, TableCoversEveryStrategyAndScene) {
   EXPECT_EQ(run_cli("eval --table /nonexistent", "eval_table_bad").exit_code,
             pileplan::kExitInputError);
   EXPECT_EQ(run_cli("eval", "eval_noargs").exit_code, pileplan::kExitUsage);
+}
+
+// --strategy eq: static equilibrium; an edge that holds at one friction and not at the other is
+// uncertain, and the JSON says why.
+TEST(SupportCli, EquilibriumStrategyGivesReasons) {
+  // A board leans on a static wall at 45°; a heavy block stops its foot from sliding.
+  const auto scene = write_temp("ladder.json", R"({"objects": [
+ {"id": "table", "shape": "box", "extents": [1.2, 0.8, 0.04], "position": [0, 0, 0.7], "static": true},
+ {"id": "wall", "shape": "box", "extents": [0.4, 0.05, 0.6], "position": [0, 0.025, 1.02], "static": true},
+ {"id": "board", "shape": "box", "extents": [0.2, 0.02, 0.4], "position": [0, -0.14192, 0.862627],
+  "orientation": {"w": 0.9238795, "x": -0.3826834, "y": 0, "z": 0}},
+ {"id": "block", "shape": "box", "extents": [0.2, 0.04, 0.03], "position": [0, -0.3067, 0.735], "mass": 5}]})");
+  const auto r = run_cli("support " + scene + " --strategy eq --format json", "support_eq");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["parameters"]["strategy"], "eq");
+  bool found = false;
+  for (const auto& e : j["edges"])
+    if (e["from"] == "block" && e["to"] == "board") {
+      found = true;
+      EXPECT_EQ(e["label"], "uncertain");
+      EXPECT_NE(e["reason"].get<std::string>().find("stays at friction 0.9"), std::string::npos);
+    }
+  EXPECT_TRUE(found) << r.out;
+  // With one friction only, nothing is left to be unsure about.
+  const auto one = run_cli("support " + scene +
+                               " --strategy eq --friction-low 0.3 --friction-high 0.3 "
+                               "--mass-perturbation 0 --format json",
+                           "support_eq_one");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  for (const auto& e : nlohmann::json::parse(one.out)["edges"]) EXPECT_EQ(e["label"], "certain");
+  const auto bad =
+      run_cli("support " + scene + " --strategy eq --friction-low 0.5 --friction-high 0.2",
+              "support_eq_bad");
+  EXPECT_EQ(bad.exit_code, pileplan::kExitUsage) << bad.err;
+  EXPECT_NE(bad.err.find("friction-high"), std::string::npos) << bad.err;
+}
+
+// a10n: a lying cylinder in the middle of the table rests on it (FCL's cylinder-box normal
+// pointed sideways there, and the edge was lost).
+TEST(SupportCli, LyingCylinderRestsOnTheTableUnderA10n) {
+  for (const char* x : {"0.4", "0.5", "-0.5"}) {
+    const auto scene = write_temp(std::string("roll") + x + ".json", std::string(R"({"objects": [
+ {"id": "table", "shape": "box", "extents": [1.2, 0.8, 0.04], "position": [0, 0, 0.7],
+  "orientation": {"w": 1, "x": 0, "y": 0, "z": 0}, "static": true},
+ {"id": "c", "shape": "cylinder", "radius": 0.03, "height": 0.14, "position": [)") +
+                                                                         x +
+                                                                         R"(, 0.2, 0.75],
+  "orientation": {"w": 0.7071068, "x": 0.7071068, "y": 0, "z": 0}}]})");
+    const auto r = run_cli("support " + scene + " --format json", "support_roll");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["edges"].size(), 1u) << x << r.out;
+    EXPECT_EQ(j["edges"][0]["from"], "table");
+  }
+}
+
+// Fig. 3b as the examples have it (A at rest because B holds its end down): eq finds every
+// true edge, B -> A included, and nothing else.
+TEST(EvalCli, EquilibriumFindsTopDownSupport) {
+  const std::string dir = pileplan::test::source_path("examples/scenes/");
+  const auto r = run_cli(
+      "eval " + dir + "fig3b_top_down.json " + dir + "fig3b_top_down.truth.json --strategy eq",
+      "eval_eq");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("precision 1.00 (6/6)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("recall    1.00 (6/6)"), std::string::npos) << r.out;
 }

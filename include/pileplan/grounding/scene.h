@@ -21,8 +21,15 @@ struct Object {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // unit
   bool is_static = false;  // a surface (table, shelf): never moved, never falls
+  // What the object weighs: `mass` [kg], or `density` [kg/m³] times its volume; when neither is
+  // given, the physics (equilibrium, simulation) uses its own default density.
+  std::optional<double> mass;
+  std::optional<double> density;
 
   Eigen::Isometry3d pose() const;
+  double volume() const;  // [m³]
+  // mass, else density × volume, else default_density × volume.
+  double mass_or(double default_density) const;
 };
 
 struct Pose {

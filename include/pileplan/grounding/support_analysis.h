@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "pileplan/grounding/equilibrium_support.h"
 #include "pileplan/grounding/scene.h"
 #include "pileplan/grounding/support_graph.h"
 
@@ -13,9 +14,11 @@ namespace pileplan::grounding {
 
 // α0: α_max = 0, nothing is unknown. α10N: near-vertical pairs get no edge.
 // α10S: near-vertical pairs get edges both ways, labelled unknown.
-enum class SupportStrategy { kAlpha0, kAlphaNoSupport, kAlphaSupport };
+// eq: static equilibrium instead of the paper's rules (equilibrium_support.h); UD and α_max do
+// not apply to it.
+enum class SupportStrategy { kAlpha0, kAlphaNoSupport, kAlphaSupport, kEquilibrium };
 
-const char* to_string(SupportStrategy s);  // "a0", "a10n", "a10s"
+const char* to_string(SupportStrategy s);  // "a0", "a10n", "a10s", "eq"
 
 struct SupportParams {
   SupportStrategy strategy = SupportStrategy::kAlphaNoSupport;
@@ -26,11 +29,15 @@ struct SupportParams {
   int polygon_sides = 32;          // sides of the polygon that approximates a circle
   // Candidate pairs from FCL's dynamic AABB tree; false tests all pairs (a baseline to compare).
   bool use_broad_phase = true;
+  // The eq strategy's own parameters (its contact margin is contact_margin above).
+  EquilibriumSupportParams equilibrium;
 
   // Throws pileplan::Error if a value is out of range (names the parameter).
   void validate() const;
   double effective_alpha_max_deg() const {
-    return strategy == SupportStrategy::kAlpha0 ? 0.0 : alpha_max_deg;
+    return strategy == SupportStrategy::kAlpha0 || strategy == SupportStrategy::kEquilibrium
+               ? 0.0
+               : alpha_max_deg;
   }
 };
 

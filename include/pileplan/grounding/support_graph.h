@@ -21,6 +21,7 @@ struct SupportEdge {
   int to = 0;    // supported
   SupportLabel label = SupportLabel::kCertain;
   std::optional<double> support_ratio;  // r_s of `from` that made UD add this edge
+  std::string reason = std::string();   // why it is uncertain (static equilibrium), or empty
 };
 
 class SupportGraph {

@@ -1,0 +1,206 @@
+// Contact patches: where two touching shapes meet. The normal is the axis that separates the
+// two solids best (boxes exactly, cylinders as prisms; ties averaged, so two board edges that
+// meet get the bisector); the patch is the overlap, seen along that normal, of the parts of the
+// two solids within a few millimetres of each other's side; round shapes reduce it to what they
+// really touch with (a point for a sphere, a segment along a cylinder's side).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "../contacts.h"
+#include "../separating_plane.h"
+#include "convex_solid.h"
+#include "pileplan/grounding/static_equilibrium.h"
+
+namespace pileplan::grounding {
+
+namespace {
+
+using Point2 = Eigen::Vector2d;
+
+double cross2(const Point2& o, const Point2& a, const Point2& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+
+// Andrew's monotone chain, counter-clockwise, collinear points dropped.
+std::vector<Point2> convex_hull(std::vector<Point2> p) {
+  std::sort(p.begin(), p.end(), [](const Point2& a, const Point2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  p.erase(std::unique(p.begin(), p.end(),
+                      [](const Point2& a, const Point2& b) { return (a - b).norm() < 1e-9; }),
+          p.end());
+  if (p.size() < 3) return p;
+  std::vector<Point2> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross2(h[k - 2], h[k - 1], p[i]) <= 1e-14) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross2(h[k - 2], h[k - 1], p[i - 1]) <= 1e-14) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// The intersection of two convex counter-clockwise polygons (Sutherland–Hodgman).
+std::vector<Point2> clip(const std::vector<Point2>& subject, const std::vector<Point2>& window) {
+  std::vector<Point2> out = subject;
+  for (std::size_t e = 0; e < window.size() && !out.empty(); ++e) {
+    const Point2 a = window[e], b = window[(e + 1) % window.size()];
+    std::vector<Point2> next;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const Point2 p = out[i], q = out[(i + 1) % out.size()];
+      const double fp = cross2(a, b, p), fq = cross2(a, b, q);
+      if (fp >= 0) next.push_back(p);
+      if ((fp >= 0) != (fq >= 0)) next.push_back(p + (q - p) * (fp / (fp - fq)));
+    }
+    out = std::move(next);
+  }
+  return out;
+}
+
+// A hull of fewer than three points (an edge, a corner) as a sliver polygon, so that clipping
+// treats every case alike.
+std::vector<Point2> as_polygon(const std::vector<Point2>& hull) {
+  constexpr double kSliver = 1e-7;
+  if (hull.size() >= 3) return hull;
+  if (hull.size() == 1) {
+    const Point2 p = hull[0];
+    return {p + Point2(-kSliver, -kSliver), p + Point2(kSliver, -kSliver),
+            p + Point2(kSliver, kSliver), p + Point2(-kSliver, kSliver)};
+  }
+  if (hull.empty()) return {};
+  const Point2 d = (hull[1] - hull[0]).normalized(), side(-d.y() * kSliver, d.x() * kSliver);
+  return {hull[0] - side, hull[1] - side, hull[1] + side, hull[0] + side};
+}
+
+// A segment through the hull's centroid along `dir`, covering the hull's extent along it
+// shortened by `d` at both ends; a point when nothing is left.
+std::vector<Point2> spine(const std::vector<Point2>& hull, const Point2& dir, double d) {
+  Point2 c = Point2::Zero();
+  for (const auto& p : hull) c += p;
+  c /= static_cast<double>(hull.size());
+  double lo = 0, hi = 0;
+  for (const auto& p : hull) {
+    lo = std::min(lo, dir.dot(p - c));
+    hi = std::max(hi, dir.dot(p - c));
+  }
+  lo += d;
+  hi -= d;
+  if (hi - lo < 1e-6) return {c + dir * (0.5 * (lo + hi))};
+  return {c + dir * lo, c + dir * hi};
+}
+
+// The hull's longest direction (principal axis of its vertices).
+Point2 long_axis(const std::vector<Point2>& hull) {
+  Point2 c = Point2::Zero();
+  for (const auto& p : hull) c += p;
+  c /= static_cast<double>(hull.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& p : hull) cov += (p - c) * (p - c).transpose();
+  const double t = 0.5 * std::atan2(2 * cov(0, 1), cov(0, 0) - cov(1, 1));
+  return {std::cos(t), std::sin(t)};
+}
+
+// A cylinder touches with its side when the contact normal is across its axis.
+bool side_contact(const Object& o, const Eigen::Vector3d& n) {
+  return o.shape == ShapeType::kCylinder &&
+         std::abs(o.orientation.toRotationMatrix().col(2).dot(n)) < std::cos(std::numbers::pi / 4);
+}
+
+}  // namespace
+
+std::vector<ContactPatch> find_contact_patches(const Scene& scene,
+                                               const ContactPatchParams& params) {
+  std::vector<ContactPatch> out;
+  const double m = params.margin;
+  for (const ObjectContacts& c : find_contacts(scene, m, params.broad_phase)) {
+    const Object& oa = scene.objects[static_cast<std::size_t>(c.a)];
+    const Object& ob = scene.objects[static_cast<std::size_t>(c.b)];
+    if (oa.is_static && ob.is_static) continue;
+    ContactPatch patch;
+    patch.a = c.a;
+    patch.b = c.b;
+    // The separating plane's normal, turned to point from a into b as FCL's normals do.
+    Eigen::Vector3d n = fit_separating_plane(c.points, c.normals).normal;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& k : c.normals) mean += k;
+    if (mean.squaredNorm() < 1e-12) mean = ob.position - oa.position;
+    if (n.dot(mean) < 0) n = -n;
+    patch.normal = n;
+
+    if (oa.shape == ShapeType::kSphere || ob.shape == ShapeType::kSphere) {
+      // A sphere touches in one point, on its surface along the normal.
+      const Eigen::Vector3d on_sphere = oa.shape == ShapeType::kSphere
+                                            ? Eigen::Vector3d(oa.position + oa.radius * n)
+                                            : Eigen::Vector3d(ob.position - ob.radius * n);
+      patch.points.push_back(on_sphere);
+      out.push_back(std::move(patch));
+      continue;
+    }
+    auto solid = [&](const Object& o) {
+      return o.shape == ShapeType::kBox ? box_solid(o, 0)
+                                        : prism_solid(o, 0, params.cylinder_sides);
+    };
+    const Solid sa = solid(oa), sb = solid(ob);
+    n = separating_axis(sa, sb, 1e-3);
+    patch.normal = n;
+    // The faces that meet: the part of each solid within patch_depth of its side towards the
+    // other, seen along the normal.
+    double hi_a = -1e300, lo_b = 1e300;
+    for (const auto& v : sa.vertices) hi_a = std::max(hi_a, n.dot(v));
+    for (const auto& v : sb.vertices) lo_b = std::min(lo_b, n.dot(v));
+    const std::vector<Eigen::Vector3d> face_a = slab_vertices(sa, n, hi_a - params.patch_depth);
+    const std::vector<Eigen::Vector3d> face_b = slab_vertices(sb, -n, -(lo_b + params.patch_depth));
+    const Eigen::Vector3d u = n.unitOrthogonal(), w = n.cross(u);
+    const Eigen::Vector3d origin = n * (0.5 * (hi_a + lo_b));  // the plane between the two sides
+    auto flat = [&](const std::vector<Eigen::Vector3d>& pts) {
+      std::vector<Point2> f;
+      for (const auto& p : pts) f.emplace_back(u.dot(p), w.dot(p));
+      return as_polygon(convex_hull(f));
+    };
+    std::vector<Point2> hull = convex_hull(clip(flat(face_a), flat(face_b)));
+    if (hull.empty()) {
+      // The faces do not overlap along the normal (corners that graze): FCL's contact points.
+      Eigen::Vector3d mid = Eigen::Vector3d::Zero();
+      for (const auto& p : c.points) mid += p;
+      mid /= static_cast<double>(c.points.size());
+      hull.emplace_back(u.dot(mid), w.dot(mid));
+    }
+
+    std::vector<Point2> shape2d = hull;
+    const bool side_a = side_contact(oa, n), side_b = side_contact(ob, n);
+    auto axis_in_plane = [&](const Object& o) {
+      const Eigen::Vector3d ax = o.orientation.toRotationMatrix().col(2);
+      return Point2(u.dot(ax), w.dot(ax));
+    };
+    if (hull.size() >= 3 && (side_a || side_b)) {
+      // A cylinder's side is round: it touches along a line (parallel lying cylinders, a
+      // cylinder on a flat face) or in a point (crossed cylinders).
+      const Point2 da = axis_in_plane(oa), db = axis_in_plane(ob);
+      const Point2 d = side_a ? da : db;
+      if (side_a && side_b &&
+          !(da.norm() > 1e-6 && db.norm() > 1e-6 &&
+            std::abs(da.normalized().dot(db.normalized())) > std::cos(10 * std::numbers::pi / 180)))
+        shape2d = spine(hull, long_axis(hull), 1e9);
+      else
+        shape2d = spine(hull, d.norm() > 1e-6 ? Point2(d.normalized()) : long_axis(hull), 0);
+    }
+    // Sliver corners from as_polygon collapse to one point.
+    std::vector<Point2> kept;
+    for (const auto& p : shape2d) {
+      bool dup = false;
+      for (const auto& k : kept) dup = dup || (k - p).norm() < 1e-5;
+      if (!dup) kept.push_back(p);
+    }
+    shape2d = kept;
+    for (const auto& p : shape2d) patch.points.push_back(origin + p.x() * u + p.y() * w);
+    out.push_back(std::move(patch));
+  }
+  return out;
+}
+
+}  // namespace pileplan::grounding

@@ -1,0 +1,343 @@
+// The removal test on static equilibrium, over the friction and mass cases a robot cannot tell
+// apart, and the support graph it gives.
+#include "pileplan/grounding/equilibrium_support.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "pileplan/error.h"
+
+namespace pileplan::grounding {
+
+void EquilibriumSupportParams::validate() const {
+  auto bad = [](const char* field, const std::string& why) {
+    throw Error(SourceLocation{"", 0, 0, field}, why);
+  };
+  equilibrium.validate();
+  if (!std::isfinite(patches.margin) || patches.margin < 0) bad("margin", "must be >= 0 metres");
+  if (patches.cylinder_sides < 6 || patches.cylinder_sides > 128)
+    bad("cylinder_sides", "must be between 6 and 128");
+  if (!std::isfinite(friction_low) || friction_low < 0) bad("friction_low", "must be >= 0");
+  if (!std::isfinite(friction_high) || friction_high < friction_low || friction_high > 10)
+    bad("friction_high", "must be at least friction_low and at most 10");
+  if (!std::isfinite(mass_perturbation) || mass_perturbation < 0 || mass_perturbation >= 1)
+    bad("mass_perturbation", "must be in [0, 1)");
+  if (local_threshold < 1) bad("local_threshold", "must be positive");
+  if (local_hops < 1) bad("local_hops", "must be positive");
+}
+
+std::vector<std::pair<int, int>> reduce_support_clusters(
+    int n, const std::vector<std::pair<int, int>>& edges,
+    const std::vector<std::pair<int, int>>& touching) {
+  const auto nn = static_cast<std::size_t>(n);
+  std::vector<std::vector<int>> out_edges(nn);
+  for (const auto& [a, b] : edges)
+    if (a != b) out_edges[static_cast<std::size_t>(a)].push_back(b);
+  // reach[a][b]: a path a -> ... -> b of one or more edges.
+  std::vector<std::vector<char>> reach(nn, std::vector<char>(nn, 0));
+  for (int s = 0; s < n; ++s) {
+    std::vector<int> stack(out_edges[static_cast<std::size_t>(s)]);
+    auto& row = reach[static_cast<std::size_t>(s)];
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      if (row[static_cast<std::size_t>(v)]) continue;
+      row[static_cast<std::size_t>(v)] = 1;
+      for (int w : out_edges[static_cast<std::size_t>(v)]) stack.push_back(w);
+    }
+  }
+  auto r = [&](int a, int b) {
+    return reach[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] != 0;
+  };
+  std::vector<int> cluster(nn);
+  for (int i = 0; i < n; ++i) {
+    cluster[static_cast<std::size_t>(i)] = i;
+    for (int j = 0; j < i; ++j)
+      if (r(i, j) && r(j, i)) {
+        cluster[static_cast<std::size_t>(i)] = cluster[static_cast<std::size_t>(j)];
+        break;
+      }
+  }
+  auto c = [&](int i) { return cluster[static_cast<std::size_t>(i)]; };
+  std::set<std::pair<int, int>> touch;
+  for (const auto& [a, b] : touching) touch.insert({a, b}), touch.insert({b, a});
+
+  std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> groups;
+  for (const auto& [a, b] : edges) {
+    if (a == b) continue;
+    if (c(a) != c(b)) {
+      bool redundant = false;
+      for (int z = 0; z < n && !redundant; ++z)
+        redundant = c(z) != c(a) && c(z) != c(b) && r(a, z) && r(z, b);
+      if (redundant) continue;
+    }
+    groups[{c(a), c(b)}].push_back({a, b});
+  }
+  std::vector<std::pair<int, int>> kept_all;
+  for (const auto& [key, group] : groups) {
+    std::vector<std::pair<int, int>> touching_edges;
+    for (const auto& e : group)
+      if (touch.count(e)) touching_edges.push_back(e);
+    bool use_touching = !touching_edges.empty();
+    if (use_touching && key.first == key.second) {
+      // Inside a cluster the touching edges must still join every member to every other.
+      std::vector<std::vector<int>> adj(nn);
+      for (const auto& [a, b] : touching_edges) adj[static_cast<std::size_t>(a)].push_back(b);
+      for (const auto& [a, b] : group) {
+        std::vector<char> seen(nn, 0);
+        std::vector<int> stack(adj[static_cast<std::size_t>(a)]);
+        bool found = false;
+        while (!stack.empty() && !found) {
+          const int v = stack.back();
+          stack.pop_back();
+          if (seen[static_cast<std::size_t>(v)]) continue;
+          seen[static_cast<std::size_t>(v)] = 1;
+          found = v == b;
+          for (int w : adj[static_cast<std::size_t>(v)]) stack.push_back(w);
+        }
+        use_touching = use_touching && found;
+      }
+    }
+    const auto& kept = use_touching ? touching_edges : group;
+    kept_all.insert(kept_all.end(), kept.begin(), kept.end());
+  }
+  std::sort(kept_all.begin(), kept_all.end());
+  kept_all.erase(std::unique(kept_all.begin(), kept_all.end()), kept_all.end());
+  return kept_all;
+}
+
+namespace {
+
+using Role = EquilibriumProblem::Role;
+
+struct Pile {
+  const Scene& scene;
+  const std::vector<ContactPatch>& patches;
+  std::vector<std::vector<int>> neighbours;  // movable neighbours of each object, sorted
+  std::vector<int> movable;
+
+  Pile(const Scene& s, const std::vector<ContactPatch>& p) : scene(s), patches(p) {
+    neighbours.resize(s.objects.size());
+    for (const auto& patch : p) {
+      const auto a = static_cast<std::size_t>(patch.a), b = static_cast<std::size_t>(patch.b);
+      if (!s.objects[a].is_static && !s.objects[b].is_static) {
+        neighbours[a].push_back(patch.b);
+        neighbours[b].push_back(patch.a);
+      }
+    }
+    for (std::size_t i = 0; i < s.objects.size(); ++i) {
+      std::sort(neighbours[i].begin(), neighbours[i].end());
+      neighbours[i].erase(std::unique(neighbours[i].begin(), neighbours[i].end()),
+                          neighbours[i].end());
+      if (!s.objects[i].is_static) movable.push_back(static_cast<int>(i));
+    }
+  }
+
+  // Movable objects within `hops` of `from` through movable neighbours, not through `skip`.
+  std::vector<char> around(const std::vector<int>& from, int hops,
+                           const std::vector<char>& skip) const {
+    std::vector<char> in(scene.objects.size(), 0);
+    std::vector<int> frontier;
+    for (int f : from) frontier.push_back(f);
+    for (int h = 0; h < hops && !frontier.empty(); ++h) {
+      std::vector<int> next;
+      for (int v : frontier)
+        for (int w : neighbours[static_cast<std::size_t>(v)])
+          if (!skip[static_cast<std::size_t>(w)] && !in[static_cast<std::size_t>(w)]) {
+            in[static_cast<std::size_t>(w)] = 1;
+            next.push_back(w);
+          }
+      frontier = std::move(next);
+    }
+    return in;
+  }
+};
+
+struct CaseResult {
+  std::set<std::pair<int, int>> relation;  // (x, y): y fell when x was removed
+  std::vector<int> unstable;
+};
+
+CaseResult removal_test(const Pile& pile, const std::vector<double>& masses,
+                        const EquilibriumParams& eq, const EquilibriumSupportParams& params,
+                        const std::vector<int>* only) {
+  const std::size_t n = pile.scene.objects.size();
+  CaseResult out;
+  EquilibriumLp lp(pile.scene, pile.patches, masses, eq);
+  std::vector<Role> roles(n, Role::kFixed);
+  for (int m : pile.movable) roles[static_cast<std::size_t>(m)] = Role::kSolved;
+  out.unstable = lp.solve(roles).cannot_rest;
+  std::vector<char> unstable(n, 0);
+  for (int u : out.unstable) unstable[static_cast<std::size_t>(u)] = 1;
+
+  for (int x : only ? *only : pile.movable) {
+    if (pile.neighbours[static_cast<std::size_t>(x)].empty()) continue;  // nothing leans on it
+    std::vector<char> gone(n, 0);
+    gone[static_cast<std::size_t>(x)] = 1;
+    // The part of the pile that can change: what touches x, transitively (a neighbourhood of
+    // it in large piles).
+    const std::vector<char> component = pile.around({x}, static_cast<int>(n), gone);
+    const auto size = static_cast<int>(std::count(component.begin(), component.end(), 1));
+    const bool local = size > params.local_threshold;
+    std::vector<char> region = local ? pile.around({x}, params.local_hops, gone) : component;
+    std::vector<int> fallen;
+    for (;;) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (pile.scene.objects[i].is_static) continue;
+        roles[i] = gone[i] ? Role::kGone : region[i] ? Role::kSolved : Role::kFixed;
+      }
+      const EquilibriumResult r = lp.solve(roles);
+      std::vector<int> falls;
+      for (int y : r.cannot_rest)
+        if (!unstable[static_cast<std::size_t>(y)]) falls.push_back(y);
+      if (falls.empty()) break;
+      for (int y : falls) {
+        gone[static_cast<std::size_t>(y)] = 1;
+        region[static_cast<std::size_t>(y)] = 0;
+        fallen.push_back(y);
+      }
+      if (local) {
+        const std::vector<char> more = pile.around(falls, params.local_hops, gone);
+        for (std::size_t i = 0; i < n; ++i) region[i] = region[i] || more[i];
+      }
+    }
+    for (int y : fallen) out.relation.insert({x, y});
+  }
+  return out;
+}
+
+std::string case_name(const EquilibriumCase& c) {
+  std::ostringstream s;
+  s << "friction " << c.friction << ", " << c.masses << " masses";
+  return s.str();
+}
+
+}  // namespace
+
+EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupportParams& params) {
+  params.validate();
+  validate_scene(scene);
+  const int n = static_cast<int>(scene.objects.size());
+  EquilibriumSupport out;
+  std::vector<std::string> names;
+  for (const auto& o : scene.objects) names.push_back(o.id);
+  out.graph = SupportGraph(names);
+  out.patches = find_contact_patches(scene, params.patches);
+  const Pile pile(scene, out.patches);
+
+  // Masses per case: nominal, and scaled by 1 ± p from the lowest object to the highest.
+  std::vector<double> nominal(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i)
+    nominal[static_cast<std::size_t>(i)] =
+        scene.objects[static_cast<std::size_t>(i)].mass_or(params.equilibrium.default_density);
+  std::vector<double> height_rank(static_cast<std::size_t>(n), 0.5);
+  {
+    std::vector<int> order = pile.movable;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return scene.objects[static_cast<std::size_t>(a)].position.z() <
+             scene.objects[static_cast<std::size_t>(b)].position.z();
+    });
+    for (std::size_t k = 0; k < order.size() && order.size() > 1; ++k)
+      height_rank[static_cast<std::size_t>(order[k])] =
+          static_cast<double>(k) / static_cast<double>(order.size() - 1);
+  }
+  struct MassCase {
+    std::string name;
+    std::vector<double> masses;
+  };
+  std::vector<MassCase> mass_cases{{"nominal", nominal}};
+  if (params.mass_perturbation > 0) {
+    for (double sign : {1.0, -1.0}) {
+      MassCase mc{sign > 0 ? "top-heavy" : "bottom-heavy", nominal};
+      for (int i = 0; i < n; ++i)
+        mc.masses[static_cast<std::size_t>(i)] *=
+            1 +
+            sign * params.mass_perturbation * (2 * height_rank[static_cast<std::size_t>(i)] - 1);
+      mass_cases.push_back(std::move(mc));
+    }
+  }
+  std::vector<double> frictions{params.friction_low};
+  if (params.friction_high > params.friction_low) frictions.push_back(params.friction_high);
+
+  // Per case: whether y fell without x; a case in which y cannot rest even with the whole
+  // pile there says nothing about y. Falls only shrink as friction grows, so a higher friction
+  // needs testing only where the lower one found falls.
+  std::vector<CaseResult> results;
+  for (const MassCase& mc : mass_cases) {
+    std::vector<int> candidates = pile.movable;
+    for (double mu : frictions) {
+      EquilibriumParams eq = params.equilibrium;
+      eq.friction = mu;
+      out.cases.push_back({mu, mc.name});
+      results.push_back(removal_test(pile, mc.masses, eq, params, &candidates));
+      // Objects that could not rest here may rest at the higher friction, and then fall
+      // without something: test everything again.
+      if (!results.back().unstable.empty()) continue;
+      std::set<int> with_falls;
+      for (const auto& e : results.back().relation) with_falls.insert(e.first);
+      candidates.assign(with_falls.begin(), with_falls.end());
+    }
+  }
+  const std::size_t num_cases = results.size();
+  out.unstable = results.front().unstable;
+  enum class Verdict : unsigned char { kStays, kFalls, kUninformative };
+  std::map<std::pair<int, int>, std::vector<Verdict>> holds;
+  for (std::size_t k = 0; k < num_cases; ++k)
+    for (const auto& e : results[k].relation) holds[e];
+  for (auto& [e, v] : holds)
+    for (std::size_t k = 0; k < num_cases; ++k) {
+      const auto& u = results[k].unstable;
+      v.push_back(std::binary_search(u.begin(), u.end(), e.second) ? Verdict::kUninformative
+                  : results[k].relation.count(e)                   ? Verdict::kFalls
+                                                                   : Verdict::kStays);
+    }
+
+  // Static surfaces support what rests on them: a contact whose normal points up into it.
+  std::vector<std::pair<int, int>> edges;
+  std::vector<std::pair<int, int>> touching;
+  std::set<std::pair<int, int>> surface;
+  for (const ContactPatch& p : out.patches) {
+    touching.emplace_back(p.a, p.b);
+    const bool sa = scene.objects[static_cast<std::size_t>(p.a)].is_static;
+    const bool sb = scene.objects[static_cast<std::size_t>(p.b)].is_static;
+    if (sa && !sb && p.normal.z() > 0.5) surface.insert({p.a, p.b});
+    if (sb && !sa && -p.normal.z() > 0.5) surface.insert({p.b, p.a});
+  }
+  edges.assign(surface.begin(), surface.end());
+  for (const auto& [e, v] : holds) edges.push_back(e);
+  const auto reduced = reduce_support_clusters(n, edges, touching);
+  const std::set<std::pair<int, int>> kept(reduced.begin(), reduced.end());
+
+  for (const auto& e : reduced) {
+    SupportEdge edge{e.first, e.second, SupportLabel::kCertain, {}};
+    auto it = holds.find(e);
+    if (it != holds.end() &&
+        std::count(it->second.begin(), it->second.end(), Verdict::kStays) > 0) {
+      edge.label = SupportLabel::kUncertain;
+      std::string falls, stays;
+      for (std::size_t k = 0; k < num_cases; ++k) {
+        if (it->second[k] == Verdict::kUninformative) continue;
+        std::string& list = it->second[k] == Verdict::kFalls ? falls : stays;
+        list += (list.empty() ? "" : "; ") + case_name(out.cases[k]);
+      }
+      edge.reason = "falls without " + names[static_cast<std::size_t>(e.first)] + " at " + falls +
+                    "; stays at " + stays;
+      out.reasons.push_back({e, edge.reason});
+    }
+    // Mutual support: each holds the other up, so lifting either needs the other secured.
+    if (kept.count({e.second, e.first}) && edge.label == SupportLabel::kCertain) {
+      edge.label = SupportLabel::kUncertain;
+      edge.reason = "mutual support with " + names[static_cast<std::size_t>(e.second)] +
+                    ": lifting one needs the other secured";
+      out.reasons.push_back({e, edge.reason});
+    }
+    out.graph.add_edge(edge);
+  }
+  std::sort(out.reasons.begin(), out.reasons.end());
+  return out;
+}
+
+}  // namespace pileplan::grounding

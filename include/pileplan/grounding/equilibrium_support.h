@@ -1,0 +1,60 @@
+// The support strategy `eq`: support from static equilibrium. X supports Y when Y cannot be at
+// rest once X is gone (directly, or because what held Y fell too). Friction and masses are not
+// known to a robot, so the removal test runs over a set of cases; an edge found in every case is
+// certain, one found in some is uncertain (the planner then secures Y while it acts on X).
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pileplan/grounding/scene.h"
+#include "pileplan/grounding/static_equilibrium.h"
+#include "pileplan/grounding/support_graph.h"
+
+namespace pileplan::grounding {
+
+struct EquilibriumSupportParams {
+  ContactPatchParams patches;
+  EquilibriumParams equilibrium;  // its friction is replaced by each case's
+  double friction_low = 0.3;
+  double friction_high = 0.9;
+  // Masses scaled by 1 ± this, heavier towards the top in one case and towards the bottom in
+  // the other (a pile's ratios, not its scale, decide equilibrium); 0: nominal masses only.
+  double mass_perturbation = 0.25;
+  // Piles whose movable part that touches X has more objects than this solve a neighbourhood of
+  // X (grown as things fall) instead of all of it; objects outside are held as if fixed.
+  int local_threshold = 48;
+  int local_hops = 3;
+
+  void validate() const;  // throws pileplan::Error naming the parameter
+};
+
+// One combination of friction and masses the removal test ran with.
+struct EquilibriumCase {
+  double friction = 0;
+  std::string masses;  // "nominal", "top-heavy", "bottom-heavy"
+};
+
+struct EquilibriumSupport {
+  SupportGraph graph;  // vertices in scene order; edges certain or uncertain, reduced
+  std::vector<EquilibriumCase> cases;
+  // Objects that cannot be at rest even with the whole pile there (in the nominal case).
+  std::vector<int> unstable;
+  // Why an uncertain edge is uncertain, per edge (from, to): the cases in which it holds.
+  std::vector<std::pair<std::pair<int, int>, std::string>> reasons;
+  std::vector<ContactPatch> patches;
+};
+
+EquilibriumSupport equilibrium_support(const Scene& scene,
+                                       const EquilibriumSupportParams& params = {});
+
+// Transitive reduction over strongly connected components: an edge between two clusters stays
+// when no path through a third cluster joins them; mutual support inside a cluster stays. Where
+// several edges join the same two clusters, or inside a cluster, the edges between touching
+// objects are kept, the others only when no touching one exists.
+std::vector<std::pair<int, int>> reduce_support_clusters(
+    int num_objects, const std::vector<std::pair<int, int>>& edges,
+    const std::vector<std::pair<int, int>>& touching);
+
+}  // namespace pileplan::grounding

@@ -1,0 +1,99 @@
+// Pictures of scenes: every object a shaded solid in its own colour, seen from a perspective
+// camera, with overlays for plan storyboards (hand targets, what fell, what was removed, a
+// title). One drawing code for `pileplan draw` and for the storyboards of executed plans
+// (docs/drawing.md). Cairo stays inside the library's sources.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pileplan/grounding/drawing_camera.h"
+#include "pileplan/grounding/safe_manipulation.h"
+#include "pileplan/grounding/scene.h"
+
+namespace pileplan::grounding {
+
+// A colour with components in [0, 1].
+struct Rgb {
+  double r = 0, g = 0, b = 0;
+};
+
+// The colour of object `index`: static objects grey; the others take the k-th colour of a
+// fixed palette of distinct hues, k counting the non-static objects before `index`, so that a
+// scene keeps its colours as long as its objects keep their order. Faces are this colour
+// times their shading (the hue stays).
+Rgb object_colour(const Scene& scene, int index);
+Rgb background_colour();
+
+enum class HandRole { kActing, kSecuring };
+Rgb hand_colour(HandRole role);
+Rgb fell_colour();
+
+// A hand's target as an arrow that ends at the target position, coming along the approach
+// direction, labelled with the hand ("left", "right") and its role.
+struct HandMarker {
+  Hand hand = Hand::kRight;
+  HandRole role = HandRole::kActing;
+  HandTarget target;
+};
+
+struct SceneDrawingOptions {
+  int width = 960;
+  int height = 720;
+  // Without a camera: default_camera(scene, robot_base, width / height, default_view, hidden,
+  // the hand markers' arrows).
+  std::optional<DrawingCamera> camera;
+  Eigen::Isometry3d robot_base = Eigen::Isometry3d::Identity();
+  DefaultViewParams default_view;
+
+  bool labels = false;  // each object's id on a visible part of it
+  std::string title;    // one line at the top; empty: none
+
+  // Object indices into the scene. Storyboards pass the whole scene at every step (poses as
+  // they are after the step) so that each object keeps its colour.
+  std::vector<int> hidden;       // not drawn (gone in an earlier step)
+  std::vector<int> removed;      // faded ghost at its pose in the scene (gone in this step)
+  std::vector<int> fallen;       // outlined in fell_colour() (fell in this step)
+  std::vector<int> highlighted;  // outlined in the acting hand's colour (acted on)
+  std::vector<HandMarker> hands;
+  bool legend = true;  // a key to the overlays that the picture uses (none without overlays)
+};
+
+// The camera the picture uses: options.camera, or the default view of the scene and the hand
+// markers. Storyboards take it once from their first step and pass it to every step, so that
+// the view stays put while objects leave. Throws pileplan::Error for a size outside
+// 16..8192 px, an index out of range, an invalid camera or a camera inside an object.
+DrawingCamera picture_camera(const Scene& scene, const SceneDrawingOptions& options);
+
+// The camera the picture uses: options.camera, or the default view of the scene and the hand
+// markers. Storyboards take it once from their first step and pass it to every step, so that
+// the view stays put while objects leave. Throws pileplan::Error for a size outside
+// 16..8192 px, an index out of range, an invalid camera or a camera inside an object.
+DrawingCamera picture_camera(const Scene& scene, const SceneDrawingOptions& options);
+
+// The picture as PNG bytes. Deterministic: the same input gives the same bytes. Throws
+// pileplan::Error as picture_camera() does.
+std::vector<std::uint8_t> render_scene_png(const Scene& scene, const SceneDrawingOptions& options);
+
+// Writes the picture to `path` beside its final name and renames it, so a failure never leaves
+// half a file. Throws pileplan::Error naming the file when it cannot be written.
+void write_scene_png(const Scene& scene, const SceneDrawingOptions& options,
+                     const std::string& path);
+
+// The title of a storyboard picture, e.g.
+// "step 3: lift box_2 (right), left secures box_4 — box_7 fell".
+struct StepSummary {
+  int step = 0;
+  std::string action;  // "lift", "push", "put-away", ...
+  std::string object;
+  std::optional<Hand> acting;
+  std::optional<Hand> securing;  // safe steps
+  std::string secured;
+  std::vector<std::string> fallen;
+};
+std::string step_title(const StepSummary& step);
+
+}  // namespace pileplan::grounding

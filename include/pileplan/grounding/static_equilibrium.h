@@ -1,0 +1,90 @@
+// Static equilibrium of a pile (after Mojtahedzadeh et al., RAS 2015): contact patches between
+// touching objects, a Coulomb friction pyramid at every patch vertex, force and torque balance
+// of every movable object with its weight, solved as a linear programme (COIN-OR CLP) with a
+// slack per balance equation, so that an infeasible pile says which objects cannot be at rest.
+// The removal test built on it (equilibrium_support.h) answers physics' own support question:
+// does Y stay at rest when X is gone?
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "pileplan/grounding/scene.h"
+
+namespace pileplan::grounding {
+
+// Where two objects touch: a convex polygon (face contact), a segment (a lying cylinder's side,
+// an edge) or a point (a sphere, a corner), in the plane through `points` with normal `normal`.
+struct ContactPatch {
+  int a = 0, b = 0;                     // object indices, a < b
+  std::vector<Eigen::Vector3d> points;  // the patch's vertices: where contact forces act
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, from a into b (a pushes b along it)
+};
+
+struct ContactPatchParams {
+  double margin = 0.01;  // δc: shapes grown by it touch
+  // The faces that meet: the part of each solid within this of its side towards the other
+  // [m]; what a slightly tilted face really rests on.
+  double patch_depth = 0.003;
+  int cylinder_sides = 16;  // the prism that stands in for a cylinder
+  bool broad_phase = true;
+};
+
+// One patch per touching pair, sorted by (a, b). Pairs of two static objects are skipped.
+std::vector<ContactPatch> find_contact_patches(const Scene& scene,
+                                               const ContactPatchParams& params = {});
+
+struct EquilibriumParams {
+  double friction = 0.6;         // μ
+  int friction_sides = 8;        // edges of the pyramid that approximates the friction cone
+  double default_density = 500;  // [kg/m³], for objects without mass or density
+  // An object whose balance misses by more than this fraction of its weight (forces; torques
+  // over its weight times its size) cannot be at rest.
+  double tolerance = 1e-5;
+  void validate() const;  // throws pileplan::Error naming the parameter
+};
+
+// Which objects of a pile can be at rest, given which objects are still there.
+struct EquilibriumProblem {
+  const Scene* scene = nullptr;
+  const std::vector<ContactPatch>* patches = nullptr;
+  std::vector<double> masses;  // per object [kg]; static objects ignored
+  // Per object: in the balance (solved for), fixed (present but held as if static: outside the
+  // part of the pile that can change), or gone. Static objects are always fixed.
+  enum class Role : unsigned char { kSolved, kFixed, kGone };
+  std::vector<Role> roles;
+};
+
+struct EquilibriumResult {
+  // Per object: the balance's miss as a fraction of its weight (0 when it can be at rest;
+  // 0 for objects not solved for).
+  std::vector<double> residual;
+  std::vector<int> cannot_rest;  // solved objects whose residual exceeds the tolerance, sorted
+};
+
+// One solve. The removal test solves the same pile many times with objects gone or fixed, and
+// uses EquilibriumLp instead.
+EquilibriumResult solve_equilibrium(const EquilibriumProblem& problem,
+                                    const EquilibriumParams& params = {});
+
+// The LP of a whole pile, built once; each solve() changes only bounds (a gone object's contact
+// forces are zero, a fixed object's balance rows are free) and starts from the last basis, so
+// the removal test's many solves cost a few pivots each.
+class EquilibriumLp {
+ public:
+  EquilibriumLp(const Scene& scene, const std::vector<ContactPatch>& patches,
+                const std::vector<double>& masses, const EquilibriumParams& params);
+  ~EquilibriumLp();
+  EquilibriumLp(const EquilibriumLp&) = delete;
+  EquilibriumLp& operator=(const EquilibriumLp&) = delete;
+
+  // `roles` per object as in EquilibriumProblem.
+  EquilibriumResult solve(const std::vector<EquilibriumProblem::Role>& roles);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pileplan::grounding

@@ -1,0 +1,328 @@
+// Contact patches, the static-equilibrium LP and the removal test of the `eq` strategy.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "../common/test_paths.h"
+#include "pileplan/error.h"
+#include "pileplan/grounding/equilibrium_support.h"
+#include "pileplan/grounding/static_equilibrium.h"
+#include "pileplan/grounding/support_deadlocks.h"
+
+using namespace pileplan::grounding;
+
+namespace {
+
+Object box(const std::string& id, Eigen::Vector3d size, Eigen::Vector3d pos,
+           Eigen::Quaterniond q = Eigen::Quaterniond::Identity()) {
+  Object o;
+  o.id = id;
+  o.shape = ShapeType::kBox;
+  o.extents = size;
+  o.position = pos;
+  o.orientation = q;
+  return o;
+}
+
+Object table() {
+  Object t = box("table", {1.2, 0.8, 0.04}, {0, 0, 0.70});
+  t.is_static = true;
+  return t;
+}
+constexpr double kTop = 0.72;
+
+Eigen::Quaterniond about_x(double deg) {
+  return Eigen::Quaterniond(
+      Eigen::AngleAxisd(deg * std::numbers::pi / 180, Eigen::Vector3d::UnitX()));
+}
+
+// Area of a planar convex polygon given by its vertices in any order, in the plane of `n`.
+double patch_area(const ContactPatch& p) {
+  if (p.points.size() < 3) return 0;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& q : p.points) c += q;
+  c /= static_cast<double>(p.points.size());
+  const Eigen::Vector3d u = p.normal.unitOrthogonal(), w = p.normal.cross(u);
+  std::vector<std::pair<double, Eigen::Vector2d>> pts;
+  for (const auto& q : p.points) {
+    const Eigen::Vector2d v(u.dot(q - c), w.dot(q - c));
+    pts.push_back({std::atan2(v.y(), v.x()), v});
+  }
+  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  double area = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto& a = pts[i].second;
+    const auto& b = pts[(i + 1) % pts.size()].second;
+    area += a.x() * b.y() - a.y() * b.x();
+  }
+  return 0.5 * std::abs(area);
+}
+
+const ContactPatch* patch_between(const std::vector<ContactPatch>& ps, int a, int b) {
+  for (const auto& p : ps)
+    if (p.a == std::min(a, b) && p.b == std::max(a, b)) return &p;
+  return nullptr;
+}
+
+bool has(const SupportGraph& g, const std::string& a, const std::string& b) {
+  return g.find(a) >= 0 && g.find(b) >= 0 && g.has_edge(g.find(a), g.find(b));
+}
+SupportLabel label(const SupportGraph& g, const std::string& a, const std::string& b) {
+  return g.edge(g.find(a), g.find(b))->label;
+}
+
+}  // namespace
+
+TEST(ContactPatches, BoxOnTableIsItsFootprintFacingUp) {
+  Scene s;
+  s.objects = {table(), box("b", {0.2, 0.1, 0.05}, {0.1, 0, kTop + 0.025})};
+  const auto patches = find_contact_patches(s);
+  ASSERT_EQ(patches.size(), 1u);
+  const ContactPatch& p = patches[0];
+  EXPECT_EQ(p.a, 0);
+  EXPECT_EQ(p.b, 1);
+  EXPECT_NEAR(p.normal.z(), 1.0, 1e-6);  // from the table into the box
+  EXPECT_NEAR(patch_area(p), 0.2 * 0.1, 1e-6);
+  for (const auto& q : p.points) EXPECT_NEAR(q.z(), kTop, 1e-3);
+}
+
+TEST(ContactPatches, OffsetBoxesTouchInTheirOverlap) {
+  Scene s;
+  s.objects = {table(), box("lower", {0.2, 0.2, 0.1}, {0, 0, kTop + 0.05}),
+               box("upper", {0.2, 0.2, 0.1}, {0.15, 0.05, kTop + 0.15})};
+  const auto patches = find_contact_patches(s);
+  const ContactPatch* p = patch_between(patches, 1, 2);
+  ASSERT_NE(p, nullptr);
+  EXPECT_NEAR(patch_area(*p), 0.05 * 0.15, 1e-6);
+  for (const auto& q : p->points) {
+    EXPECT_GE(q.x(), 0.05 - 1e-6);
+    EXPECT_LE(q.x(), 0.10 + 1e-6);
+  }
+}
+
+TEST(ContactPatches, LyingCylinderTouchesAlongASegmentAndASphereInAPoint) {
+  Scene s;
+  Object cyl;
+  cyl.id = "roll";
+  cyl.shape = ShapeType::kCylinder;
+  cyl.radius = 0.03;
+  cyl.height = 0.14;
+  cyl.position = {0, 0.2, kTop + 0.03};
+  cyl.orientation = about_x(90);  // axis along y
+  Object ball;
+  ball.id = "ball";
+  ball.shape = ShapeType::kSphere;
+  ball.radius = 0.04;
+  ball.position = {0.3, 0, kTop + 0.04};
+  s.objects = {table(), cyl, ball};
+  const auto patches = find_contact_patches(s);
+  const ContactPatch* roll = patch_between(patches, 0, 1);
+  ASSERT_NE(roll, nullptr);
+  ASSERT_EQ(roll->points.size(), 2u);
+  EXPECT_NEAR(std::abs(roll->points[0].y() - roll->points[1].y()), 0.14, 0.01);
+  EXPECT_NEAR(roll->points[0].x(), 0, 1e-3);
+  const ContactPatch* b = patch_between(patches, 0, 2);
+  ASSERT_NE(b, nullptr);
+  ASSERT_EQ(b->points.size(), 1u);
+  EXPECT_NEAR((b->points[0] - Eigen::Vector3d(0.3, 0, kTop)).norm(), 0, 1e-6);
+}
+
+TEST(StaticEquilibrium, RestingOverhangingAndFloatingObjects) {
+  Scene s;
+  s.objects = {table(), box("base", {0.1, 0.1, 0.1}, {0, 0, kTop + 0.05}),
+               // centre 2 cm inside the base's edge: at rest
+               box("fine", {0.2, 0.1, 0.02}, {0.08 - 0.05, 0, kTop + 0.11}),
+               box("float", {0.05, 0.05, 0.05}, {0.4, 0.3, kTop + 0.2})};
+  const auto patches = find_contact_patches(s);
+  EquilibriumProblem pr;
+  pr.scene = &s;
+  pr.patches = &patches;
+  for (const auto& o : s.objects) pr.masses.push_back(o.mass_or(500));
+  pr.roles.assign(s.objects.size(), EquilibriumProblem::Role::kSolved);
+  const EquilibriumResult r = solve_equilibrium(pr);
+  EXPECT_EQ(r.cannot_rest, std::vector<int>{3});
+  EXPECT_NEAR(r.residual[1], 0, 1e-6);
+  EXPECT_NEAR(r.residual[2], 0, 1e-6);
+  EXPECT_GT(r.residual[3], 0.5);  // nothing holds it: its whole weight is missing
+
+  // The same plank with its centre 2 cm beyond the base's edge tips over.
+  s.objects[2].position.x() = 0.05 + 0.02;
+  const auto tipped = find_contact_patches(s);
+  pr.patches = &tipped;
+  EXPECT_EQ(solve_equilibrium(pr).cannot_rest, (std::vector<int>{2, 3}));
+}
+
+TEST(EquilibriumSupport, StackIsCertainAndReduced) {
+  Scene s;
+  s.objects = {table(), box("a", {0.1, 0.1, 0.1}, {0, 0, kTop + 0.05}),
+               box("b", {0.1, 0.1, 0.1}, {0, 0, kTop + 0.15}),
+               box("c", {0.1, 0.1, 0.1}, {0, 0, kTop + 0.25})};
+  const EquilibriumSupport r = equilibrium_support(s);
+  const auto edges = r.graph.edges();
+  ASSERT_EQ(edges.size(), 3u);
+  EXPECT_TRUE(has(r.graph, "table", "a"));
+  EXPECT_TRUE(has(r.graph, "a", "b"));
+  EXPECT_TRUE(has(r.graph, "b", "c"));
+  EXPECT_FALSE(has(r.graph, "a", "c"));  // transitive, reduced away
+  for (const auto& e : edges) EXPECT_EQ(e.label, SupportLabel::kCertain);
+  EXPECT_TRUE(r.unstable.empty()) << scene_to_json(s);
+}
+
+// Fig. 3b: A overhangs C and is held down by B from above: B supports A, which the geometric
+// rules only guess (UD's uncertain edge).
+TEST(EquilibriumSupport, TopDownSupportOfFig3b) {
+  const Scene s = load_scene(pileplan::test::source_path("examples/scenes/fig3b_top_down.json"));
+  const EquilibriumSupport r = equilibrium_support(s);
+  EXPECT_TRUE(r.unstable.empty()) << scene_to_json(s);
+  EXPECT_TRUE(has(r.graph, "B", "A"));
+  EXPECT_TRUE(has(r.graph, "C", "A"));
+  EXPECT_TRUE(has(r.graph, "D", "B"));
+  EXPECT_TRUE(has(r.graph, "table", "C"));
+  EXPECT_TRUE(has(r.graph, "table", "D"));
+}
+
+// Corners of a box, and moving it so that its lowest corner is on the table (0.5 mm above:
+// contact within the margin, no overlap).
+std::vector<Eigen::Vector3d> corners(const Object& o) {
+  std::vector<Eigen::Vector3d> out;
+  for (int i = 0; i < 8; ++i)
+    out.push_back(o.position +
+                  o.orientation * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * o.extents.x(),
+                                                  (i & 2 ? 0.5 : -0.5) * o.extents.y(),
+                                                  (i & 4 ? 0.5 : -0.5) * o.extents.z()));
+  return out;
+}
+void set_on_table(Object& o) {
+  double minz = 1e9;
+  for (const auto& c : corners(o)) minz = std::min(minz, c.z());
+  o.position.z() += kTop + 0.0005 - minz;
+}
+// Moves `o` along y so that its largest y is `y` (or its smallest, with `from_below` false).
+void set_max_y(Object& o, double y) {
+  double maxy = -1e9;
+  for (const auto& c : corners(o)) maxy = std::max(maxy, c.y());
+  o.position.y() += y - maxy;
+}
+void set_min_y(Object& o, double y) {
+  double miny = 1e9;
+  for (const auto& c : corners(o)) miny = std::min(miny, c.y());
+  o.position.y() += y - miny;
+}
+
+// A board leaning against a box: the box supports it (α10N drops that near-vertical contact).
+TEST(EquilibriumSupport, LeaningBoardIsHeldByWhatItLeansOn) {
+  Scene s;
+  Object board = box("board", {0.2, 0.02, 0.3}, {0, 0, 1}, about_x(-20));  // top towards +y
+  set_on_table(board);
+  set_max_y(board, 0.0);
+  Object support = box("box", {0.2, 0.1, 0.35}, {0, 0, kTop + 0.175});
+  set_min_y(support, 0.0005);
+  s.objects = {table(), board, support};
+  const EquilibriumSupport r = equilibrium_support(s);
+  EXPECT_TRUE(r.unstable.empty()) << scene_to_json(s);
+  EXPECT_TRUE(has(r.graph, "box", "board"));
+  EXPECT_TRUE(has(r.graph, "table", "box"));
+  // The board stands on the table too, but table -> box -> board implies it (reduced).
+  EXPECT_FALSE(has(r.graph, "table", "board"));
+  EXPECT_FALSE(has(r.graph, "board", "box"));
+}
+
+// A tent of two boards leaning on each other: mutual support, uncertain both ways so that the
+// planner can secure one while it lifts the other.
+TEST(EquilibriumSupport, TentIsMutualSupport) {
+  Scene s;
+  Object left = box("left", {0.2, 0.02, 0.3}, {0, 0, 1}, about_x(-25));  // top towards +y
+  Object right = box("right", {0.2, 0.02, 0.3}, {0, 0, 1}, about_x(25));
+  set_on_table(left);
+  set_on_table(right);
+  set_max_y(left, 0.0);
+  set_min_y(right, 0.0005);
+  s.objects = {table(), left, right};
+  const EquilibriumSupport r = equilibrium_support(s);
+  EXPECT_TRUE(r.unstable.empty()) << scene_to_json(s);
+  ASSERT_TRUE(has(r.graph, "left", "right"));
+  ASSERT_TRUE(has(r.graph, "right", "left"));
+  EXPECT_EQ(label(r.graph, "left", "right"), SupportLabel::kUncertain);
+  bool mutual_reason = false;
+  for (const auto& [e, why] : r.reasons)
+    mutual_reason = mutual_reason || why.find("mutual support") != std::string::npos;
+  EXPECT_TRUE(mutual_reason);
+}
+
+// A board leaning on a static wall at 45° with a block at its foot: without the block it slides
+// when friction is 0.3 and stays when it is 0.9, so the block's support is uncertain.
+TEST(EquilibriumSupport, FrictionDecidesALadderAgainstAWall) {
+  Scene s;
+  Object wall = box("wall", {0.4, 0.05, 0.6}, {0, 0.025, kTop + 0.3});
+  wall.is_static = true;
+  Object board = box("board", {0.2, 0.02, 0.4}, {0, 0, 1}, about_x(-45));  // top towards +y
+  set_on_table(board);
+  set_max_y(board, -0.0005);
+  double foot = 1e9;
+  for (const auto& c : corners(board)) foot = std::min(foot, c.y());
+  Object block = box("block", {0.2, 0.04, 0.03}, {0, 0, kTop + 0.015});
+  block.mass = 5;  // heavy enough to stop the foot by its friction on the table
+  set_max_y(block, foot - 0.0005);
+  s.objects = {table(), wall, board, block};
+  const EquilibriumSupport r = equilibrium_support(s);
+  ASSERT_TRUE(r.unstable.empty()) << scene_to_json(s);
+  ASSERT_TRUE(has(r.graph, "block", "board"));
+  EXPECT_EQ(label(r.graph, "block", "board"), SupportLabel::kUncertain);
+  std::string why;
+  for (const auto& [e, w] : r.reasons)
+    if (s.objects[static_cast<std::size_t>(e.first)].id == "block") why = w;
+  EXPECT_NE(why.find("falls without block at friction 0.3"), std::string::npos) << why;
+  EXPECT_NE(why.find("stays at friction 0.9"), std::string::npos) << why;
+}
+
+TEST(EquilibriumSupport, SameSceneSameGraph) {
+  const Scene s = load_scene(pileplan::test::source_path("examples/scenes/pile_of_ten.json"));
+  const EquilibriumSupport a = equilibrium_support(s), b = equilibrium_support(s);
+  ASSERT_EQ(a.graph.edges().size(), b.graph.edges().size());
+  const auto ea = a.graph.edges(), eb = b.graph.edges();
+  for (std::size_t i = 0; i < ea.size(); ++i) {
+    EXPECT_EQ(ea[i].from, eb[i].from);
+    EXPECT_EQ(ea[i].to, eb[i].to);
+    EXPECT_EQ(ea[i].label, eb[i].label);
+  }
+  EXPECT_EQ(a.reasons, b.reasons);
+}
+
+TEST(EquilibriumSupport, BadParametersAreNamed) {
+  EquilibriumSupportParams p;
+  p.friction_high = 0.1;
+  try {
+    equilibrium_support(Scene{}, p);
+    FAIL();
+  } catch (const pileplan::Error& e) {
+    EXPECT_EQ(e.where().field, "friction_high");
+  }
+}
+
+// Before planning: an object nothing supports, and certain mutual support, are named at once;
+// eq's tent (uncertain mutual support) is no deadlock.
+TEST(SupportDeadlocks, UnsupportedObjectsAndCertainCyclesAreNamed) {
+  Scene s;
+  s.objects = {table(), box("a", {0.1, 0.1, 0.1}, {0, 0, kTop + 0.05}),
+               box("b", {0.1, 0.1, 0.1}, {0.3, 0, kTop + 0.05}),
+               box("c", {0.1, 0.1, 0.1}, {-0.3, 0, kTop + 0.05}),
+               box("loose", {0.1, 0.1, 0.1}, {0, 0.3, kTop + 0.3})};
+  SupportGraph g({"table", "a", "b", "c", "loose"});
+  g.add_edge({0, 1, SupportLabel::kCertain, {}});
+  g.add_edge({0, 2, SupportLabel::kCertain, {}});
+  g.add_edge({0, 3, SupportLabel::kCertain, {}});
+  g.add_edge({2, 3, SupportLabel::kCertain, {}});
+  g.add_edge({3, 2, SupportLabel::kCertain, {}});
+  const auto d = find_support_deadlocks(s, g);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].objects, (std::vector<std::string>{"b", "c"}));
+  EXPECT_NE(d[0].reason.find("each other"), std::string::npos);
+  EXPECT_EQ(d[1].objects, std::vector<std::string>{"loose"});
+  EXPECT_NE(d[1].reason.find("nothing supports it"), std::string::npos);
+  // One of the two edges uncertain: a safe step can break the cycle.
+  g.remove_edge(3, 2);
+  g.add_edge({3, 2, SupportLabel::kUncertain, {}});
+  EXPECT_EQ(find_support_deadlocks(s, g).size(), 1u);
+}
