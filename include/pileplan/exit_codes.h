@@ -10,11 +10,13 @@ enum ExitCode : int {
   kExitInputError = 3,     // unreadable or invalid input file (message names file and line/field)
   kExitPlanInvalid = 4,    // validate: the plan does not solve the task
   kExitToolMissing = 5,    // an external program (e.g. Graphviz dot) is not installed
-  kExitInfeasible = 6,     // ik: no solution within tolerances
+  kExitInfeasible = 6,     // ik: no solution within tolerances; sim: a step out of reach
   kExitUnsolvable = 10,    // planner proved that no plan exists
   kExitSearchFailed = 11,  // incomplete search ended without a plan and without a proof
   kExitTimeLimit = 12,     // --time-limit reached
   kExitMemoryLimit = 13,   // --memory-limit reached
+  kExitStepFailed = 14,    // sim execute/run: a plan step could not be executed in the world
+  kExitLoopLimit = 15,     // sim run: --max-replans or --max-steps reached before the goal held
 };
 
 }  // namespace pileplan

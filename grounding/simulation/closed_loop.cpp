@@ -1,0 +1,260 @@
+// Plan, execute, watch, plan again: the loop of `pileplan sim run` and the runner of
+// `pileplan sim execute`.
+#include "pileplan/grounding/closed_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+
+#include "pileplan/grounding/reach_check.h"
+#include "pileplan/planner/ground_validate.h"
+
+namespace pileplan::grounding {
+
+const char* to_string(LoopOutcome o) {
+  switch (o) {
+    case LoopOutcome::kGoalReached:
+      return "goal-reached";
+    case LoopOutcome::kPlanExecuted:
+      return "plan-executed";
+    case LoopOutcome::kNoPlan:
+      return "no-plan";
+    case LoopOutcome::kStepFailed:
+      return "step-failed";
+    case LoopOutcome::kUnreachable:
+      return "unreachable";
+    case LoopOutcome::kReplanLimit:
+      return "replan-limit";
+    case LoopOutcome::kStepLimit:
+      return "step-limit";
+    case LoopOutcome::kTimeLimit:
+      return "time-limit";
+  }
+  return "?";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string step_name(std::size_t index, const ScenePlanStep& s) {
+  return "step " + std::to_string(index + 1) + " " + s.ipc();
+}
+
+// A plan step and the ground operator that is the same step in another task.
+std::string step_key(const std::string& ipc, bool safe, const std::string& securing,
+                     const std::string& secured) {
+  return safe ? ipc + " secured by " + securing + " " + secured : ipc;
+}
+
+// The rest of a plan as operators of `task`; false when a step has no operator there.
+bool map_steps(const SceneTask& task, const std::vector<ScenePlanStep>& steps,
+               std::vector<std::size_t>& ops) {
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < task.task.operators.size(); ++i) {
+    const auto& op = task.task.operators[i];
+    const planner::SafeVariant* v = task.expansion.find(i);
+    index.emplace(
+        step_key(op.ipc_string(), v != nullptr, v ? v->securing_hand : "", v ? v->secured : ""), i);
+  }
+  ops.clear();
+  for (const auto& s : steps) {
+    const auto it = index.find(step_key(s.ipc(), s.safe, s.securing_hand, s.secured));
+    if (it == index.end()) return false;
+    ops.push_back(it->second);
+  }
+  return true;
+}
+
+void count(ClosedLoopResult& r, const StepRecord& rec) {
+  if (rec.step.action == "lift") ++r.lifts;
+  if (rec.step.safe) ++r.safe_steps;
+  r.unintended_falls += static_cast<int>(rec.unintended_falls.size());
+}
+
+void finish(ClosedLoopResult& r, const PlanExecutor& x) {
+  r.fallen = x.fallen();
+  r.lost = x.lost();
+  r.cleared = x.cleared();
+  r.simulated_seconds = x.world().time();
+}
+
+int movable_objects(const Scene& s) {
+  return static_cast<int>(std::count_if(s.objects.begin(), s.objects.end(),
+                                        [](const Object& o) { return !o.is_static; }));
+}
+
+}  // namespace
+
+ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& scene,
+                                 const RobotModel& robot, const BimanualConfig& config,
+                                 const ClosedLoopOptions& o, const StepObserver& observer) {
+  const auto start = Clock::now();
+  auto time_left = [&] {
+    return o.time_limit_seconds - std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  const Eigen::Isometry3d& base = o.planning.base_in_world;
+  ReachCheck reach(robot, config, o.planning.ik, base, o.execution.manipulation);
+  PlanExecutor x(scene, base, o.execution, &reach);
+  ClosedLoopResult r;
+  const int max_steps = o.max_steps > 0 ? o.max_steps : 3 * movable_objects(scene) + 10;
+
+  // The task from the world as it is now: its objects, graph and state. Most objects stay put
+  // from one step to the next, and with them the answers of their safe steps' IK.
+  SafeStepCache cache;
+  auto build = [&] {
+    ScenePlanningOptions po = o.planning;
+    po.cache = &cache;
+    po.plugin.manipulation = o.execution.manipulation;
+    po.extra_problem_text = x.planning_problem();
+    po.extra_problem_file = "(execution state)";
+    po.limits.time_limit_seconds = std::max(0.0, time_left());
+    return build_scene_task(domain, x.planning_scene(), x.support_graph(), robot, config, po);
+  };
+  // Searches; false (with the outcome set) when there is no plan.
+  auto search = [&](const SceneTask& t, std::vector<ScenePlanStep>& steps) {
+    planner::SearchOptions so = o.search;
+    so.time_limit_seconds = std::min(so.time_limit_seconds, std::max(0.0, time_left()));
+    const ScenePlan p = plan_scene(t, so);
+    r.plan_status = p.result.status;
+    if (p.result.status != planner::PlanStatus::kSolved) {
+      r.outcome = p.result.status == planner::PlanStatus::kTimeLimit ? LoopOutcome::kTimeLimit
+                                                                     : LoopOutcome::kNoPlan;
+      r.message = std::string("no plan") +
+                  (r.plans ? " after step " + std::to_string(r.steps.size()) : "") + ": " +
+                  planner::to_string(p.result.status);
+      return false;
+    }
+    ++r.plans;
+    steps = p.steps;
+    return true;
+  };
+  auto goal_holds = [](const SceneTask& t) {
+    return planner::validate_ground_plan(t.task, {}).valid;
+  };
+
+  SceneTask task;
+  try {
+    task = build();
+  } catch (const planner::LimitReached& e) {
+    r.outcome = LoopOutcome::kTimeLimit;
+    r.plan_status = e.status();
+    r.message = e.what();
+    finish(r, x);
+    return r;
+  }
+  std::vector<ScenePlanStep> remaining;
+  if (!goal_holds(task) && !search(task, remaining)) {
+    finish(r, x);
+    return r;
+  }
+  int plan_index = 0;
+  std::size_t executed = 0;
+  while (true) {
+    if (goal_holds(task)) {
+      r.outcome = LoopOutcome::kGoalReached;
+      r.message = "goal reached after " + std::to_string(executed) + " steps, " +
+                  std::to_string(r.replans) + " replans";
+      break;
+    }
+    if (static_cast<int>(executed) >= max_steps) {
+      r.outcome = LoopOutcome::kStepLimit;
+      r.message = "step limit of " + std::to_string(max_steps) + " reached";
+      break;
+    }
+    if (time_left() <= 0) {
+      r.outcome = LoopOutcome::kTimeLimit;
+      r.message = "time limit reached after " + std::to_string(executed) + " steps";
+      break;
+    }
+    const ScenePlanStep step = remaining.front();
+    remaining.erase(remaining.begin());
+    LoopStep ls;
+    ls.plan = plan_index;
+    try {
+      ls.record = x.execute(step, step_name(executed, step));
+    } catch (const StepFailure& f) {
+      r.outcome = f.kind() == StepFailure::Kind::kUnreachable ? LoopOutcome::kUnreachable
+                                                              : LoopOutcome::kStepFailed;
+      r.message = f.what();
+      break;
+    }
+    ++executed;
+    count(r, ls.record);
+
+    // What the step taught or upset.
+    const auto& m = ls.record.monitor;
+    if (m && !m->verdict.fell)
+      ls.replan = "no fall: " + m->supporter + " does not support " + m->secured;
+    if (!ls.record.unintended_falls.empty()) {
+      std::string ids;
+      for (const auto& id : ls.record.unintended_falls) ids += (ids.empty() ? "" : ", ") + id;
+      ls.replan = "unintended fall: " + ids;
+    }
+    try {
+      task = build();
+    } catch (const planner::LimitReached& e) {
+      r.steps.push_back(ls);
+      if (observer) observer(r.steps.back(), x);
+      r.outcome = LoopOutcome::kTimeLimit;
+      r.plan_status = e.status();
+      r.message = e.what();
+      break;
+    }
+    const bool done = goal_holds(task);
+    if (!done && ls.replan.empty()) {
+      std::vector<std::size_t> ops;
+      if (!map_steps(task, remaining, ops)) {
+        ls.replan = "the next steps are not possible in the world";
+      } else if (const auto v = planner::validate_ground_plan(task.task, ops); !v.valid) {
+        ls.replan = remaining.empty() ? "the plan ended before the goal held"
+                                      : "the rest of the plan fails in the world: " + v.message;
+      }
+    }
+    if (done) ls.replan.clear();
+    r.steps.push_back(ls);
+    if (observer) observer(r.steps.back(), x);
+    if (done || ls.replan.empty()) continue;
+    if (r.replans >= o.max_replans) {
+      r.outcome = LoopOutcome::kReplanLimit;
+      r.message = "replan limit of " + std::to_string(o.max_replans) + " reached";
+      break;
+    }
+    ++r.replans;
+    ++plan_index;
+    if (!search(task, remaining)) break;
+  }
+  finish(r, x);
+  return r;
+}
+
+ClosedLoopResult execute_plan(const Scene& scene, const std::vector<ScenePlanStep>& plan,
+                              const Eigen::Isometry3d& base_in_world, const ExecutionParams& params,
+                              ReachCheck* reach, const StepObserver& observer) {
+  PlanExecutor x(scene, base_in_world, params, reach);
+  // Bad names anywhere in the plan are bad input: found before anything moves.
+  for (std::size_t i = 0; i < plan.size(); ++i) x.check(plan[i], step_name(i, plan[i]));
+  ClosedLoopResult r;
+  r.plans = 1;
+  r.outcome = LoopOutcome::kPlanExecuted;
+  for (std::size_t i = 0; i < plan.size(); ++i) {
+    LoopStep ls;
+    try {
+      ls.record = x.execute(plan[i], step_name(i, plan[i]));
+    } catch (const StepFailure& f) {
+      r.outcome = f.kind() == StepFailure::Kind::kUnreachable ? LoopOutcome::kUnreachable
+                                                              : LoopOutcome::kStepFailed;
+      r.message = f.what();
+      break;
+    }
+    count(r, ls.record);
+    r.steps.push_back(std::move(ls));
+    if (observer) observer(r.steps.back(), x);
+  }
+  if (r.outcome == LoopOutcome::kPlanExecuted)
+    r.message = "all " + std::to_string(plan.size()) + " steps executed";
+  finish(r, x);
+  return r;
+}
+
+}  // namespace pileplan::grounding

@@ -1,0 +1,289 @@
+// pileplan sim bench: random piles, each cleared by the closed loop under every strategy given,
+// in forked workers (Ipopt's MUMPS is not thread-safe), summed up per strategy.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_util.h"
+#include "cmd_sim.h"
+#include "pileplan/error.h"
+#include "pileplan/exit_codes.h"
+#include "pileplan/grounding/closed_loop.h"
+#include "pileplan/grounding/pile_generator.h"
+#include "pileplan/planner/pddl.h"
+#include "worker_pool.h"
+
+namespace pileplan::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct BenchOptions {
+  int piles = 0;
+  std::uint64_t seed = 1;
+  std::string objects = "4-15";
+  std::vector<std::string> strategies;
+  int jobs = 0;  // 0: one per core
+  std::string format = "text", domain = "domains/pile.pddl";
+  RobotOptions robot;
+  double time_limit = 60;  // seconds per run
+};
+
+struct Strategy {
+  std::string name;
+  grounding::SupportParams support;
+};
+
+// "a0", "a10n", "a10s", each optionally with "+ud" (uncertainty detection; off without it).
+Strategy parse_strategy(const std::string& s) {
+  Strategy st{s, {}};
+  std::string base = s;
+  st.support.uncertainty_detection = false;
+  if (const auto plus = s.find('+'); plus != std::string::npos) {
+    if (s.substr(plus) != "+ud")
+      throw Error(SourceLocation{"", 0, 0, "--strategy"},
+                  "\"" + s + "\": expected NAME or NAME+ud");
+    base = s.substr(0, plus);
+    st.support.uncertainty_detection = true;
+  }
+  using grounding::SupportStrategy;
+  static const std::map<std::string, SupportStrategy> names{
+      {"a0", SupportStrategy::kAlpha0},
+      {"a10n", SupportStrategy::kAlphaNoSupport},
+      {"a10s", SupportStrategy::kAlphaSupport}};
+  const auto it = names.find(base);
+  if (it == names.end())
+    throw Error(SourceLocation{"", 0, 0, "--strategy"},
+                "\"" + s + "\": the strategies are a0, a10n, a10s, each with or without +ud");
+  st.support.strategy = it->second;
+  return st;
+}
+
+std::pair<int, int> parse_objects(const std::string& s) {
+  int lo = 0, hi = 0;
+  char dash = 0;
+  std::istringstream in(s);
+  in >> lo;
+  if (in.peek() == '-') {
+    in >> dash >> hi;
+  } else {
+    hi = lo;
+  }
+  if (!in || !in.eof() || lo < 1 || hi < lo)
+    throw Error(SourceLocation{"", 0, 0, "--objects"},
+                "\"" + s + "\": expected N or LO-HI, 1 <= LO <= HI");
+  return {lo, hi};
+}
+
+// The number of objects of pile `seed`: a fixed function of the seed (splitmix64).
+int pile_objects(std::uint64_t seed, std::pair<int, int> range) {
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  const auto span = static_cast<std::uint64_t>(range.second - range.first + 1);
+  return range.first + static_cast<int>(z % span);
+}
+
+struct Totals {
+  int piles = 0, cleared = 0, lifts = 0, safe_steps = 0, replans = 0, falls = 0;
+  double seconds = 0;
+};
+
+void progress(int done, int n) {
+  static const bool tty = ::isatty(2);
+  const int width = 30, filled = n ? done * width / n : width;
+  if (tty) {
+    std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
+              << std::string(static_cast<std::size_t>(width - filled), ' ') << "] " << done << "/"
+              << n << " piles" << (done == n ? "\n" : "") << std::flush;
+  } else if (n && (done == n || done * 10 / n != (done - 1) * 10 / n)) {
+    std::cerr << "pileplan sim bench: " << done << "/" << n << " piles\n";
+  }
+}
+
+std::string table(const std::vector<Strategy>& strategies, const std::vector<Totals>& t,
+                  const std::string& format) {
+  std::ostringstream out;
+  if (format == "json") {
+    nlohmann::ordered_json j;
+    j["strategies"] = nlohmann::ordered_json::object();
+    for (std::size_t k = 0; k < strategies.size(); ++k)
+      j["strategies"][strategies[k].name] = {{"piles", t[k].piles},
+                                             {"cleared", t[k].cleared},
+                                             {"lifts", t[k].lifts},
+                                             {"safe_steps", t[k].safe_steps},
+                                             {"replans", t[k].replans},
+                                             {"unintended_falls", t[k].falls},
+                                             {"seconds", std::round(t[k].seconds * 100) / 100}};
+    return j.dump(2) + "\n";
+  }
+  const std::vector<std::string> head{
+      "strategy",   "piles",   "cleared",          "lifts",
+      "safe steps", "replans", "unintended falls", "falls per 100 lifts",
+      "seconds"};
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t k = 0; k < strategies.size(); ++k) {
+    std::ostringstream per100, secs;
+    per100 << std::fixed << std::setprecision(2)
+           << (t[k].lifts ? 100.0 * t[k].falls / t[k].lifts : 0.0);
+    secs << std::fixed << std::setprecision(1) << t[k].seconds;
+    rows.push_back({strategies[k].name, std::to_string(t[k].piles), std::to_string(t[k].cleared),
+                    std::to_string(t[k].lifts), std::to_string(t[k].safe_steps),
+                    std::to_string(t[k].replans), std::to_string(t[k].falls), per100.str(),
+                    secs.str()});
+  }
+  if (format == "markdown") {
+    auto line = [&](const std::vector<std::string>& cells) {
+      out << "|";
+      for (const auto& c : cells) out << " " << c << " |";
+      out << "\n";
+    };
+    line(head);
+    out << "|";
+    for (std::size_t c = 0; c < head.size(); ++c) out << (c ? "---:|" : "---|");
+    out << "\n";
+    for (const auto& r : rows) line(r);
+    return out.str();
+  }
+  std::vector<std::size_t> w(head.size());
+  for (std::size_t c = 0; c < head.size(); ++c) {
+    w[c] = head[c].size();
+    for (const auto& r : rows) w[c] = std::max(w[c], r[c].size());
+  }
+  auto line = [&](const std::vector<std::string>& cells) {
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      out << (c ? "  " : "") << (c ? std::right : std::left) << std::setw(static_cast<int>(w[c]))
+          << cells[c];
+    out << "\n";
+  };
+  line(head);
+  for (const auto& r : rows) line(r);
+  return out.str();
+}
+
+int run_bench(const BenchOptions& o) {
+  std::vector<Strategy> strategies;
+  for (const auto& s : o.strategies.empty()
+                           ? std::vector<std::string>{"a0", "a10n", "a10n+ud", "a10s+ud"}
+                           : o.strategies)
+    strategies.push_back(parse_strategy(s));
+  const auto range = parse_objects(o.objects);
+  // Read once in the parent, so that bad input fails before any work; the children inherit.
+  const planner::Domain domain = planner::load_domain(o.domain);
+  const LoadedRobot robot = load_robot(o.robot);
+  const int jobs =
+      o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)));
+  // Generating the pile, then every strategy's run with its time limit, and some slack.
+  const double deadline = 60 + static_cast<double>(strategies.size()) * (o.time_limit + 10);
+
+  const auto job = [&](int i, const Emit& emit) {
+    grounding::PileParams pp;
+    pp.seed = o.seed + static_cast<std::uint64_t>(i);
+    pp.objects = pile_objects(pp.seed, range);
+    const grounding::Pile pile = grounding::generate_pile(pp);
+    for (std::size_t k = 0; k < strategies.size(); ++k) {
+      grounding::ClosedLoopOptions lo;
+      lo.execution.support = strategies[k].support;
+      lo.planning.ik = robot.ik;
+      lo.planning.base_in_world = robot.base;
+      lo.planning.clear = true;
+      lo.time_limit_seconds = o.time_limit;
+      const auto t0 = Clock::now();
+      const auto r = grounding::run_closed_loop(domain, pile.scene, robot.model, robot.config, lo);
+      const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+      std::ostringstream line;
+      line << k << " " << r.cleared << " " << r.lifts << " " << r.safe_steps << " " << r.replans
+           << " " << r.unintended_falls << " " << s << " " << to_string(r.outcome) << "\n";
+      emit(line.str());
+    }
+  };
+  const auto start = Clock::now();
+  const auto results = run_in_children(o.piles, jobs, deadline, job, progress);
+
+  std::vector<Totals> totals(strategies.size());
+  for (int i = 0; i < o.piles; ++i) {
+    const JobResult& jr = results[static_cast<std::size_t>(i)];
+    const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
+    std::vector<bool> seen(strategies.size(), false);
+    std::istringstream in(jr.output);
+    std::size_t k;
+    int cleared, lifts, safe, replans, falls;
+    double secs;
+    std::string outcome;
+    while (in >> k >> cleared >> lifts >> safe >> replans >> falls >> secs >> outcome) {
+      if (k >= strategies.size()) break;
+      Totals& t = totals[k];
+      ++t.piles;
+      t.cleared += cleared;
+      t.lifts += lifts;
+      t.safe_steps += safe;
+      t.replans += replans;
+      t.falls += falls;
+      t.seconds += secs;
+      seen[k] = true;
+      if (outcome != "goal-reached")
+        std::cerr << "pileplan sim bench: pile " << i << " (seed " << seed << "), "
+                  << strategies[k].name << ": " << outcome << "\n";
+    }
+    if (!jr.finished && jr.output.empty() && !jr.killed) {
+      // The pile itself could not be made (or the run failed before any result): not counted.
+      std::cerr << "pileplan sim bench: pile " << i << " (seed " << seed
+                << ") skipped: " << jr.error << "\n";
+      continue;
+    }
+    for (std::size_t s = 0; s < strategies.size(); ++s) {
+      if (seen[s]) continue;
+      // Killed or failed before this strategy's result: a pile not cleared, its time spent.
+      ++totals[s].piles;
+      totals[s].seconds += jr.killed ? o.time_limit : 0;
+      std::cerr << "pileplan sim bench: pile " << i << " (seed " << seed << "), "
+                << strategies[s].name << ": " << (jr.error.empty() ? "no result" : jr.error)
+                << "\n";
+    }
+  }
+  std::cout << table(strategies, totals, o.format) << std::flush;
+  std::cerr << "pileplan sim bench: " << o.piles << " piles in "
+            << std::chrono::duration<double>(Clock::now() - start).count() << " s on " << jobs
+            << " workers\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_sim_bench(CLI::App& sim, CommandTable& table) {
+  auto o = std::make_shared<BenchOptions>();
+  o->robot.robot = "examples/robots/armar3_upper_body.urdf";
+  CLI::App* sub = sim.add_subcommand(
+      "bench", "Random piles cleared by the closed loop per strategy: lifts, safe steps, falls");
+  sub->add_option("--piles", o->piles, "how many piles")->required()->check(CLI::PositiveNumber);
+  sub->add_option("--seed", o->seed, "pile i is made with seed S + i")->capture_default_str();
+  sub->add_option("--objects", o->objects, "movable objects per pile: N or LO-HI")
+      ->capture_default_str();
+  sub->add_option("--strategy", o->strategies,
+                  "a0, a10n, a10s, each with +ud for uncertainty detection; repeatable "
+                  "(default: a0 a10n a10n+ud a10s+ud)");
+  sub->add_option("--jobs", o->jobs, "worker processes (default: one per core)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--time-limit", o->time_limit, "seconds per closed-loop run")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--domain", o->domain, "PDDL domain file")->capture_default_str();
+  add_robot_options(sub, o->robot);
+  sub->get_option("--robot")->capture_default_str();
+  sub->add_option("--format", o->format, "table format")
+      ->check(CLI::IsMember({"text", "markdown", "json"}))
+      ->capture_default_str();
+  table.add(sub, [o] { return run_bench(*o); });
+}
+
+}  // namespace pileplan::cli

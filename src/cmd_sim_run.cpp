@@ -1,0 +1,146 @@
+// pileplan sim execute: a plan of `pileplan plan --scene --format json` executed in the physics
+// simulation. pileplan sim run: the closed loop of support analysis, planning, execution,
+// monitoring and replanning.
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
+
+#include "cli_util.h"
+#include "cmd_sim.h"
+#include "pileplan/exit_codes.h"
+#include "pileplan/grounding/closed_loop.h"
+#include "pileplan/grounding/reach_check.h"
+#include "pileplan/planner/pddl.h"
+
+namespace pileplan::cli {
+
+namespace {
+
+struct SimRunOptions {
+  std::string scene, plan, domain, goal, format = "text", output;
+  RobotOptions robot;
+  bool clear = false;
+  grounding::SupportParams support;
+  int max_replans = grounding::ClosedLoopOptions::kDefaultMaxReplans;
+  int max_steps = 0;
+  double time_limit = 0;  // seconds; 0: none
+  std::string search = planner::SearchOptions{}.search;
+};
+
+int exit_code(const grounding::ClosedLoopResult& r) {
+  using grounding::LoopOutcome;
+  switch (r.outcome) {
+    case LoopOutcome::kGoalReached:
+    case LoopOutcome::kPlanExecuted:
+      return kExitOk;
+    case LoopOutcome::kNoPlan:
+      return planner::exit_code(r.plan_status);
+    case LoopOutcome::kStepFailed:
+      return kExitStepFailed;
+    case LoopOutcome::kUnreachable:
+      return kExitInfeasible;
+    case LoopOutcome::kReplanLimit:
+    case LoopOutcome::kStepLimit:
+      return kExitLoopLimit;
+    case LoopOutcome::kTimeLimit:
+      return kExitTimeLimit;
+  }
+  return kExitInternalError;
+}
+
+// The whole report, then the exit code; a message on stderr when the goal was not reached.
+int report(const char* command, const grounding::ClosedLoopResult& r, const SimRunOptions& o) {
+  write_output(o.output, o.format == "json" ? grounding::closed_loop_to_json(r)
+                                            : grounding::closed_loop_to_text(r));
+  const int rc = exit_code(r);
+  if (rc != kExitOk) std::cerr << "pileplan sim " << command << ": " << r.message << "\n";
+  return rc;
+}
+
+void add_output_options(CLI::App* sub, SimRunOptions& o) {
+  sub->add_option("--format", o.format, "report format")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  sub->add_option("-o,--output", o.output, "write the report here instead of stdout");
+}
+
+int run_execute(const SimRunOptions& o) {
+  const grounding::Scene scene = grounding::load_scene(o.scene);
+  const auto plan = grounding::load_scene_plan_json(o.plan);
+  grounding::ExecutionParams params;
+  params.support = o.support;
+  std::optional<LoadedRobot> robot;
+  std::unique_ptr<grounding::ReachCheck> reach;
+  Eigen::Isometry3d base =
+      grounding::robot_pose(o.robot.pose[0], o.robot.pose[1], o.robot.pose[2], o.robot.pose[3]);
+  if (!o.robot.robot.empty()) {
+    robot = load_robot(o.robot);
+    reach = std::make_unique<grounding::ReachCheck>(robot->model, robot->config, robot->ik,
+                                                    robot->base, params.manipulation);
+  }
+  return report("execute", grounding::execute_plan(scene, plan, base, params, reach.get()), o);
+}
+
+int run_loop(const SimRunOptions& o) {
+  const planner::Domain domain = planner::load_domain(o.domain);
+  const grounding::Scene scene = grounding::load_scene(o.scene);
+  const LoadedRobot robot = load_robot(o.robot);
+  grounding::ClosedLoopOptions lo;
+  lo.execution.support = o.support;
+  lo.planning.ik = robot.ik;
+  lo.planning.base_in_world = robot.base;
+  lo.planning.goal = o.goal;
+  lo.planning.clear = o.goal.empty();
+  lo.search.search = o.search;
+  lo.max_replans = o.max_replans;
+  lo.max_steps = o.max_steps;
+  if (o.time_limit > 0) lo.time_limit_seconds = o.time_limit;
+  return report("run", grounding::run_closed_loop(domain, scene, robot.model, robot.config, lo), o);
+}
+
+}  // namespace
+
+void register_sim_run(CLI::App& sim, CommandTable& table) {
+  {
+    auto o = std::make_shared<SimRunOptions>();
+    CLI::App* sub = sim.add_subcommand(
+        "execute", "Execute a plan (pileplan plan --scene ... --format json) in the simulation");
+    sub->add_option("--scene", o->scene, "the scene (JSON)")->required();
+    sub->add_option("--plan", o->plan, "the plan (JSON of pileplan plan --format json)")
+        ->required();
+    add_robot_options(sub, o->robot);
+    add_support_options(sub, o->support);
+    add_output_options(sub, *o);
+    table.add(sub, [o] { return run_execute(*o); });
+  }
+  {
+    auto o = std::make_shared<SimRunOptions>();
+    CLI::App* sub = sim.add_subcommand(
+        "run", "Closed loop in the simulation: analyse support, plan, execute, monitor, replan");
+    sub->add_option("--scene", o->scene, "the scene (JSON)")->required();
+    sub->add_option("--domain", o->domain, "PDDL domain file (domains/pile.pddl)")->required();
+    add_robot_options(sub, o->robot);
+    sub->get_option("--robot")->required();
+    auto* goal =
+        sub->add_option("--goal", o->goal, "PDDL goal over scene ids, e.g. \"(away box_4)\"");
+    auto* clear = sub->add_flag("--clear", o->clear, "put every movable object away (default)");
+    goal->excludes(clear);
+    add_support_options(sub, o->support);
+    sub->add_option("--max-replans", o->max_replans, "stop after this many replans (exit 15)")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
+    sub->add_option("--max-steps", o->max_steps,
+                    "stop after this many steps (exit 15); 0: 3 per movable object, plus 10")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
+    sub->add_option("--time-limit", o->time_limit, "seconds for the whole run (exit code 12)")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--search", o->search, "search configuration (as pileplan plan)")
+        ->capture_default_str();
+    add_output_options(sub, *o);
+    table.add(sub, [o] { return run_loop(*o); });
+  }
+}
+
+}  // namespace pileplan::cli

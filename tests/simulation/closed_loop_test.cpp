@@ -1,0 +1,128 @@
+// The closed loop: plan, execute in the simulation, monitor, replan, until the pile is clear.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "../common/test_paths.h"
+#include "pileplan/error.h"
+#include "pileplan/grounding/closed_loop.h"
+#include "pileplan/grounding/robot_model.h"
+#include "pileplan/grounding/scene.h"
+#include "pileplan/planner/pddl.h"
+
+namespace pileplan::grounding {
+namespace {
+
+struct Fixture {
+  planner::Domain domain = planner::load_domain(test::source_path("domains/pile.pddl"));
+  RobotModel robot =
+      RobotModel::from_urdf_file(test::source_path("examples/robots/armar3_upper_body.urdf"));
+  BimanualConfig config =
+      BimanualConfig::from_json_file(test::source_path("examples/robots/armar3_upper_body.json"));
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+Scene example(const std::string& name) {
+  return load_scene(test::source_path("examples/scenes/" + name + ".json"));
+}
+
+ClosedLoopOptions clear_options() {
+  ClosedLoopOptions o;
+  o.planning.clear = true;
+  o.planning.ik.hip = HipMode::kFull;
+  return o;
+}
+
+ClosedLoopResult run(const Scene& scene, const ClosedLoopOptions& o) {
+  const Fixture& f = fixture();
+  return run_closed_loop(f.domain, scene, f.robot, f.config, o);
+}
+
+TEST(ClosedLoop, ClearsAStackTopDownWithoutFalls) {
+  const ClosedLoopResult r = run(example("fig3a_stack"), clear_options());
+  EXPECT_EQ(r.outcome, LoopOutcome::kGoalReached) << r.message;
+  EXPECT_TRUE(r.cleared);
+  EXPECT_EQ(r.lifts, 3);
+  EXPECT_EQ(r.unintended_falls, 0);
+  EXPECT_EQ(r.replans, 0);
+  // Top down: box_c first, box_a last.
+  std::vector<std::string> lifted;
+  for (const auto& s : r.steps)
+    if (s.record.step.action == "lift") lifted.push_back(s.record.object);
+  EXPECT_EQ(lifted, (std::vector<std::string>{"box_c", "box_b", "box_a"}));
+}
+
+TEST(ClosedLoop, Fig1SecuresTheContainerAndPutsItAwayFromTheHand) {
+  const ClosedLoopResult r = run(example("fig1_coffee_filters"), clear_options());
+  EXPECT_EQ(r.outcome, LoopOutcome::kGoalReached) << r.message;
+  EXPECT_TRUE(r.cleared);
+  EXPECT_EQ(r.unintended_falls, 0);
+  EXPECT_GE(r.safe_steps, 1);
+  std::string hand;  // the hand that caught the container
+  bool put_from_that_hand = false;
+  for (const auto& s : r.steps) {
+    const auto& m = s.record.monitor;
+    if (m && m->secured == "container" && m->verdict.fell) hand = m->securing_hand;
+    if (!hand.empty() && s.record.step.action == "put-away" && s.record.object == "container")
+      put_from_that_hand = s.record.step.arguments[0] == hand;
+  }
+  EXPECT_FALSE(hand.empty());
+  EXPECT_TRUE(put_from_that_hand);
+}
+
+TEST(ClosedLoop, WithoutUncertaintyDetectionTheContainerFalls) {
+  ClosedLoopOptions o = clear_options();
+  o.execution.support.uncertainty_detection = false;
+  const ClosedLoopResult r = run(example("fig1_coffee_filters"), o);
+  EXPECT_EQ(r.safe_steps, 0);
+  EXPECT_GE(r.unintended_falls, 1);
+  EXPECT_NE(std::find(r.fallen.begin(), r.fallen.end(), "container"), r.fallen.end());
+  // The fall made the loop plan again from the world as it was.
+  EXPECT_GE(r.replans, 1);
+  EXPECT_TRUE(r.cleared) << r.message;
+}
+
+TEST(ClosedLoop, NoFallReplansFromTheCorrectedGraph) {
+  const Scene s = parse_scene(R"({"objects": [
+    {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
+    {"id": "pedestal", "shape": "box", "extents": [0.1, 0.16, 0.1], "position": [0.6, 0.1, 0.85]},
+    {"id": "board", "shape": "box", "extents": [0.1, 0.24, 0.03], "position": [0.6, 0.1, 0.915]},
+    {"id": "weight", "shape": "box", "extents": [0.08, 0.08, 0.06], "position": [0.6, 0.05, 0.96]}
+  ]})",
+                              "stable_overhang");
+  const ClosedLoopResult r = run(s, clear_options());
+  EXPECT_EQ(r.outcome, LoopOutcome::kGoalReached) << r.message;
+  ASSERT_FALSE(r.steps.empty());
+  const LoopStep& first = r.steps[0];
+  ASSERT_TRUE(first.record.monitor);
+  EXPECT_FALSE(first.record.monitor->verdict.fell);
+  EXPECT_NE(first.replan.find("no fall"), std::string::npos);
+  EXPECT_EQ(r.replans, 1);
+  // The next plan lifts the board with one hand: the edge was refuted.
+  for (std::size_t i = 1; i < r.steps.size(); ++i) EXPECT_FALSE(r.steps[i].record.step.safe);
+  EXPECT_EQ(r.unintended_falls, 0);
+}
+
+TEST(ClosedLoop, ARobotThatCannotReachStopsAtTheFirstStep) {
+  ClosedLoopOptions o = clear_options();
+  o.planning.base_in_world = robot_pose(-3, 0, 0, 0);
+  const ClosedLoopResult r = run(example("fig3a_stack"), o);
+  EXPECT_EQ(r.outcome, LoopOutcome::kUnreachable);
+  EXPECT_TRUE(r.steps.empty());
+  EXPECT_NE(r.message.find("step 1 (lift box_c"), std::string::npos) << r.message;
+  EXPECT_FALSE(r.cleared);
+}
+
+TEST(ClosedLoop, SameSceneSameReport) {
+  const Scene s = example("fig1_coffee_filters");
+  EXPECT_EQ(closed_loop_to_json(run(s, clear_options())),
+            closed_loop_to_json(run(s, clear_options())));
+}
+
+}  // namespace
+}  // namespace pileplan::grounding

@@ -1,0 +1,141 @@
+// pileplan sim execute, sim run and sim bench from the command line.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "../common/run_cli.h"
+#include "../common/test_paths.h"
+
+namespace pileplan::test {
+namespace {
+
+const std::string kRobot = " --robot " + source_path("examples/robots/armar3_upper_body.urdf");
+const std::string kDomain = " --domain " + source_path("domains/pile.pddl");
+
+std::string scene(const std::string& name) {
+  return source_path("examples/scenes/" + name + ".json");
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(SimCli, ExecuteRunsAPlanOfPlanScene) {
+  const auto plan = run_cli("plan" + kDomain + " --scene " + scene("fig1_coffee_filters") + kRobot +
+                                " --clear --format json",
+                            "sim_plan");
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  const std::string file = write_temp("fig1_plan.json", plan.out);
+  const auto r = run_cli("sim execute --scene " + scene("fig1_coffee_filters") + " --plan " + file +
+                             kRobot + " --format json",
+                         "sim_execute");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["outcome"], "plan-executed");
+  EXPECT_TRUE(j["cleared"].get<bool>());
+  EXPECT_EQ(j["unintended_falls"], 0);
+  const auto p = nlohmann::json::parse(plan.out);
+  ASSERT_EQ(j["steps"].size(), p["steps"].size());
+  // The safe step: the monitor saw the container fall into the hand, the graph keeps the edge.
+  bool safe = false;
+  for (const auto& s : j["steps"]) {
+    if (!s["safe"].get<bool>()) continue;
+    safe = true;
+    EXPECT_EQ(s["secured"], "container");
+    EXPECT_TRUE(s["monitor"]["fell"].get<bool>());
+    bool hand_supports = false;
+    for (const auto& e : s["corrected_graph"]["edges"])
+      if (e["from"] == s["securing_hand"] && e["to"] == "container") hand_supports = true;
+    EXPECT_TRUE(hand_supports);
+  }
+  EXPECT_TRUE(safe);
+}
+
+TEST(SimCli, RunClearsAPileAndIsDeterministic) {
+  const std::string args =
+      "sim run --scene " + scene("fig3b_top_down") + kRobot + kDomain + " --clear --format json";
+  const auto a = run_cli(args, "sim_run_a");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const auto j = nlohmann::json::parse(a.out);
+  EXPECT_TRUE(j["cleared"].get<bool>());
+  EXPECT_EQ(j["outcome"], "goal-reached");
+  // B is lifted while a hand secures A, which falls into it (Fig. 3b): A is put away from the
+  // hand without a lift of its own.
+  EXPECT_EQ(j["lifts"], 3);
+  EXPECT_EQ(j["safe_steps"], 1);
+  int put_away = 0;
+  for (const auto& s : j["steps"]) put_away += s["action"] == "put-away" ? 1 : 0;
+  EXPECT_EQ(put_away, 4);
+  EXPECT_EQ(j["unintended_falls"], 0);
+  EXPECT_TRUE(j["fallen"].empty());
+  const auto b = run_cli(args, "sim_run_b");
+  EXPECT_EQ(a.out, b.out);
+}
+
+TEST(SimCli, AGoalOverSceneIds) {
+  const auto r = run_cli(
+      "sim run --scene " + scene("fig3a_stack") + kRobot + kDomain + " --goal \"(away box_b)\"",
+      "sim_run_goal");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("goal-reached"), std::string::npos);
+  EXPECT_NE(r.out.find("not cleared"), std::string::npos);  // box_a is still there
+}
+
+TEST(SimCli, UnknownObjectInAPlanStepIsBadInput) {
+  const std::string plan = write_temp("ghost_plan.json", R"({"steps": [
+    {"action": "lift", "arguments": ["box_c", "box_b", "right"], "safe": false},
+    {"action": "lift", "arguments": ["ghost", "box_a", "left"], "safe": false}], "cost": 2})");
+  const std::string out = ::testing::TempDir() + "ghost_report.json";
+  const auto r =
+      run_cli("sim execute --scene " + scene("fig3a_stack") + " --plan " + plan + " -o " + out,
+              "sim_ghost");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("step 2 (lift ghost box_a left)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\"ghost\""), std::string::npos) << r.err;
+  EXPECT_FALSE(std::ifstream(out).good());  // nothing written
+}
+
+TEST(SimCli, ARobotThatCannotReachIsAClearError) {
+  const auto r = run_cli(
+      "sim run --scene " + scene("fig3a_stack") + kRobot + kDomain + " --robot-pose \"-3 0 0 0\"",
+      "sim_unreachable");
+  EXPECT_EQ(r.exit_code, 6);
+  EXPECT_NE(r.err.find("step 1 (lift box_c"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no IK solution"), std::string::npos) << r.err;
+}
+
+TEST(SimCli, BenchTableAsJson) {
+  const auto r = run_cli(
+      "sim bench --piles 2 --seed 3 --objects 3-4 --strategy a10n+ud "
+      "--strategy a0 --jobs 2 --format json" +
+          kRobot + kDomain,
+      "sim_bench");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::ordered_json::parse(r.out);
+  ASSERT_EQ(j.size(), 1u);
+  const auto& s = j["strategies"];
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s.begin().key(), "a10n+ud");  // in the order given
+  for (const auto& [name, t] : s.items()) {
+    std::vector<std::string> keys;
+    for (const auto& [k, v] : t.items()) keys.push_back(k);
+    EXPECT_EQ(keys, (std::vector<std::string>{"piles", "cleared", "lifts", "safe_steps", "replans",
+                                              "unintended_falls", "seconds"}))
+        << name;
+    EXPECT_EQ(t["piles"], 2);
+    EXPECT_GE(t["lifts"].get<int>(), 6);  // at least one per object
+  }
+}
+
+TEST(SimCli, BadBenchStrategyIsAUsageError) {
+  const auto r = run_cli("sim bench --piles 1 --strategy a20" + kRobot + kDomain, "sim_bench_bad");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("a20"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pileplan::test
