@@ -29,5 +29,6 @@ pileplan_target_options(pileplan_grounding)
 install(TARGETS pileplan_grounding EXPORT pileplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 add_subdirectory(kinematics)
+add_subdirectory(support)
 add_subdirectory(perception)
 add_subdirectory(drawing)
