@@ -13,8 +13,10 @@ add_executable(pileplan
   cmd_plan.cpp
   cmd_validate.cpp
   cmd_render.cpp
+  cmd_draw.cpp
 )
 target_link_libraries(pileplan PRIVATE pileplan_cli pileplan::grounding pileplan::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(pileplan PRIVATE pileplan::drawing)
 pileplan_target_options(pileplan)
 
 # `pileplan perceive` runs this program (beside pileplan): only it links PCL.
