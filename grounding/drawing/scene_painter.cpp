@@ -57,11 +57,11 @@ void rounded_box(cairo_t* cr, double x, double y, double w, double h, double r) 
 struct Canvas {
   cairo_t* cr;
   const CameraProjection& camera;
-  double unit;  // 1 at 720 px high: line widths and font sizes scale with it
+  double unit;            // 1 at 720 px high: line widths and font sizes scale with it
+  Eigen::Vector3d light;  // towards the key light, in the world
 
   // Text scales too, but not below what a person can read.
   double text(double size_at_720) const { return std::max(size_at_720 * unit, 0.8 * size_at_720); }
-  Eigen::Vector3d light;
 };
 
 // Front faces filled with their shade, then the shape's real edges and its silhouette.
