@@ -1,4 +1,5 @@
-// Support analysis (α10N + UD) on seeded random piles: FCL's broad phase against all pairs.
+// Support analysis on seeded random piles: α10N + UD with FCL's broad phase against all pairs,
+// and static equilibrium (eq).
 // Run: build/tests/benchmarks/support_bench  (see README, "Measured figures").
 #include <benchmark/benchmark.h>
 
@@ -11,6 +12,21 @@ void run(benchmark::State& state, bool broad_phase) {
   const auto scene = pileplan::test::random_pile(static_cast<int>(state.range(0)), 42);
   pileplan::grounding::SupportParams params;  // α10N + UD, the defaults
   params.use_broad_phase = broad_phase;
+  std::size_t edges = 0;
+  for (auto _ : state) {
+    auto result = pileplan::grounding::analyse_support(scene, params);
+    edges = result.graph.edges().size();
+    benchmark::DoNotOptimize(edges);
+  }
+  state.counters["objects"] = static_cast<double>(scene.objects.size());
+  state.counters["edges"] = static_cast<double>(edges);
+}
+
+// The removal analysis of static equilibrium (--strategy eq), all six friction/mass cases.
+void BM_SupportEquilibrium(benchmark::State& state) {
+  const auto scene = pileplan::test::random_pile(static_cast<int>(state.range(0)), 42);
+  pileplan::grounding::SupportParams params;
+  params.strategy = pileplan::grounding::SupportStrategy::kEquilibrium;
   std::size_t edges = 0;
   for (auto _ : state) {
     auto result = pileplan::grounding::analyse_support(scene, params);
@@ -38,5 +54,8 @@ BENCHMARK(BM_SupportBroadPhase)
     ->Unit(benchmark::kMillisecond);
 // All pairs at 10 000 objects would be 5·10⁷ narrow-phase tests (minutes): up to 1 000 only.
 BENCHMARK(BM_SupportAllPairs)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// 1 000 objects take minutes today (issue notes); 15 and 100 are measured.
+BENCHMARK(BM_SupportEquilibrium)->Arg(15)->Arg(100)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
