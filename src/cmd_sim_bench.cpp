@@ -35,7 +35,8 @@ struct BenchOptions {
   int jobs = 0;  // 0: one per core
   std::string format = "text", domain = "domains/pile.pddl";
   RobotOptions robot;
-  double time_limit = 60;  // seconds per run
+  double time_limit = 60;         // seconds per run
+  double search_time_limit = 10;  // seconds per search: an unsolvable pile is proved so slowly
 };
 
 struct Strategy {
@@ -198,6 +199,7 @@ int run_bench(const BenchOptions& o) {
       lo.planning.base_in_world = robot.base;
       lo.planning.clear = true;
       lo.time_limit_seconds = o.time_limit;
+      lo.search.time_limit_seconds = o.search_time_limit;
       const auto t0 = Clock::now();
       const auto r = grounding::run_closed_loop(domain, pile.scene, robot.model, robot.config, lo);
       const double s = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -275,6 +277,11 @@ void register_sim_bench(CLI::App& sim, CommandTable& table) {
   sub->add_option("--jobs", o->jobs, "worker processes (default: one per core)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--time-limit", o->time_limit, "seconds per closed-loop run")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--search-time-limit", o->search_time_limit,
+                  "seconds per search of a run (a search that proves a pile unsolvable can "
+                  "take minutes)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub->add_option("--domain", o->domain, "PDDL domain file")->capture_default_str();

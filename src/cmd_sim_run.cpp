@@ -24,7 +24,8 @@ struct SimRunOptions {
   grounding::SupportParams support;
   int max_replans = grounding::ClosedLoopOptions::kDefaultMaxReplans;
   int max_steps = 0;
-  double time_limit = 0;  // seconds; 0: none
+  double time_limit = 0;         // seconds; 0: none
+  double search_time_limit = 0;  // seconds per search; 0: none
   std::string search = planner::SearchOptions{}.search;
 };
 
@@ -96,6 +97,7 @@ int run_loop(const SimRunOptions& o) {
   lo.max_replans = o.max_replans;
   lo.max_steps = o.max_steps;
   if (o.time_limit > 0) lo.time_limit_seconds = o.time_limit;
+  if (o.search_time_limit > 0) lo.search.time_limit_seconds = o.search_time_limit;
   return report("run", grounding::run_closed_loop(domain, scene, robot.model, robot.config, lo), o);
 }
 
@@ -135,6 +137,9 @@ void register_sim_run(CLI::App& sim, CommandTable& table) {
         ->capture_default_str()
         ->check(CLI::NonNegativeNumber);
     sub->add_option("--time-limit", o->time_limit, "seconds for the whole run (exit code 12)")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--search-time-limit", o->search_time_limit,
+                    "seconds per search; a search that runs out is a run without a plan (exit 12)")
         ->check(CLI::PositiveNumber);
     sub->add_option("--search", o->search, "search configuration (as pileplan plan)")
         ->capture_default_str();

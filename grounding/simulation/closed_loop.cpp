@@ -3,10 +3,14 @@
 #include "pileplan/grounding/closed_loop.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <functional>
 #include <map>
+#include <set>
 
 #include "pileplan/grounding/reach_check.h"
+#include "pileplan/grounding/support_deadlocks.h"
 #include "pileplan/planner/ground_validate.h"
 
 namespace pileplan::grounding {
@@ -79,6 +83,54 @@ void finish(ClosedLoopResult& r, const PlanExecutor& x) {
   r.simulated_seconds = x.world().time();
 }
 
+// Clearing needs an order of lifts: X can be lifted once nothing rests on it, unless a safe
+// lift of X secures what may rest on it. A cycle of such waits (certain edges, or uncertain
+// ones without a feasible safe lift) can never be cleared; the search would only find that out
+// by exhausting its space, which on a pile of 15 objects takes minutes. Returns the objects of
+// one such cycle (scene ids), or nothing.
+std::vector<std::string> lift_deadlock(const Scene& scene, const SupportGraph& g,
+                                       const SceneTask& task) {
+  auto lower = [](std::string s) {
+    for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  };
+  std::set<std::pair<std::string, std::string>> safe;  // (supporter, secured) of safe lifts
+  for (const auto& v : task.expansion.variants)
+    if (task.task.operators[v.op].name == "lift") safe.insert({v.supporter, v.secured});
+  std::set<std::string> movable;
+  for (const auto& o : scene.objects)
+    if (!o.is_static) movable.insert(o.id);
+  std::map<int, std::vector<int>> waits;  // X -> what must go before X
+  for (const auto& e : g.edges()) {
+    const std::string& a = g.name(e.from);
+    const std::string& b = g.name(e.to);
+    if (!movable.count(a) || !movable.count(b)) continue;
+    if (e.label != SupportLabel::kCertain && safe.count({lower(a), lower(b)})) continue;
+    waits[e.from].push_back(e.to);
+  }
+  // Depth-first search for a cycle, in vertex order.
+  std::vector<int> state(static_cast<std::size_t>(g.num_vertices()), 0), stack;
+  std::vector<std::string> cycle;
+  std::function<bool(int)> visit = [&](int v) {
+    state[static_cast<std::size_t>(v)] = 1;
+    stack.push_back(v);
+    for (int w : waits[v]) {
+      if (state[static_cast<std::size_t>(w)] == 1) {
+        for (auto it = std::find(stack.begin(), stack.end(), w); it != stack.end(); ++it)
+          cycle.push_back(g.name(*it));
+        return true;
+      }
+      if (state[static_cast<std::size_t>(w)] == 0 && visit(w)) return true;
+    }
+    stack.pop_back();
+    state[static_cast<std::size_t>(v)] = 2;
+    return false;
+  };
+  for (int v = 0; v < g.num_vertices(); ++v)
+    if (state[static_cast<std::size_t>(v)] == 0 && visit(v)) break;
+  return cycle;
+}
+
 int movable_objects(const Scene& s) {
   return static_cast<int>(std::count_if(s.objects.begin(), s.objects.end(),
                                         [](const Object& o) { return !o.is_static; }));
@@ -113,6 +165,31 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
   };
   // Searches; false (with the outcome set) when there is no plan.
   auto search = [&](const SceneTask& t, std::vector<ScenePlanStep>& steps) {
+    if (o.planning.clear) {
+      // A support cycle or an object without support makes clearing impossible; the search
+      // would only find that out by exhausting its space.
+      const Scene scene_now = x.planning_scene();
+      const SupportGraph graph_now = x.support_graph();
+      const auto dead = find_support_deadlocks(scene_now, graph_now);
+      std::vector<std::string> ids;
+      std::string why;
+      if (!dead.empty()) {
+        ids = dead.front().objects;
+        why = dead.front().reason;
+      } else {
+        ids = lift_deadlock(scene_now, graph_now, t);
+        why = "each may hold up the next, and no safe lift secures it";
+      }
+      if (!ids.empty()) {
+        r.plan_status = planner::PlanStatus::kUnsolvable;
+        r.outcome = LoopOutcome::kNoPlan;
+        std::string list;
+        for (const auto& id : ids) list += (list.empty() ? "" : ", ") + id;
+        r.message = "no plan" + (r.plans ? " after step " + std::to_string(r.steps.size()) : "") +
+                    ": " + list + ": " + why;
+        return false;
+      }
+    }
     planner::SearchOptions so = o.search;
     so.time_limit_seconds = std::min(so.time_limit_seconds, std::max(0.0, time_left()));
     const ScenePlan p = plan_scene(t, so);
