@@ -118,21 +118,24 @@ struct Pile {
   const std::vector<ContactPatch>& patches;
   std::vector<std::vector<int>> neighbours;  // movable neighbours of each object, sorted
   std::vector<int> movable;
+  // What the removal test takes away: movable objects, and static ones that something touches
+  // (a stand that a board leans on supports it as much as a box would).
+  std::vector<int> removable;
 
   Pile(const Scene& s, const std::vector<ContactPatch>& p) : scene(s), patches(p) {
     neighbours.resize(s.objects.size());
     for (const auto& patch : p) {
       const auto a = static_cast<std::size_t>(patch.a), b = static_cast<std::size_t>(patch.b);
-      if (!s.objects[a].is_static && !s.objects[b].is_static) {
-        neighbours[a].push_back(patch.b);
-        neighbours[b].push_back(patch.a);
-      }
+      if (!s.objects[b].is_static) neighbours[a].push_back(patch.b);
+      if (!s.objects[a].is_static) neighbours[b].push_back(patch.a);
     }
     for (std::size_t i = 0; i < s.objects.size(); ++i) {
       std::sort(neighbours[i].begin(), neighbours[i].end());
       neighbours[i].erase(std::unique(neighbours[i].begin(), neighbours[i].end()),
                           neighbours[i].end());
       if (!s.objects[i].is_static) movable.push_back(static_cast<int>(i));
+      if (!s.objects[i].is_static || !neighbours[i].empty())
+        removable.push_back(static_cast<int>(i));
     }
   }
 
@@ -173,10 +176,12 @@ CaseResult removal_test(const Pile& pile, const std::vector<double>& masses,
   std::vector<char> unstable(n, 0);
   for (int u : out.unstable) unstable[static_cast<std::size_t>(u)] = 1;
 
-  for (int x : only ? *only : pile.movable) {
+  for (int x : only ? *only : pile.removable) {
     if (pile.neighbours[static_cast<std::size_t>(x)].empty()) continue;  // nothing leans on it
     std::vector<char> gone(n, 0);
     gone[static_cast<std::size_t>(x)] = 1;
+    const bool surface = pile.scene.objects[static_cast<std::size_t>(x)].is_static;
+    if (surface) roles[static_cast<std::size_t>(x)] = Role::kGone;
     // The part of the pile that can change: what touches x, transitively (a neighbourhood of
     // it in large piles).
     const std::vector<char> component = pile.around({x}, static_cast<int>(n), gone);
@@ -205,6 +210,7 @@ CaseResult removal_test(const Pile& pile, const std::vector<double>& masses,
       }
     }
     for (int y : fallen) out.relation.insert({x, y});
+    if (surface) roles[static_cast<std::size_t>(x)] = Role::kFixed;
   }
   return out;
 }
@@ -267,7 +273,7 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
   // needs testing only where the lower one found falls.
   std::vector<CaseResult> results;
   for (const MassCase& mc : mass_cases) {
-    std::vector<int> candidates = pile.movable;
+    std::vector<int> candidates = pile.removable;
     for (double mu : frictions) {
       EquilibriumParams eq = params.equilibrium;
       eq.friction = mu;
