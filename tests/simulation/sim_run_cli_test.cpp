@@ -119,6 +119,7 @@ TEST(SimCli, BenchTableAsJson) {
   ASSERT_EQ(j.size(), 1u);
   const auto& s = j["strategies"];
   ASSERT_EQ(s.size(), 2u);
+  int cleared = 0;
   EXPECT_EQ(s.begin().key(), "a10n+ud");  // in the order given
   for (const auto& [name, t] : s.items()) {
     std::vector<std::string> keys;
@@ -127,8 +128,23 @@ TEST(SimCli, BenchTableAsJson) {
                                               "unintended_falls", "seconds"}))
         << name;
     EXPECT_EQ(t["piles"], 2);
-    EXPECT_GE(t["lifts"].get<int>(), 6);  // at least one per object
+    EXPECT_LE(t["cleared"].get<int>(), 2);
+    EXPECT_GE(t["lifts"].get<int>(), t["cleared"].get<int>());  // a cleared pile lifted something
+    cleared += t["cleared"].get<int>();
   }
+  EXPECT_GE(cleared, 1);
+  // The same piles and strategies give the same table (seconds aside).
+  const auto again = run_cli(
+      "sim bench --piles 2 --seed 3 --objects 3-4 --strategy a10n+ud "
+      "--strategy a0 --jobs 1 --format json" +
+          kRobot + kDomain,
+      "sim_bench_again");
+  const auto k = nlohmann::ordered_json::parse(again.out);
+  auto strip = [](nlohmann::ordered_json d) {
+    for (auto& [name, t] : d["strategies"].items()) t.erase("seconds");
+    return d;
+  };
+  EXPECT_EQ(strip(j), strip(k));
 }
 
 TEST(SimCli, BadBenchStrategyIsAUsageError) {
