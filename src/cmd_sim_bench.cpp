@@ -44,7 +44,8 @@ struct Strategy {
   grounding::SupportParams support;
 };
 
-// "a0", "a10n", "a10s", each optionally with "+ud" (uncertainty detection; off without it).
+// "a0", "a10n", "a10s", each optionally with "+ud" (uncertainty detection; off without it), and
+// "eq" (static equilibrium).
 Strategy parse_strategy(const std::string& s) {
   Strategy st{s, {}};
   std::string base = s;
@@ -60,11 +61,13 @@ Strategy parse_strategy(const std::string& s) {
   static const std::map<std::string, SupportStrategy> names{
       {"a0", SupportStrategy::kAlpha0},
       {"a10n", SupportStrategy::kAlphaNoSupport},
-      {"a10s", SupportStrategy::kAlphaSupport}};
+      {"a10s", SupportStrategy::kAlphaSupport},
+      {"eq", SupportStrategy::kEquilibrium}};
   const auto it = names.find(base);
   if (it == names.end())
-    throw Error(SourceLocation{"", 0, 0, "--strategy"},
-                "\"" + s + "\": the strategies are a0, a10n, a10s, each with or without +ud");
+    throw Error(
+        SourceLocation{"", 0, 0, "--strategy"},
+        "\"" + s + "\": the strategies are a0, a10n, a10s, each with or without +ud, and eq");
   st.support.strategy = it->second;
   return st;
 }
