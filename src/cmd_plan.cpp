@@ -19,6 +19,7 @@
 #include "pileplan/grounding/robot_model.h"
 #include "pileplan/grounding/scene_planning.h"
 #include "pileplan/grounding/support_analysis.h"
+#include "pileplan/grounding/support_deadlocks.h"
 #include "pileplan/grounding/support_graph_io.h"
 #include "pileplan/planner/ground_validate.h"
 #include "pileplan/planner/instantiate.h"
@@ -95,6 +96,20 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
                                             ? grounding::analyse_support(scene, o.support).graph
                                             : grounding::load_support_graph(o.graph);
   const double analysis = seconds_since(t0);
+  if (o.clear) {
+    // Some piles cannot be cleared whatever the search does; say which objects and why at
+    // once instead of searching until the space or the memory runs out.
+    const auto dead = grounding::find_support_deadlocks(scene, graph);
+    if (!dead.empty()) {
+      std::string what;
+      for (const auto& d : dead) {
+        std::string ids;
+        for (const auto& id : d.objects) ids += (ids.empty() ? "" : ", ") + id;
+        what += "pileplan plan: cannot clear the pile: " + ids + ": " + d.reason + "\n";
+      }
+      throw planner::LimitReached(planner::PlanStatus::kUnsolvable, what);
+    }
+  }
   const LoadedRobot robot = load_robot(o.robot);
   grounding::ScenePlanningOptions so;
   so.ik = robot.ik;
@@ -147,12 +162,14 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&, Clock:
   PlanResult r;
   r.config = planner::parse_search_config(o.search).canonical;
   TaskSource src;
-  bool stopped_early = false;  // a limit was reached while building the task
+  bool stopped_early = false;    // a limit was reached while building the task
+  std::string deadlock_message;  // or the support graph showed the task unsolvable
   try {
     src = load(o, start);
   } catch (const planner::LimitReached& e) {
     r.status = e.status();
     stopped_early = true;
+    if (r.status == PlanStatus::kUnsolvable) deadlock_message = e.what();
   }
   const GroundTask& task = src.task;
   std::size_t auxiliary = 0;
@@ -239,7 +256,10 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&, Clock:
     case PlanStatus::kSolved:
       break;
     case PlanStatus::kUnsolvable:
-      std::cerr << "pileplan plan: the task is unsolvable (search space exhausted)\n";
+      if (stopped_early)
+        std::cerr << deadlock_message;
+      else
+        std::cerr << "pileplan plan: the task is unsolvable (search space exhausted)\n";
       if (src.expansion)
         for (const auto& [q, why] : src.expansion->rejected)
           std::cerr << "pileplan plan: safe variant of (" << q.action << " ...) with the "

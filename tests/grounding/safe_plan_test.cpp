@@ -207,3 +207,21 @@ TEST(SafePlanCli, SceneTaskInstantiationStopsAtTheMemoryLimit) {
   const auto t = pileplan::test::run_cli(base + " --time-limit 0.001", "scene_time_limit");
   EXPECT_EQ(t.exit_code, pileplan::kExitTimeLimit) << t.err;
 }
+
+// A pile that no plan can clear says which object and why, before any search (a box floating
+// above the table: perception lost what it rests on).
+TEST(SafePlanCli, ClearingAnUnsupportedObjectIsNamedAtOnce) {
+  const std::string scene = ::testing::TempDir() + "floating.json";
+  std::ofstream(scene) << R"({"objects": [
+ {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
+ {"id": "box_1", "shape": "box", "extents": [0.1, 0.1, 0.1], "position": [0.6, 0, 0.85]},
+ {"id": "ghost", "shape": "box", "extents": [0.1, 0.1, 0.1], "position": [0.6, 0.2, 1.1]}]})";
+  const auto r = pileplan::test::run_cli(
+      "plan --domain " + source_path("domains/pile.pddl") + " --scene " + scene + " --robot " +
+          source_path("examples/robots/armar3_upper_body.urdf") + " --clear",
+      "plan_floating");
+  EXPECT_EQ(r.exit_code, pileplan::kExitUnsolvable) << r.err;
+  EXPECT_NE(r.err.find("cannot clear the pile: ghost: nothing supports it"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("search space exhausted"), std::string::npos) << r.err;
+}
