@@ -31,4 +31,5 @@ install(TARGETS pileplan_grounding EXPORT pileplanTargets
 add_subdirectory(kinematics)
 add_subdirectory(support)
 add_subdirectory(perception)
+add_subdirectory(simulation)
 add_subdirectory(drawing)

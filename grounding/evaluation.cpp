@@ -27,6 +27,20 @@ GroundTruth load_ground_truth(const std::string& path) {
   return parse_ground_truth(read_text_file(path), path);
 }
 
+std::string ground_truth_to_json(const GroundTruth& truth) {
+  using nlohmann::json;
+  std::string out = "{\n";
+  if (!truth.why.empty()) out += "  \"why\": " + json(truth.why).dump() + ",\n";
+  out += "  \"support\": [";
+  for (std::size_t i = 0; i < truth.support.size(); ++i) {
+    out += i == 0 ? "\n" : ",\n";
+    out += "    [" + json(truth.support[i].first).dump() + ", " +
+           json(truth.support[i].second).dump() + "]";
+  }
+  out += truth.support.empty() ? "]\n}\n" : "\n  ]\n}\n";
+  return out;
+}
+
 SupportGraph truth_graph(const GroundTruth& truth, const Scene& scene) {
   SupportGraph g;
   for (const auto& o : scene.objects) g.add_vertex(o.id);

@@ -19,6 +19,8 @@ struct GroundTruth {
 
 GroundTruth parse_ground_truth(const std::string& json_text, const std::string& source);
 GroundTruth load_ground_truth(const std::string& path);
+// The document parse_ground_truth reads: "why" (when set), then one pair a line.
+std::string ground_truth_to_json(const GroundTruth& truth);
 
 // The truth as a graph over the scene's objects (vertices in scene order). Throws
 // pileplan::Error naming the field (support[i][j]) for an id that is not in the scene.

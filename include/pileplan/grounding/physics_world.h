@@ -16,14 +16,35 @@ namespace pileplan::grounding {
 struct PhysicsParams {
   double time_step = 1.0 / 240;  // [s]
   int solver_iterations = 50;
-  double gravity = 9.81;          // [m/s²], along −z
-  double friction = 0.6;          // between every pair of bodies
+  // The solver stops iterating a step early once the squared impulse changes of an iteration sum
+  // to less than this [N² s²]; 0: always all iterations.
+  double solver_residual = 0;
+  double gravity = 9.81;            // [m/s²], along −z
+  double friction = 0.6;            // between every pair of bodies
   double rolling_friction = 0.002;  // [m], round shapes only
   double restitution = 0;
   double collision_margin = 0.001;  // [m]
   double density = 500;             // [kg/m³]
   double linear_damping = 0.04;
   double angular_damping = 0.1;
+  double spinning_friction = 0.002;  // [m], round shapes only: turning about the contact normal
+  // Solver settings that keep a pile at rest (measured in docs/simulation.md).
+  bool two_friction_directions = true;
+  // Friction directions kept from step to step (not turned with the sliding velocity), so that
+  // warm starting also applies to friction.
+  bool friction_direction_caching = true;
+  // Friction rows solved right after their contact's normal row in every iteration (not all
+  // normals first): friction then always works against the current normal impulse.
+  bool interleave_friction = false;
+  // Cylinders as prisms of this many sides (corners on the circle), clipped face against face:
+  // a whole contact patch from the first step, so a scene rebuilt from its poses stands as it
+  // stood. 0: Bullet's round cylinder, one new contact point per step.
+  int cylinder_sides = 32;
+  double warm_starting_factor = 1.0;  // share of the last step's impulses the solver starts from
+  bool split_impulse = true;          // push out of penetration without adding velocity
+  double split_impulse_threshold = -0.001;  // [m] deeper penetration is resolved with velocity
+  double contact_erp = 0.2;                 // share of a penetration corrected per step
+  bool sleeping = false;                    // bodies at rest may be frozen (off: never)
 
   void validate() const;  // throws pileplan::Error naming the parameter
 };
@@ -40,7 +61,9 @@ Displacement displacement(const Object& shape, const Pose& from, const Pose& to)
 struct MotionThresholds {
   double distance = 0.01;
   double angle_deg = 5;
-  bool exceeded(const Displacement& d) const { return d.distance > distance || d.angle_deg > angle_deg; }
+  bool exceeded(const Displacement& d) const {
+    return d.distance > distance || d.angle_deg > angle_deg;
+  }
 };
 
 class PhysicsWorld {
@@ -65,6 +88,21 @@ class PhysicsWorld {
   // Linear and angular speed of a body [m/s], [rad/s].
   double linear_speed(int object) const;
   double angular_speed(int object) const;
+
+  // Pairs of present objects whose shapes are closer than `max_distance` (a negative distance is
+  // a penetration, its depth only roughly: Bullet's closest-point tests estimate it), a pair once
+  // with its smallest distance, sorted by (a, b) with a < b. Reads the shapes at their current
+  // poses; does not change the simulation.
+  struct Proximity {
+    int a = 0, b = 0;
+    double distance = 0;  // [m]
+  };
+  std::vector<Proximity> proximities(double max_distance) const;
+  // Pairs that the simulation's own contact detection, run as the next step runs it, finds
+  // penetrating deeper than `tolerance` [m]: distance is the deepest point's (negative). The
+  // pair tests above may report a penetration that no step sees where shapes meet edge to
+  // edge; this is what the solver will push apart. Runs collision detection on the world.
+  std::vector<Proximity> penetrations(double tolerance);
 
   // Takes the object out of the world (the hand carried it away, or a removal test).
   void remove(int object);

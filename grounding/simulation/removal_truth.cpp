@@ -1,0 +1,255 @@
+// Removal truth: one run per movable object with that object taken away, then the relation
+// reduced over clusters of mutual support (a tent's boards hold each other up).
+#include "pileplan/grounding/removal_truth.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "pileplan/error.h"
+
+namespace pileplan::grounding {
+
+namespace {
+
+std::string field_of(const Scene& scene, int i) {
+  return "objects[" + std::to_string(i) + "] \"" + scene.objects[std::size_t(i)].id + "\"";
+}
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+std::vector<Eigen::Vector3d> box_corners(const Object& o) {
+  std::vector<Eigen::Vector3d> c;
+  const Eigen::Isometry3d t = o.pose();
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d local((k & 1 ? 0.5 : -0.5) * o.extents.x(),
+                                (k & 2 ? 0.5 : -0.5) * o.extents.y(),
+                                (k & 4 ? 0.5 : -0.5) * o.extents.z());
+    c.push_back(t * local);
+  }
+  return c;
+}
+
+// The lowest point of a shape; for a face or a line lying lowest, its middle.
+Eigen::Vector3d lowest_point(const Object& o) {
+  switch (o.shape) {
+    case ShapeType::kSphere:
+      return o.position - Eigen::Vector3d(0, 0, o.radius);
+    case ShapeType::kBox: {
+      const auto c = box_corners(o);
+      double low = INFINITY;
+      for (const auto& p : c) low = std::min(low, p.z());
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      int n = 0;
+      for (const auto& p : c)
+        if (p.z() < low + 1e-3) sum += p, ++n;
+      return {sum.x() / n, sum.y() / n, low};
+    }
+    case ShapeType::kCylinder: {
+      const Eigen::Vector3d a = o.orientation.normalized() * Eigen::Vector3d::UnitZ();
+      const double az = a.z();
+      if (std::abs(az) > 1 - 1e-9)  // standing: the bottom disk
+        return o.position - Eigen::Vector3d(0, 0, o.height / 2);
+      const Eigen::Vector3d end = o.position - (az > 0 ? 1 : az < 0 ? -1 : 0) * a * o.height / 2;
+      const Eigen::Vector3d down = -(Eigen::Vector3d::UnitZ() - az * a).normalized();
+      return end + o.radius * down;
+    }
+  }
+  return o.position;
+}
+
+// Floyd–Warshall on booleans: the scenes have tens of objects.
+std::vector<std::vector<char>> closure(int n, const std::vector<std::pair<int, int>>& edges) {
+  std::vector<std::vector<char>> r(std::size_t(n), std::vector<char>(std::size_t(n), 0));
+  for (const auto& [a, b] : edges) r[std::size_t(a)][std::size_t(b)] = 1;
+  for (std::size_t k = 0; k < std::size_t(n); ++k)
+    for (std::size_t i = 0; i < std::size_t(n); ++i)
+      if (r[i][k])
+        for (std::size_t j = 0; j < std::size_t(n); ++j)
+          if (r[k][j]) r[i][j] = 1;
+  return r;
+}
+
+}  // namespace
+
+void RemovalTruthParams::validate() const {
+  physics.validate();
+  auto positive = [](double v, const char* name) {
+    if (!(std::isfinite(v) && v > 0)) throw Error(std::string(name) + ": must be positive");
+  };
+  positive(seconds, "seconds");
+  positive(moved.distance, "moved distance");
+  positive(moved.angle_deg, "moved angle");
+  positive(rest.seconds, "rest seconds");
+  positive(rest.limits.distance, "rest distance");
+  positive(rest.limits.angle_deg, "rest angle");
+  positive(max_overlap, "max_overlap");
+  positive(surface_distance, "surface_distance");
+  positive(contact_distance, "contact_distance");
+  if (stop_when_calm) {
+    positive(calm.min_seconds, "calm min_seconds");
+    positive(calm.window, "calm window");
+    positive(calm.linear, "calm linear speed");
+    positive(calm.angular, "calm angular speed");
+  }
+}
+
+std::vector<std::pair<int, int>> surface_support(const Scene& scene, double distance) {
+  std::vector<std::pair<int, int>> out;
+  for (std::size_t s = 0; s < scene.objects.size(); ++s) {
+    const Object& surface = scene.objects[s];
+    if (!surface.is_static) continue;
+    // The top and outline of a surface: boxes by their corners, round shapes by their bounds.
+    Eigen::Vector3d lo, hi;
+    if (surface.shape == ShapeType::kBox) {
+      lo = Eigen::Vector3d::Constant(INFINITY);
+      hi = -lo;
+      for (const auto& p : box_corners(surface)) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    } else {
+      const double r = surface.shape == ShapeType::kSphere
+                           ? surface.radius
+                           : std::hypot(surface.radius, surface.height / 2);
+      lo = surface.position.array() - r;
+      hi = surface.position.array() + r;
+    }
+    for (std::size_t y = 0; y < scene.objects.size(); ++y) {
+      const Object& o = scene.objects[y];
+      if (o.is_static) continue;
+      const Eigen::Vector3d p = lowest_point(o);
+      if (std::abs(p.z() - hi.z()) <= distance && p.x() >= lo.x() - distance &&
+          p.x() <= hi.x() + distance && p.y() >= lo.y() - distance && p.y() <= hi.y() + distance)
+        out.emplace_back(int(s), int(y));
+    }
+  }
+  return out;
+}
+
+std::vector<std::pair<int, int>> reduce_support(int n,
+                                                const std::vector<std::pair<int, int>>& edges,
+                                                const std::vector<std::pair<int, int>>& touching) {
+  const auto reach = closure(n, edges);
+  auto r = [&](int a, int b) { return reach[std::size_t(a)][std::size_t(b)] != 0; };
+  std::vector<int> cluster(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    cluster[std::size_t(i)] = i;
+    for (int j = 0; j < i; ++j)
+      if (r(i, j) && r(j, i)) {
+        cluster[std::size_t(i)] = cluster[std::size_t(j)];
+        break;
+      }
+  }
+  std::set<std::pair<int, int>> touch;
+  for (const auto& [a, b] : touching) touch.insert({a, b}), touch.insert({b, a});
+  auto c = [&](int i) { return cluster[std::size_t(i)]; };
+
+  // Edges grouped by the pair of clusters they join; a group between two clusters survives
+  // only when no third cluster lies on a path between them.
+  std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> groups;
+  for (const auto& [a, b] : edges) {
+    if (a == b) continue;
+    if (c(a) != c(b)) {
+      bool redundant = false;
+      for (int z = 0; z < n && !redundant; ++z)
+        redundant = c(z) != c(a) && c(z) != c(b) && r(a, z) && r(z, b);
+      if (redundant) continue;
+    }
+    groups[{c(a), c(b)}].push_back({a, b});
+  }
+  std::vector<std::pair<int, int>> out;
+  for (const auto& [key, group] : groups) {
+    std::vector<std::pair<int, int>> touching_edges;
+    for (const auto& e : group)
+      if (touch.count(e)) touching_edges.push_back(e);
+    bool use_touching = !touching_edges.empty();
+    if (use_touching && key.first == key.second) {
+      // Inside a cluster the touching edges must still hold every member to every other.
+      const auto inner = closure(n, touching_edges);
+      for (const auto& [a, b] : group)
+        use_touching = use_touching && inner[std::size_t(a)][std::size_t(b)];
+    }
+    const auto& kept = use_touching ? touching_edges : group;
+    out.insert(out.end(), kept.begin(), kept.end());
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+RemovalTruth removal_truth(const Scene& scene, const RemovalTruthParams& params,
+                           const std::string& source) {
+  validate_scene(scene, source);
+  params.validate();
+  const int n = static_cast<int>(scene.objects.size());
+
+  const auto overlaps = find_overlaps(scene, params.max_overlap, params.physics);
+  if (!overlaps.empty()) {
+    const Overlap& o = overlaps.front();
+    throw Error(SourceLocation{source, 0, 0, field_of(scene, o.a)},
+                "overlaps \"" + scene.objects[std::size_t(o.b)].id + "\" by " +
+                    fixed(o.depth * 1000, 1) + " mm (at most " +
+                    fixed(params.max_overlap * 1000, 1) +
+                    " mm allowed): the simulation would push them apart");
+  }
+
+  RemovalTruth result;
+  result.rest = check_rest(scene, params.physics, params.rest);
+  if (!result.rest.at_rest) {
+    const Displacement& d = result.rest.motion;
+    throw Error(SourceLocation{source, 0, 0, field_of(scene, result.rest.object)},
+                "the scene is not at rest: left alone, this object moves " +
+                    fixed(d.distance * 1000, 1) + " mm and turns " + fixed(d.angle_deg, 1) +
+                    " deg within " + fixed(params.rest.seconds, 1) + " s (limits " +
+                    fixed(params.rest.limits.distance * 1000, 1) + " mm, " +
+                    fixed(params.rest.limits.angle_deg, 1) + " deg)");
+  }
+
+  result.moved.resize(std::size_t(n));
+  result.simulated.assign(std::size_t(n), 0.0);
+  std::vector<std::pair<int, int>> edges = surface_support(scene, params.surface_distance);
+  for (int x = 0; x < n; ++x) {
+    if (scene.objects[std::size_t(x)].is_static) continue;
+    PhysicsWorld world(scene, params.physics);
+    world.remove(x);
+    CalmStop calm = params.calm;
+    calm.moved = params.moved;
+    const auto motion =
+        run_and_track(world, params.seconds, params.stop_when_calm ? &calm : nullptr);
+    result.simulated[std::size_t(x)] = world.time();
+    for (int y = 0; y < n; ++y)
+      if (y != x && params.moved.exceeded(motion[std::size_t(y)])) {
+        result.moved[std::size_t(x)].push_back(y);
+        edges.emplace_back(x, y);
+      }
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  result.edges = edges;
+
+  const PhysicsWorld world(scene, params.physics);
+  std::vector<std::pair<int, int>> touching;
+  for (const auto& p : world.proximities(params.contact_distance)) touching.emplace_back(p.a, p.b);
+  // A surface touches what rests on it by definition.
+  for (const auto& e : surface_support(scene, params.surface_distance)) touching.push_back(e);
+
+  result.truth.source = source;
+  result.truth.why =
+      "Removal truth by simulation (Bullet): for each object X the scene ran " +
+      fixed(params.seconds, 1) + " s without X; every Y that moved more than " +
+      fixed(params.moved.distance * 100, 1) + " cm or turned more than " +
+      fixed(params.moved.angle_deg, 1) +
+      " deg gives X -> Y; a static surface supports what rests on it; transitively reduced "
+      "over clusters of mutual support.";
+  for (const auto& [a, b] : reduce_support(n, edges, touching))
+    result.truth.support.emplace_back(scene.objects[std::size_t(a)].id,
+                                      scene.objects[std::size_t(b)].id);
+  return result;
+}
+
+}  // namespace pileplan::grounding

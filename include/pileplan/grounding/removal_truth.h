@@ -1,0 +1,61 @@
+// Support ground truth by simulation, as the paper's Sec. V-A makes it: remove an object, let
+// the rest run, and see what moves. The result is a truth file that `pileplan eval` reads.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pileplan/grounding/evaluation.h"
+#include "pileplan/grounding/physics_world.h"
+#include "pileplan/grounding/rest_check.h"
+#include "pileplan/grounding/scene.h"
+
+namespace pileplan::grounding {
+
+struct RemovalTruthParams {
+  PhysicsParams physics;
+  double seconds = 3;               // each run without one object
+  MotionThresholds moved;           // Y moved more than 1 cm or turned more than 5°: X supports Y
+  RestParams rest;                  // the whole scene must be at rest first (2 mm / 2° in 3 s)
+  double max_overlap = 0.001;       // [m] objects that penetrate deeper are an error
+  double surface_distance = 0.003;  // [m] a static surface supports what rests on it: the
+                                    // object's lowest point within this of the surface's top
+  double contact_distance = 0.002;  // [m] objects this close touch (ties inside a cluster)
+  // A removal run ends early once everything is still (docs/simulation.md: the same truth as
+  // the full time on the measured piles, several times faster). Off: always `seconds`.
+  bool stop_when_calm = true;
+  CalmStop calm;
+
+  void validate() const;  // throws pileplan::Error naming the parameter
+};
+
+struct RemovalTruth {
+  GroundTruth truth;  // transitively reduced, pairs sorted by scene order of (supporter, supported)
+  // moved[x]: the objects (scene indices, sorted) that moved when x was removed; empty for static
+  // x.
+  std::vector<std::vector<int>> moved;
+  std::vector<double> simulated;  // [s] each removal run lasted (early stop), 0 for static x
+  // The unreduced relation: removal edges and static surfaces' edges, sorted.
+  std::vector<std::pair<int, int>> edges;
+  RestCheck rest;  // of the whole scene
+};
+
+// Throws pileplan::Error naming `source` and the object when the scene is invalid, two objects
+// overlap deeper than max_overlap, or the scene left alone is not at rest.
+RemovalTruth removal_truth(const Scene& scene, const RemovalTruthParams& params = {},
+                           const std::string& source = "");
+
+// The support of static surfaces alone: (s, y) for every static s and movable y whose lowest
+// point lies within `distance` of s's top and above s's outline.
+std::vector<std::pair<int, int>> surface_support(const Scene& scene, double distance);
+
+// Transitive reduction over strongly connected components: an edge between two clusters stays
+// when no path through a third cluster joins them; mutual support inside a cluster stays. Where
+// several edges join the same two clusters, or inside a cluster, the edges between touching
+// objects (`touching(a, b)`) are kept, the others only when no touching one exists.
+std::vector<std::pair<int, int>> reduce_support(int num_objects,
+                                                const std::vector<std::pair<int, int>>& edges,
+                                                const std::vector<std::pair<int, int>>& touching);
+
+}  // namespace pileplan::grounding
