@@ -13,10 +13,15 @@ add_executable(pileplan
   cmd_plan.cpp
   cmd_validate.cpp
   cmd_render.cpp
+  cmd_sim.cpp
+  cmd_sim_run.cpp
+  cmd_sim_bench.cpp
+  worker_pool.cpp
   cmd_draw.cpp
 )
 target_link_libraries(pileplan PRIVATE pileplan_cli pileplan::grounding pileplan::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(pileplan PRIVATE pileplan::drawing)
+target_link_libraries(pileplan PRIVATE pileplan::simulation)
 pileplan_target_options(pileplan)
 
 # `pileplan perceive` runs this program (beside pileplan): only it links PCL.

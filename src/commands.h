@@ -28,6 +28,7 @@ void register_correct(CLI::App& app, CommandTable& table);
 void register_plan(CLI::App& app, CommandTable& table);
 void register_validate(CLI::App& app, CommandTable& table);
 void register_render(CLI::App& app, CommandTable& table);
+void register_sim(CLI::App& app, CommandTable& table);  // cmd_sim.cpp: the group `sim`
 void register_draw(CLI::App& app, CommandTable& table);
 void register_perceive(CLI::App& app, CommandTable& table);
 

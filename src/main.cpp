@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   cli::register_plan(app, table);
   cli::register_validate(app, table);
   cli::register_render(app, table);
+  cli::register_sim(app, table);
   cli::register_draw(app, table);
   // Listed for --help only; main() hands it to pileplan-perceive before parsing.
   app.add_subcommand("perceive",

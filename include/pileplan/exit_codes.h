@@ -11,6 +11,7 @@ enum ExitCode : int {
   kExitPlanInvalid = 4,    // validate: the plan does not solve the task
   kExitToolMissing = 5,    // an external program (e.g. Graphviz dot) is not installed
   kExitInfeasible = 6,     // ik: no solution within tolerances; sim: a step out of reach
+  kExitNoPile = 7,         // sim pile: no seed within --attempts gave a pile at rest
   kExitUnsolvable = 10,    // planner proved that no plan exists
   kExitSearchFailed = 11,  // incomplete search ended without a plan and without a proof
   kExitTimeLimit = 12,     // --time-limit reached
