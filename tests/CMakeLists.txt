@@ -31,6 +31,7 @@ add_subdirectory(fuzz)
 add_subdirectory(bad_inputs)
 add_subdirectory(perception)
 add_subdirectory(drawing)
+add_subdirectory(simulation)
 
 # A clone stands alone: no project file outside docs/ names the development folder beside it.
 add_test(NAME ProjectStandsAlone COMMAND bash ${PROJECT_SOURCE_DIR}/tests/standalone_check.sh)
