@@ -18,3 +18,9 @@ target_link_libraries(perception_bench PRIVATE pileplan::perception pileplan::gr
   benchmark::benchmark)
 target_compile_definitions(perception_bench PRIVATE PILEPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pileplan_target_options(perception_bench)
+
+# The physics simulation (Bullet): solver settings against stability, removal truth, piles.
+add_executable(simulation_bench simulation_bench.cpp)
+target_link_libraries(simulation_bench PRIVATE pileplan::simulation benchmark::benchmark)
+target_compile_definitions(simulation_bench PRIVATE PILEPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+pileplan_target_options(simulation_bench)
