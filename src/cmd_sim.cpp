@@ -125,6 +125,9 @@ void register_sim_truth(CLI::App& sim, CommandTable& table) {
                   "top [m]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  sub->add_flag("--knock-on", p.count_knock_on,
+                "count an object that moved although no chain of touching objects joins it to "
+                "the removed one (something falling hit it)");
   sub->add_flag("!--full-time", p.stop_when_calm,
                 "run every removal the whole --seconds (default: stop once nothing moves)");
   sub->add_flag("-v,--verbose", o->verbose, "print what moved after each removal on stderr");
@@ -137,10 +140,12 @@ void register_sim_truth(CLI::App& sim, CommandTable& table) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o->verbose)
       for (std::size_t x = 0; x < r.moved.size(); ++x) {
-        if (scene.objects[x].is_static) continue;
+        if (r.simulated[x] == 0) continue;  // a surface: not removed
         std::cerr << "without " << scene.objects[x].id << ":";
-        if (r.moved[x].empty()) std::cerr << " nothing moved";
+        if (r.moved[x].empty() && r.knocked[x].empty()) std::cerr << " nothing moved";
         for (int y : r.moved[x]) std::cerr << " " << scene.objects[std::size_t(y)].id;
+        if (!r.knocked[x].empty()) std::cerr << "; knocked on, not counted:";
+        for (int y : r.knocked[x]) std::cerr << " " << scene.objects[std::size_t(y)].id;
         std::cerr << " (" << r.simulated[x] << " s simulated)\n";
       }
     write_output(o->output, ground_truth_to_json(r.truth));

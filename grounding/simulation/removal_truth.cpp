@@ -210,11 +210,49 @@ RemovalTruth removal_truth(const Scene& scene, const RemovalTruthParams& params,
                     fixed(params.rest.limits.angle_deg, 1) + " deg)");
   }
 
+  // Contacts decide which objects a removal can take the support of (a chain of touching
+  // movable objects from X) and break ties in the reduction. A surface touches what rests on it.
+  const std::vector<std::pair<int, int>> surface = surface_support(scene, params.surface_distance);
+  std::vector<std::pair<int, int>> touching;
+  {
+    const PhysicsWorld world(scene, params.physics);
+    for (const auto& p : world.proximities(params.contact_distance))
+      touching.emplace_back(p.a, p.b);
+  }
+  touching.insert(touching.end(), surface.begin(), surface.end());
+  std::vector<std::vector<int>> neighbours(static_cast<std::size_t>(n));
+  for (const auto& [a, b] : touching) {
+    neighbours[std::size_t(a)].push_back(b);
+    neighbours[std::size_t(b)].push_back(a);
+  }
+  // Everything touches the table: a chain runs through movable objects only.
+  auto chained = [&](int x) {
+    std::vector<char> seen(static_cast<std::size_t>(n), 0);
+    std::vector<int> todo{x};
+    seen[std::size_t(x)] = 1;
+    while (!todo.empty()) {
+      const int a = todo.back();
+      todo.pop_back();
+      for (int b : neighbours[std::size_t(a)])
+        if (!seen[std::size_t(b)] && !scene.objects[std::size_t(b)].is_static) {
+          seen[std::size_t(b)] = 1;
+          todo.push_back(b);
+        }
+    }
+    return seen;
+  };
+
   result.moved.resize(std::size_t(n));
+  result.knocked.resize(std::size_t(n));
   result.simulated.assign(std::size_t(n), 0.0);
-  std::vector<std::pair<int, int>> edges = surface_support(scene, params.surface_distance);
+  std::vector<std::pair<int, int>> edges = surface;
   for (int x = 0; x < n; ++x) {
-    if (scene.objects[std::size_t(x)].is_static) continue;
+    // A surface is not taken away (everything on it would fall): the rule above stands for it.
+    // Any other static object is, like a movable one (a stand that a board leans on).
+    if (scene.objects[std::size_t(x)].is_static &&
+        std::any_of(surface.begin(), surface.end(), [x](const auto& e) { return e.first == x; }))
+      continue;
+    const std::vector<char> reach = chained(x);
     PhysicsWorld world(scene, params.physics);
     world.remove(x);
     CalmStop calm = params.calm;
@@ -222,30 +260,30 @@ RemovalTruth removal_truth(const Scene& scene, const RemovalTruthParams& params,
     const auto motion =
         run_and_track(world, params.seconds, params.stop_when_calm ? &calm : nullptr);
     result.simulated[std::size_t(x)] = world.time();
-    for (int y = 0; y < n; ++y)
-      if (y != x && params.moved.exceeded(motion[std::size_t(y)])) {
+    for (int y = 0; y < n; ++y) {
+      if (y == x || !params.moved.exceeded(motion[std::size_t(y)])) continue;
+      if (reach[std::size_t(y)] || params.count_knock_on) {
         result.moved[std::size_t(x)].push_back(y);
         edges.emplace_back(x, y);
+      } else {
+        result.knocked[std::size_t(x)].push_back(y);
       }
+    }
   }
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   result.edges = edges;
-
-  const PhysicsWorld world(scene, params.physics);
-  std::vector<std::pair<int, int>> touching;
-  for (const auto& p : world.proximities(params.contact_distance)) touching.emplace_back(p.a, p.b);
-  // A surface touches what rests on it by definition.
-  for (const auto& e : surface_support(scene, params.surface_distance)) touching.push_back(e);
 
   result.truth.source = source;
   result.truth.why =
       "Removal truth by simulation (Bullet): for each object X the scene ran " +
       fixed(params.seconds, 1) + " s without X; every Y that moved more than " +
       fixed(params.moved.distance * 100, 1) + " cm or turned more than " +
-      fixed(params.moved.angle_deg, 1) +
-      " deg gives X -> Y; a static surface supports what rests on it; transitively reduced "
-      "over clusters of mutual support.";
+      fixed(params.moved.angle_deg, 1) + " deg gives X -> Y" +
+      (params.count_knock_on ? std::string()
+                             : " (if a chain of touching objects joins them: no knock-on)") +
+      "; a static surface supports what rests on it; transitively reduced over clusters of "
+      "mutual support.";
   for (const auto& [a, b] : reduce_support(n, edges, touching))
     result.truth.support.emplace_back(scene.objects[std::size_t(a)].id,
                                       scene.objects[std::size_t(b)].id);

@@ -48,6 +48,38 @@ TEST(RemovalTruth, Fig3cSideBySideGivesNoSupport) {
   EXPECT_EQ(truth_of("fig3c_side_by_side"), (Edges{{"table", "A"}, {"table", "C"}, {"A", "B"}}));
 }
 
+// The filters fall when box_2 is taken away and knock the cup over, which stands on the table
+// 4 cm from box_2 and touches nothing else: no support, unless knock-on is asked for.
+TEST(RemovalTruth, KnockOnIsNotSupport) {
+  const Scene s =
+      load_scene(pileplan::test::source_path("examples/scenes/fig1_coffee_filters.json"));
+  const int box_2 = s.find("box_2"), cup = s.find("cup");
+  const RemovalTruth r = removal_truth(s);
+  EXPECT_EQ(r.knocked[std::size_t(box_2)], std::vector<int>{cup});
+  const Edges t(r.truth.support.begin(), r.truth.support.end());
+  EXPECT_TRUE(t.count({"table", "cup"}));
+  EXPECT_FALSE(t.count({"box_2", "cup"}));
+  RemovalTruthParams all;
+  all.count_knock_on = true;
+  const auto k = removal_truth(s, all).truth.support;
+  const Edges with(k.begin(), k.end());
+  EXPECT_TRUE(with.count({"box_2", "cup"}));
+  EXPECT_FALSE(with.count({"table", "cup"}));  // reduced away through box_2
+}
+
+// A static stand that a board leans on is taken away like any object (the table, a surface
+// things rest on, is not).
+TEST(RemovalTruth, AStaticStandIsRemovedTooTheTableIsNot) {
+  const Scene s =
+      load_scene(pileplan::test::source_path("examples/scenes/hard_board_against_stand.json"));
+  const RemovalTruth r = removal_truth(s);
+  const Edges t(r.truth.support.begin(), r.truth.support.end());
+  EXPECT_TRUE(t.count({"stand", "board"}));
+  EXPECT_TRUE(t.count({"table", "board"}));
+  EXPECT_EQ(r.simulated[std::size_t(s.find("table"))], 0);
+  EXPECT_GT(r.simulated[std::size_t(s.find("stand"))], 0);
+}
+
 TEST(RemovalTruth, RecordsWhatEachRemovalMoved) {
   const Scene s = pileplan::test::plank_on_pillars();
   const RemovalTruth r = removal_truth(s);

@@ -26,21 +26,27 @@ struct RemovalTruthParams {
   // the full time on the measured piles, several times faster). Off: always `seconds`.
   bool stop_when_calm = true;
   CalmStop calm;
+  // Y counts for X only if a chain of touching movable objects joins them (or Y touches X):
+  // an object that something falling from elsewhere knocks over has not lost its support.
+  // True: every Y that moved counts, as the paper's definition reads.
+  bool count_knock_on = false;
 
   void validate() const;  // throws pileplan::Error naming the parameter
 };
 
 struct RemovalTruth {
   GroundTruth truth;  // transitively reduced, pairs sorted by scene order of (supporter, supported)
-  // moved[x]: the objects (scene indices, sorted) that moved when x was removed; empty for static
-  // x.
+  // moved[x]: the objects (scene indices, sorted) that moved when x was removed and count;
+  // empty for a surface.
   std::vector<std::vector<int>> moved;
+  std::vector<std::vector<int>> knocked;  // moved too, but not joined to x by contacts
   std::vector<double> simulated;  // [s] each removal run lasted (early stop), 0 for static x
   // The unreduced relation: removal edges and static surfaces' edges, sorted.
   std::vector<std::pair<int, int>> edges;
   RestCheck rest;  // of the whole scene
 };
 
+// Static surfaces (something rests on them) are not removed; any other static object is.
 // Throws pileplan::Error naming `source` and the object when the scene is invalid, two objects
 // overlap deeper than max_overlap, or the scene left alone is not at rest.
 RemovalTruth removal_truth(const Scene& scene, const RemovalTruthParams& params = {},
