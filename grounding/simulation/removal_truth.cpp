@@ -96,8 +96,8 @@ void RemovalTruthParams::validate() const {
   if (stop_when_calm) {
     positive(calm.min_seconds, "calm min_seconds");
     positive(calm.window, "calm window");
-    positive(calm.linear, "calm linear speed");
-    positive(calm.angular, "calm angular speed");
+    if (!(std::isfinite(calm.safety) && calm.safety >= 1))
+      throw Error("calm safety: must be at least 1");
   }
 }
 

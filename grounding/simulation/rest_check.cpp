@@ -35,6 +35,7 @@ std::vector<Displacement> run_and_track(PhysicsWorld& world, double seconds, con
       if (stop && now.position.z() < floor) world.remove(i);
     }
     if (!stop || (k + 1) % window != 0) continue;
+    const double left = double(steps - k - 1) / double(window);  // windows still to run
     bool calm = true;
     for (int i = 0; i < n; ++i) {
       const Object& o = scene.objects[static_cast<std::size_t>(i)];
@@ -42,9 +43,10 @@ std::vector<Displacement> run_and_track(PhysicsWorld& world, double seconds, con
       const Pose now = world.pose(i);
       const Displacement d = displacement(o, window_start[static_cast<std::size_t>(i)], now);
       window_start[static_cast<std::size_t>(i)] = now;
-      if (stop->moved.exceeded(worst[static_cast<std::size_t>(i)])) continue;
-      calm = calm && d.distance <= stop->linear * stop->window &&
-             d.angle_deg <= stop->angular * stop->window * 180 / M_PI;
+      const Displacement& so_far = worst[static_cast<std::size_t>(i)];
+      if (stop->moved.exceeded(so_far)) continue;
+      calm = calm && so_far.distance + stop->safety * left * d.distance <= stop->moved.distance &&
+             so_far.angle_deg + stop->safety * left * d.angle_deg <= stop->moved.angle_deg;
     }
     if (calm && double(k + 1) * dt >= stop->min_seconds) break;
   }

@@ -9,18 +9,17 @@
 
 namespace pileplan::grounding {
 
-// Ends a run early once everything has come to rest: after `min_seconds`, at the end of a
-// `window` in which no movable body moved more than `linear` x window [m] or turned more than
-// `angular` x window [rad] (a mean speed, so that contact jitter does not count). A body that
-// slow moves less than 1 cm and 5° in the rest of a 3 s removal run, and one that has lost its
-// support has sped up well beyond these speeds by `min_seconds`. A body that has already moved
-// more than `moved` (it fell: the verdict on it cannot change) is not waited for, nor one that
-// fell below every static object, which is taken away.
+// Ends a run early once its verdict is settled: after `min_seconds`, at the end of a `window`
+// after which no movable body could still move more than `moved`: its largest displacement so
+// far plus `safety` times what it moved in the window (a mean speed, so that contact jitter
+// does not count), scaled to the time left, stays within `moved`. At the start of a 3 s run
+// that allows 2 mm/s and 1°/s; a body that has lost its support has sped up far beyond that by
+// `min_seconds`. A body that already moved more than `moved` (its verdict cannot change) is
+// not waited for, nor one that fell below every static object, which is taken away.
 struct CalmStop {
   double min_seconds = 0.5;
   double window = 0.25;
-  double linear = 0.002;   // [m/s]
-  double angular = 0.02;   // [rad/s]
+  double safety = 2;
   MotionThresholds moved;  // 1 cm / 5°
 };
 
