@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "../simulation/stability_scenes.h"
+#include "pileplan/error.h"
 #include "pileplan/grounding/physics_world.h"
 #include "pileplan/grounding/pile_generator.h"
 #include "pileplan/grounding/removal_truth.h"
@@ -234,24 +235,32 @@ void BM_PileGenerator(benchmark::State& state) {
 }
 BENCHMARK(BM_PileGenerator)->Arg(5)->Arg(10)->Arg(15)->Unit(benchmark::kMillisecond);
 
-// Early stop against the full 3 s on the survey piles: piles whose truth differs.
+// Early stop against the full 3 s on the survey scenes that removal truth accepts: how many
+// truths differ, and the simulated seconds of all removal runs either way.
 void BM_EarlyStopAgreement(benchmark::State& state) {
-  int differ = 0;
+  int differ = 0, refused = 0;
   double early_s = 0, full_s = 0;
   for (auto _ : state) {
-    differ = 0;
+    differ = refused = 0;
+    early_s = full_s = 0;
     for (const Scene& pile : survey_piles()) {
       RemovalTruthParams early, full;
       full.stop_when_calm = false;
-      const auto a = removal_truth(pile, early).truth.support;
-      const auto b = removal_truth(pile, full).truth.support;
-      if (a != b) ++differ;
+      try {
+        const RemovalTruth a = removal_truth(pile, early), b = removal_truth(pile, full);
+        if (a.truth.support != b.truth.support) ++differ;
+        for (double t : a.simulated) early_s += t;
+        for (double t : b.simulated) full_s += t;
+      } catch (const pileplan::Error&) {
+        ++refused;  // not at rest (multi_support_boxes)
+      }
     }
   }
-  (void)early_s;
-  (void)full_s;
-  state.counters["piles"] = double(survey_piles().size());
+  state.counters["scenes"] = double(survey_piles().size() - std::size_t(refused));
+  state.counters["refused"] = refused;
   state.counters["differ"] = differ;
+  state.counters["early_sim_s"] = early_s;
+  state.counters["full_sim_s"] = full_s;
 }
 BENCHMARK(BM_EarlyStopAgreement)->Iterations(1)->Unit(benchmark::kSecond);
 
