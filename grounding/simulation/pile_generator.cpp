@@ -73,14 +73,15 @@ Object random_object(Random& rnd) {
   return o;
 }
 
-// Runs until every movable body is slower than `linear` [m/s] and `angular` [rad/s] at the ends
-// of two consecutive 0.1 s chunks, or for `seconds` at most. After each chunk `after_chunk` may
-// take bodies out (ones that fell off).
 struct Calm {
-  double linear, angular;
+  double linear, angular;  // [m/s], [rad/s]
 };
 // Still, as a body at rest in the 2 mm / 3 s sense must be; and slow enough for the next batch.
 constexpr Calm kStill{0.0005, 0.01}, kSlow{0.005, 0.05};
+
+// Runs until every movable body is slower than `calm_below` at the ends of two consecutive
+// 0.1 s chunks, or for `seconds` at most. After each chunk `after_chunk` may take bodies out
+// (ones that fell off).
 void settle(PhysicsWorld& world, double seconds, Calm calm_below = kStill,
             const std::function<void(PhysicsWorld&)>& after_chunk = {}) {
   int calm = 0;
