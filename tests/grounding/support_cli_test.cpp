@@ -192,7 +192,9 @@ TEST(SupportCli, EquilibriumStrategyGivesReasons) {
                                "--mass-perturbation 0 --format json",
                            "support_eq_one");
   ASSERT_EQ(one.exit_code, 0) << one.err;
-  for (const auto& e : nlohmann::json::parse(one.out)["edges"]) EXPECT_EQ(e["label"], "certain");
+  // Kept in a variable: a range-for over a member of a temporary would read freed memory.
+  const auto one_json = nlohmann::json::parse(one.out);
+  for (const auto& e : one_json["edges"]) EXPECT_EQ(e["label"], "certain");
   const auto bad =
       run_cli("support " + scene + " --strategy eq --friction-low 0.5 --friction-high 0.2",
               "support_eq_bad");
