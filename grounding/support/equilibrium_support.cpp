@@ -164,53 +164,134 @@ struct CaseResult {
   std::vector<int> unstable;
 };
 
-CaseResult removal_test(const Pile& pile, const std::vector<double>& masses,
-                        const EquilibriumParams& eq, const EquilibriumSupportParams& params,
-                        const std::vector<int>* only) {
+// The removal test for every mass case of `lp` at once: per X, the cases go in step, and cases
+// whose cascades have taken the same objects away so far share each solve (one LP per
+// component, re-solved per case from the last basis). Each round asks, cheapest first:
+//  1. the objects next to what is gone, with the rest of the pile pinned to the reference
+//     solution: if they can rest so, the whole pile can (nothing else feels a change);
+//  2. the same objects with the rest held as walls: what cannot rest even so falls;
+//  3. the whole part of the pile that can change, the rest held as walls.
+std::vector<CaseResult> removal_test(const Pile& pile, EquilibriumLp& lp,
+                                     const EquilibriumSupportParams& params,
+                                     const std::vector<int>& only) {
   const std::size_t n = pile.scene.objects.size();
-  CaseResult out;
-  EquilibriumLp lp(pile.scene, pile.patches, masses, eq);
-  std::vector<Role> roles(n, Role::kFixed);
-  for (int m : pile.movable) roles[static_cast<std::size_t>(m)] = Role::kSolved;
-  out.unstable = lp.solve(roles).cannot_rest;
-  std::vector<char> unstable(n, 0);
-  for (int u : out.unstable) unstable[static_cast<std::size_t>(u)] = 1;
+  const int num_cases = lp.num_mass_cases();
+  std::vector<int> all_cases(static_cast<std::size_t>(num_cases));
+  for (int m = 0; m < num_cases; ++m) all_cases[static_cast<std::size_t>(m)] = m;
+  std::vector<CaseResult> out(static_cast<std::size_t>(num_cases));
+  const auto base = lp.solve_reference(all_cases);
+  std::vector<std::vector<char>> unstable(static_cast<std::size_t>(num_cases),
+                                          std::vector<char>(n, 0));
+  for (int m = 0; m < num_cases; ++m) {
+    out[static_cast<std::size_t>(m)].unstable = base[static_cast<std::size_t>(m)].cannot_rest;
+    for (int u : base[static_cast<std::size_t>(m)].cannot_rest)
+      unstable[static_cast<std::size_t>(m)][static_cast<std::size_t>(u)] = 1;
+  }
 
-  for (int x : only ? *only : pile.removable) {
+  struct Cascade {
+    std::vector<char> gone, region;
+    std::vector<int> fallen;
+    bool done = false;
+  };
+  std::vector<Role> roles(n, Role::kFixed);
+  for (int x : only) {
     if (pile.neighbours[static_cast<std::size_t>(x)].empty()) continue;  // nothing leans on it
     std::vector<char> gone(n, 0);
     gone[static_cast<std::size_t>(x)] = 1;
     const bool surface = pile.scene.objects[static_cast<std::size_t>(x)].is_static;
-    if (surface) roles[static_cast<std::size_t>(x)] = Role::kGone;
     // The part of the pile that can change: what touches x, transitively (a neighbourhood of
     // it in large piles).
     const std::vector<char> component = pile.around({x}, static_cast<int>(n), gone);
     const auto size = static_cast<int>(std::count(component.begin(), component.end(), 1));
     const bool local = size > params.local_threshold;
-    std::vector<char> region = local ? pile.around({x}, params.local_hops, gone) : component;
-    std::vector<int> fallen;
-    for (;;) {
-      for (std::size_t i = 0; i < n; ++i) {
-        if (pile.scene.objects[i].is_static) continue;
-        roles[i] = gone[i] ? Role::kGone : region[i] ? Role::kSolved : Role::kFixed;
-      }
-      const EquilibriumResult r = lp.solve(roles);
+    const std::vector<char> region = local ? pile.around({x}, params.local_hops, gone) : component;
+    std::vector<Cascade> cascades(static_cast<std::size_t>(num_cases), Cascade{gone, region, {}});
+
+    // Roles for one cascade: gone, solved where `solved`, the other movable objects `rest`.
+    auto set_roles = [&](const Cascade& c, const std::vector<char>& solved, Role rest) {
+      for (std::size_t i = 0; i < n; ++i)
+        roles[i] = pile.scene.objects[i].is_static
+                       ? (surface && static_cast<int>(i) == x ? Role::kGone : Role::kFixed)
+                   : c.gone[i] ? Role::kGone
+                   : solved[i] ? Role::kSolved
+                               : rest;
+    };
+    // Falls of case m in a result: what cannot rest that could with the whole pile there.
+    auto falls_of = [&](int m, const EquilibriumResult& r) {
       std::vector<int> falls;
       for (int y : r.cannot_rest)
-        if (!unstable[static_cast<std::size_t>(y)]) falls.push_back(y);
-      if (falls.empty()) break;
+        if (!unstable[static_cast<std::size_t>(m)][static_cast<std::size_t>(y)]) falls.push_back(y);
+      return falls;
+    };
+    auto fall = [&](Cascade& c, const std::vector<int>& falls) {
       for (int y : falls) {
-        gone[static_cast<std::size_t>(y)] = 1;
-        region[static_cast<std::size_t>(y)] = 0;
-        fallen.push_back(y);
+        c.gone[static_cast<std::size_t>(y)] = 1;
+        c.region[static_cast<std::size_t>(y)] = 0;
+        c.fallen.push_back(y);
       }
       if (local) {
-        const std::vector<char> more = pile.around(falls, params.local_hops, gone);
-        for (std::size_t i = 0; i < n; ++i) region[i] = region[i] || more[i];
+        const std::vector<char> more = pile.around(falls, params.local_hops, c.gone);
+        for (std::size_t i = 0; i < n; ++i) c.region[i] = c.region[i] || more[i];
+      }
+    };
+
+    for (;;) {
+      std::vector<int> pending;
+      for (int m = 0; m < num_cases; ++m)
+        if (!cascades[static_cast<std::size_t>(m)].done) pending.push_back(m);
+      if (pending.empty()) break;
+      while (!pending.empty()) {
+        const Cascade lead = cascades[static_cast<std::size_t>(pending.front())];
+        std::vector<int> group, rest;
+        for (int m : pending) {
+          const Cascade& c = cascades[static_cast<std::size_t>(m)];
+          (c.gone == lead.gone && c.region == lead.region ? group : rest).push_back(m);
+        }
+        pending = std::move(rest);
+        // 1. Next to what is gone, the rest pinned.
+        std::vector<char> near(n, 0);
+        for (std::size_t g = 0; g < n; ++g)
+          if (lead.gone[g])
+            for (int w : pile.neighbours[g])
+              if (!lead.gone[static_cast<std::size_t>(w)]) near[static_cast<std::size_t>(w)] = 1;
+        set_roles(lead, near, Role::kPinned);
+        const auto pinned = lp.solve(roles, group);
+        std::vector<int> open;
+        for (std::size_t g = 0; g < group.size(); ++g) {
+          if (falls_of(group[g], pinned[g]).empty())
+            cascades[static_cast<std::size_t>(group[g])].done = true;
+          else
+            open.push_back(group[g]);
+        }
+        if (open.empty()) continue;
+        // 2. The same, the rest as walls.
+        set_roles(lead, near, Role::kFixed);
+        const auto walled = lp.solve(roles, open);
+        std::vector<int> whole;
+        for (std::size_t g = 0; g < open.size(); ++g) {
+          const std::vector<int> falls = falls_of(open[g], walled[g]);
+          if (falls.empty())
+            whole.push_back(open[g]);
+          else
+            fall(cascades[static_cast<std::size_t>(open[g])], falls);
+        }
+        if (whole.empty()) continue;
+        // 3. The whole part that can change.
+        set_roles(lead, lead.region, Role::kFixed);
+        const auto all = lp.solve(roles, whole);
+        for (std::size_t g = 0; g < whole.size(); ++g) {
+          Cascade& c = cascades[static_cast<std::size_t>(whole[g])];
+          const std::vector<int> falls = falls_of(whole[g], all[g]);
+          if (falls.empty())
+            c.done = true;
+          else
+            fall(c, falls);
+        }
       }
     }
-    for (int y : fallen) out.relation.insert({x, y});
-    if (surface) roles[static_cast<std::size_t>(x)] = Role::kFixed;
+    for (int m = 0; m < num_cases; ++m)
+      for (int y : cascades[static_cast<std::size_t>(m)].fallen)
+        out[static_cast<std::size_t>(m)].relation.insert({x, y});
   }
   return out;
 }
@@ -267,26 +348,35 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
   }
   std::vector<double> frictions{params.friction_low};
   if (params.friction_high > params.friction_low) frictions.push_back(params.friction_high);
+  std::vector<std::vector<double>> masses;
+  for (const MassCase& mc : mass_cases) masses.push_back(mc.masses);
 
   // Per case: whether y fell without x; a case in which y cannot rest even with the whole
   // pile there says nothing about y. Falls only shrink as friction grows, so a higher friction
-  // needs testing only where the lower one found falls.
-  std::vector<CaseResult> results;
-  for (const MassCase& mc : mass_cases) {
-    std::vector<int> candidates = pile.removable;
-    for (double mu : frictions) {
-      EquilibriumParams eq = params.equilibrium;
-      eq.friction = mu;
-      out.cases.push_back({mu, mc.name});
-      results.push_back(removal_test(pile, mc.masses, eq, params, &candidates));
-      // Objects that could not rest here may rest at the higher friction, and then fall
-      // without something: test everything again.
-      if (!results.back().unstable.empty()) continue;
-      std::set<int> with_falls;
-      for (const auto& e : results.back().relation) with_falls.insert(e.first);
-      candidates.assign(with_falls.begin(), with_falls.end());
+  // needs testing only where a lower one found falls.
+  std::vector<std::vector<CaseResult>> by_friction;  // [friction][mass case]
+  std::vector<int> candidates = pile.removable;
+  for (double mu : frictions) {
+    EquilibriumParams eq = params.equilibrium;
+    eq.friction = mu;
+    EquilibriumLp lp(scene, out.patches, masses, eq);
+    by_friction.push_back(removal_test(pile, lp, params, candidates));
+    // Objects that could not rest here may rest at the higher friction, and then fall
+    // without something: test everything again.
+    bool any_unstable = false;
+    std::set<int> with_falls;
+    for (const CaseResult& r : by_friction.back()) {
+      any_unstable = any_unstable || !r.unstable.empty();
+      for (const auto& e : r.relation) with_falls.insert(e.first);
     }
+    if (!any_unstable) candidates.assign(with_falls.begin(), with_falls.end());
   }
+  std::vector<CaseResult> results;
+  for (std::size_t m = 0; m < mass_cases.size(); ++m)
+    for (std::size_t f = 0; f < frictions.size(); ++f) {
+      out.cases.push_back({frictions[f], mass_cases[m].name});
+      results.push_back(std::move(by_friction[f][m]));
+    }
   const std::size_t num_cases = results.size();
   out.unstable = results.front().unstable;
   enum class Verdict : unsigned char { kStays, kFalls, kUninformative };

@@ -56,6 +56,6 @@ BENCHMARK(BM_SupportBroadPhase)
 BENCHMARK(BM_SupportAllPairs)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 // 1 000 objects take minutes today (issue notes); 15 and 100 are measured.
-BENCHMARK(BM_SupportEquilibrium)->Arg(15)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SupportEquilibrium)->Arg(15)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <set>
 
+#include "../common/random_pile.h"
 #include "../common/test_paths.h"
 #include "pileplan/error.h"
 #include "pileplan/grounding/equilibrium_support.h"
@@ -325,4 +327,116 @@ TEST(SupportDeadlocks, UnsupportedObjectsAndCertainCyclesAreNamed) {
   g.remove_edge(3, 2);
   g.add_edge({3, 2, SupportLabel::kUncertain, {}});
   EXPECT_EQ(find_support_deadlocks(s, g).size(), 1u);
+}
+
+// Several mass cases in one LP give what separate LPs with those masses give; a pinned object
+// keeps the reference's forces, so what rested on it keeps resting and what it rested on does
+// not feel its loss.
+TEST(EquilibriumLp, MassCasesAndPinnedObjectsAgreeWithSeparateSolves) {
+  const Scene s = load_scene(pileplan::test::source_path("examples/scenes/fig3b_top_down.json"));
+  const auto patches = find_contact_patches(s);
+  const std::size_t n = s.objects.size();
+  std::vector<double> nominal;
+  for (const auto& o : s.objects) nominal.push_back(o.mass_or(500));
+  std::vector<std::vector<double>> cases{nominal, nominal, nominal};
+  const int a = s.find("A"), b = s.find("B");
+  ASSERT_GE(a, 0);
+  ASSERT_GE(b, 0);
+  cases[1][static_cast<std::size_t>(a)] *= 4;  // A outweighs B: it tips even with B on it
+  cases[2][static_cast<std::size_t>(b)] *= 4;
+  EquilibriumLp together(s, patches, cases, EquilibriumParams{});
+  using Role = EquilibriumProblem::Role;
+  std::vector<Role> roles(n, Role::kSolved);
+  const auto all = together.solve(roles, std::vector<int>{0, 1, 2});
+  ASSERT_EQ(all.size(), 3u);
+  // Which of A and B an infeasible balance blames depends on the simplex path; whether the
+  // pair can rest does not.
+  for (int c = 0; c < 3; ++c) {
+    EquilibriumLp alone(s, patches, cases[static_cast<std::size_t>(c)], EquilibriumParams{});
+    EXPECT_EQ(alone.solve(roles).cannot_rest.empty(),
+              all[static_cast<std::size_t>(c)].cannot_rest.empty())
+        << c;
+  }
+  EXPECT_TRUE(all[0].cannot_rest.empty());
+  EXPECT_TRUE(all[2].cannot_rest.empty());
+  ASSERT_EQ(all[1].cannot_rest.size(), 1u);  // its own case says so, the others not
+  EXPECT_TRUE(all[1].cannot_rest[0] == a || all[1].cannot_rest[0] == b);
+
+  // Pinned objects need the reference first.
+  roles.assign(n, Role::kPinned);
+  roles[static_cast<std::size_t>(a)] = Role::kSolved;
+  EXPECT_THROW(together.solve(roles, 0), pileplan::Error);
+  together.solve_reference({0});
+  // A alone, everything else pinned to the reference: A rests (the reference is a solution).
+  EXPECT_TRUE(together.solve(roles, 0).cannot_rest.empty());
+  // B gone and A solved with the rest pinned: A tips, as when B is gone and all are solved.
+  roles[static_cast<std::size_t>(b)] = Role::kGone;
+  EXPECT_EQ(together.solve(roles, 0).cannot_rest, std::vector<int>{a});
+}
+
+namespace {
+
+// The removal test done the plain way: every remaining movable object in one LP, each time.
+std::set<std::pair<int, int>> plain_removal_relation(const Scene& s,
+                                                     const std::vector<ContactPatch>& patches,
+                                                     const EquilibriumParams& eq) {
+  using Role = EquilibriumProblem::Role;
+  const std::size_t n = s.objects.size();
+  EquilibriumProblem pr;
+  pr.scene = &s;
+  pr.patches = &patches;
+  for (const auto& o : s.objects) pr.masses.push_back(o.mass_or(eq.default_density));
+  pr.roles.assign(n, Role::kSolved);
+  const auto base = solve_equilibrium(pr, eq).cannot_rest;
+  std::set<std::pair<int, int>> relation;
+  for (std::size_t x = 0; x < n; ++x) {
+    pr.roles.assign(n, Role::kSolved);
+    pr.roles[x] = Role::kGone;
+    for (;;) {
+      std::vector<int> falls;
+      for (int y : solve_equilibrium(pr, eq).cannot_rest)
+        if (!std::binary_search(base.begin(), base.end(), y)) falls.push_back(y);
+      if (falls.empty()) break;
+      for (int y : falls) {
+        pr.roles[static_cast<std::size_t>(y)] = Role::kGone;
+        relation.insert({static_cast<int>(x), y});
+      }
+    }
+  }
+  return relation;
+}
+
+}  // namespace
+
+// The removal test's shortcuts (the pinned neighbourhood, walls, shared cases, remembered
+// components) change its cost, not its answer: the same support graph as the plain test on
+// seeded random piles.
+TEST(EquilibriumSupport, ShortcutsGiveThePlainRemovalTestsAnswer) {
+  for (unsigned seed : {3u, 4u, 5u, 6u}) {
+    const Scene s = pileplan::test::random_pile(12, seed);
+    EquilibriumSupportParams p;
+    p.friction_low = p.friction_high = 0.5;
+    p.mass_perturbation = 0;
+    p.equilibrium.friction = 0.5;
+    const EquilibriumSupport r = equilibrium_support(s, p);
+    const auto relation = plain_removal_relation(s, r.patches, p.equilibrium);
+    std::vector<std::pair<int, int>> edges, touching;
+    std::set<std::pair<int, int>> surface;
+    for (const ContactPatch& c : r.patches) {
+      touching.emplace_back(c.a, c.b);
+      const bool sa = s.objects[static_cast<std::size_t>(c.a)].is_static;
+      const bool sb = s.objects[static_cast<std::size_t>(c.b)].is_static;
+      if (sa && !sb && c.normal.z() > 0.5) surface.insert({c.a, c.b});
+      if (sb && !sa && -c.normal.z() > 0.5) surface.insert({c.b, c.a});
+    }
+    edges.assign(surface.begin(), surface.end());
+    edges.insert(edges.end(), relation.begin(), relation.end());
+    const auto expected =
+        reduce_support_clusters(static_cast<int>(s.objects.size()), edges, touching);
+    std::vector<std::pair<int, int>> got;
+    for (const auto& e : r.graph.edges()) got.emplace_back(e.from, e.to);
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, expected) << "seed " << seed;
+    EXPECT_GE(relation.size(), 4u) << "seed " << seed;  // the piles have stacks to fall
+  }
 }

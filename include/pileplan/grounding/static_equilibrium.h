@@ -51,8 +51,10 @@ struct EquilibriumProblem {
   const std::vector<ContactPatch>* patches = nullptr;
   std::vector<double> masses;  // per object [kg]; static objects ignored
   // Per object: in the balance (solved for), fixed (present but held as if static: outside the
-  // part of the pile that can change), or gone. Static objects are always fixed.
-  enum class Role : unsigned char { kSolved, kFixed, kGone };
+  // part of the pile that can change), or gone. Static objects are always fixed. Pinned (only
+  // with EquilibriumLp, after solve_reference): present, and its contacts with solved objects
+  // carry exactly the reference solution's forces, so that its own balance is the reference's.
+  enum class Role : unsigned char { kSolved, kFixed, kGone, kPinned };
   std::vector<Role> roles;
 };
 
@@ -68,19 +70,33 @@ struct EquilibriumResult {
 EquilibriumResult solve_equilibrium(const EquilibriumProblem& problem,
                                     const EquilibriumParams& params = {});
 
-// The LP of a whole pile, built once; each solve() changes only bounds (a gone object's contact
-// forces are zero, a fixed object's balance rows are free) and starts from the last basis, so
-// the removal test's many solves cost a few pivots each.
+// The pile's contact forces, built once per friction and masses; each solve() balances only the
+// solved objects, one small LP per group of touching solved ones (a fixed object is a wall that
+// takes any reaction, a gone one's contacts carry nothing), so the removal test's many solves
+// cost what the part of the pile that can change costs, not what the pile costs.
 class EquilibriumLp {
  public:
   EquilibriumLp(const Scene& scene, const std::vector<ContactPatch>& patches,
                 const std::vector<double>& masses, const EquilibriumParams& params);
+  // Several sets of masses (cases) of the same pile: the LP's rows are scaled to the first, and
+  // a case changes only the weights to hold, so one LP per component serves them all, each
+  // solve after the first starting from the last basis.
+  EquilibriumLp(const Scene& scene, const std::vector<ContactPatch>& patches,
+                const std::vector<std::vector<double>>& mass_cases,
+                const EquilibriumParams& params);
   ~EquilibriumLp();
   EquilibriumLp(const EquilibriumLp&) = delete;
   EquilibriumLp& operator=(const EquilibriumLp&) = delete;
 
-  // `roles` per object as in EquilibriumProblem.
-  EquilibriumResult solve(const std::vector<EquilibriumProblem::Role>& roles);
+  // `roles` per object as in EquilibriumProblem; with the masses of case `mass_case`.
+  EquilibriumResult solve(const std::vector<EquilibriumProblem::Role>& roles, int mass_case = 0);
+  // The same roles under several mass cases: one result per entry of `mass_cases`.
+  std::vector<EquilibriumResult> solve(const std::vector<EquilibriumProblem::Role>& roles,
+                                       const std::vector<int>& mass_cases);
+  // Solves the whole pile (every movable object solved) under these mass cases and keeps its
+  // contact forces as the reference that pinned objects hold to.
+  std::vector<EquilibriumResult> solve_reference(const std::vector<int>& mass_cases);
+  int num_mass_cases() const;
 
  private:
   struct Impl;
