@@ -55,7 +55,7 @@ BENCHMARK(BM_SupportBroadPhase)
 // All pairs at 10 000 objects would be 5·10⁷ narrow-phase tests (minutes): up to 1 000 only.
 BENCHMARK(BM_SupportAllPairs)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 
-// 1 000 objects take minutes today (issue notes); 15 and 100 are measured.
+// 1 000 objects take about 15 s today (README); the target is 2 s.
 BENCHMARK(BM_SupportEquilibrium)->Arg(15)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
