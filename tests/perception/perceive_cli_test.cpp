@@ -11,8 +11,8 @@
 #include "pileplan/grounding/depth_camera.h"
 #include "pileplan/grounding/scene.h"
 
-using pileplan::test::run_cli;
 using pileplan::test::data_path;
+using pileplan::test::run_cli;
 using pileplan::test::source_path;
 
 namespace {
@@ -125,9 +125,8 @@ TEST(PerceiveCli, ViewsFileWithPosesIsRegisteredAndMerged) {
 // A real Kinect frame of stacked boxes (mOSD), through to its support graph.
 TEST(PerceiveCli, RealKinectCloudToSupportGraph) {
   const std::string out = temp("learn20.json");
-  const auto r =
-      run_cli("perceive " + data_path("pointclouds/mosd/learn20.pcd") + " -o " + out,
-              "perceive_mosd");
+  const auto r = run_cli("perceive " + data_path("pointclouds/mosd/learn20.pcd") + " -o " + out,
+                         "perceive_mosd");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const pileplan::grounding::Scene s = pileplan::grounding::load_scene(out);
   EXPECT_GE(s.objects.size(), 3u);

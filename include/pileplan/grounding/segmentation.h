@@ -14,8 +14,8 @@ namespace pileplan::grounding {
 // 23 of 28 objects against 21 with seed 0.03 / 10°; voxels of 5 mm were twice as slow and no
 // better. With single_camera_transform the resolutions hold at 1 m depth and scale with depth.
 struct SegmentationParams {
-  double voxel_resolution = 0.0075;   // m, supervoxel voxel size
-  double seed_resolution = 0.04;      // m, supervoxel seed spacing
+  double voxel_resolution = 0.0075;  // m, supervoxel voxel size
+  double seed_resolution = 0.04;     // m, supervoxel seed spacing
   double colour_importance = 0.0;
   double spatial_importance = 1.0;
   double normal_importance = 4.0;
@@ -28,7 +28,7 @@ struct SegmentationParams {
   // done in label order here so that the result does not depend on heap addresses). 4, not 3:
   // a box side seen at a grazing angle (perception scene s04) otherwise stays a segment.
   unsigned min_supervoxel_segment_size = 4;
-  std::size_t min_points = 100;         // segments with fewer points are dropped
+  std::size_t min_points = 100;  // segments with fewer points are dropped
 };
 
 struct Segment {
@@ -53,13 +53,13 @@ void attach_near_points(const PointCloud& cloud, std::vector<Segment>& segments,
 // Segmentation against a per-point ground-truth mask: for every true object, the segment with
 // the largest overlap; coverage = overlap / object points, purity = overlap / segment points.
 struct ObjectSegmentationScore {
-  int object = 0;             // the true object's label
-  std::size_t points = 0;     // of the object
-  std::size_t segment = 0;    // index of the best segment (meaningless when overlap is 0)
+  int object = 0;           // the true object's label
+  std::size_t points = 0;   // of the object
+  std::size_t segment = 0;  // index of the best segment (meaningless when overlap is 0)
   std::size_t overlap = 0;
   double coverage = 0;
   double purity = 0;
-  bool found = false;         // coverage and purity both >= the threshold
+  bool found = false;  // coverage and purity both >= the threshold
 };
 struct SegmentationScore {
   std::vector<ObjectSegmentationScore> objects;  // by ascending object label
@@ -69,8 +69,7 @@ struct SegmentationScore {
 // `truth[i]`: the object label of point i, or -1 for points that belong to no object (table,
 // invalid). Segment points with label -1 count against purity.
 SegmentationScore score_segmentation(const std::vector<int>& truth,
-                                     const std::vector<Segment>& segments,
-                                     double threshold = 0.9);
+                                     const std::vector<Segment>& segments, double threshold = 0.9);
 
 // mOSD's labels: 0 invalid, 1–9 table, 10·k … 10·k+9 parts of object k−1 (k >= 2). Returns k−1
 // for object points, −1 otherwise.

@@ -13,13 +13,13 @@
 namespace pileplan::grounding {
 
 struct TablePlaneParams {
-  double distance_threshold = 0.01;  // m, RANSAC inlier distance
-  int max_iterations = 500;          // per plane
-  double downsample_voxel = 0.01;    // m, RANSAC runs on a voxel-downsampled copy
-  double max_tilt_deg = 60;          // accepted angle between the plane normal and "up"
-  int max_planes = 4;                // planes tried, largest first, until one is horizontal-ish
-  double min_inlier_fraction = 0.05; // of the finite points; below: "no plane"
-  double thickness = 0.02;           // m, of the static table box below the plane
+  double distance_threshold = 0.01;   // m, RANSAC inlier distance
+  int max_iterations = 500;           // per plane
+  double downsample_voxel = 0.01;     // m, RANSAC runs on a voxel-downsampled copy
+  double max_tilt_deg = 60;           // accepted angle between the plane normal and "up"
+  int max_planes = 4;                 // planes tried, largest first, until one is horizontal-ish
+  double min_inlier_fraction = 0.05;  // of the finite points; below: "no plane"
+  double thickness = 0.02;            // m, of the static table box below the plane
   // Seeds the RANSAC sampler (PCL's model-owned boost::mt19937, otherwise fixed at 12345).
   std::uint64_t seed = 1;
 };

@@ -28,8 +28,8 @@ const char* to_string(RegistrationMethod m);
 
 struct RegistrationParams {
   RegistrationMethod method = RegistrationMethod::kGicp;
-  double voxel_size = 0.025;                   // m, downsampling of the copies that are aligned
-  double max_correspondence_distance = 0.10;   // m
+  double voxel_size = 0.025;                  // m, downsampling of the copies that are aligned
+  double max_correspondence_distance = 0.10;  // m
   int max_iterations = 60;
   double transformation_epsilon = 1e-6;
   double euclidean_fitness_epsilon = 1e-6;

@@ -27,8 +27,8 @@ struct Effect {
 };
 
 struct Operator {
-  std::string name;               // lower-case action name, e.g. "pick-up"
-  std::vector<std::string> args;  // lower-case object names, in parameter order
+  std::string name;                   // lower-case action name, e.g. "pick-up"
+  std::vector<std::string> args;      // lower-case object names, in parameter order
   std::vector<Literal> precondition;  // a conjunction of literals
   std::vector<Effect> effects;
   std::int64_t cost = 1;  // 1 without :action-costs; otherwise the ground (increase total-cost)
