@@ -5,11 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
-#include <map>
-#include <set>
 #include <sstream>
 
 #include "pileplan/error.h"
+#include "pileplan/grounding/equilibrium_support.h"
 
 namespace pileplan::grounding {
 
@@ -65,18 +64,6 @@ Eigen::Vector3d lowest_point(const Object& o) {
   return o.position;
 }
 
-// Floyd–Warshall on booleans: the scenes have tens of objects.
-std::vector<std::vector<char>> closure(int n, const std::vector<std::pair<int, int>>& edges) {
-  std::vector<std::vector<char>> r(std::size_t(n), std::vector<char>(std::size_t(n), 0));
-  for (const auto& [a, b] : edges) r[std::size_t(a)][std::size_t(b)] = 1;
-  for (std::size_t k = 0; k < std::size_t(n); ++k)
-    for (std::size_t i = 0; i < std::size_t(n); ++i)
-      if (r[i][k])
-        for (std::size_t j = 0; j < std::size_t(n); ++j)
-          if (r[k][j]) r[i][j] = 1;
-  return r;
-}
-
 }  // namespace
 
 void RemovalTruthParams::validate() const {
@@ -128,57 +115,6 @@ std::vector<std::pair<int, int>> surface_support(const Scene& scene, double dist
         out.emplace_back(int(s), int(y));
     }
   }
-  return out;
-}
-
-std::vector<std::pair<int, int>> reduce_support(int n,
-                                                const std::vector<std::pair<int, int>>& edges,
-                                                const std::vector<std::pair<int, int>>& touching) {
-  const auto reach = closure(n, edges);
-  auto r = [&](int a, int b) { return reach[std::size_t(a)][std::size_t(b)] != 0; };
-  std::vector<int> cluster(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    cluster[std::size_t(i)] = i;
-    for (int j = 0; j < i; ++j)
-      if (r(i, j) && r(j, i)) {
-        cluster[std::size_t(i)] = cluster[std::size_t(j)];
-        break;
-      }
-  }
-  std::set<std::pair<int, int>> touch;
-  for (const auto& [a, b] : touching) touch.insert({a, b}), touch.insert({b, a});
-  auto c = [&](int i) { return cluster[std::size_t(i)]; };
-
-  // Edges grouped by the pair of clusters they join; a group between two clusters survives
-  // only when no third cluster lies on a path between them.
-  std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> groups;
-  for (const auto& [a, b] : edges) {
-    if (a == b) continue;
-    if (c(a) != c(b)) {
-      bool redundant = false;
-      for (int z = 0; z < n && !redundant; ++z)
-        redundant = c(z) != c(a) && c(z) != c(b) && r(a, z) && r(z, b);
-      if (redundant) continue;
-    }
-    groups[{c(a), c(b)}].push_back({a, b});
-  }
-  std::vector<std::pair<int, int>> out;
-  for (const auto& [key, group] : groups) {
-    std::vector<std::pair<int, int>> touching_edges;
-    for (const auto& e : group)
-      if (touch.count(e)) touching_edges.push_back(e);
-    bool use_touching = !touching_edges.empty();
-    if (use_touching && key.first == key.second) {
-      // Inside a cluster the touching edges must still hold every member to every other.
-      const auto inner = closure(n, touching_edges);
-      for (const auto& [a, b] : group)
-        use_touching = use_touching && inner[std::size_t(a)][std::size_t(b)];
-    }
-    const auto& kept = use_touching ? touching_edges : group;
-    out.insert(out.end(), kept.begin(), kept.end());
-  }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
@@ -284,7 +220,7 @@ RemovalTruth removal_truth(const Scene& scene, const RemovalTruthParams& params,
                              : " (if a chain of touching objects joins them: no knock-on)") +
       "; a static surface supports what rests on it; transitively reduced over clusters of "
       "mutual support.";
-  for (const auto& [a, b] : reduce_support(n, edges, touching))
+  for (const auto& [a, b] : reduce_support_clusters(n, edges, touching))
     result.truth.support.emplace_back(scene.objects[std::size_t(a)].id,
                                       scene.objects[std::size_t(b)].id);
   return result;

@@ -6,6 +6,7 @@
 
 #include "../common/test_paths.h"
 #include "pileplan/error.h"
+#include "pileplan/grounding/equilibrium_support.h"
 #include "pileplan/grounding/removal_truth.h"
 #include "stability_scenes.h"
 
@@ -167,24 +168,24 @@ TEST(SurfaceSupport, TheTableSupportsWhatRestsOnIt) {
 
 TEST(ReduceSupport, ChainsAreReduced) {
   // 0 -> 1 -> 2 and the shortcut 0 -> 2.
-  EXPECT_EQ(reduce_support(3, {{0, 1}, {1, 2}, {0, 2}}, {{0, 1}, {1, 2}}),
+  EXPECT_EQ(reduce_support_clusters(3, {{0, 1}, {1, 2}, {0, 2}}, {{0, 1}, {1, 2}}),
             (std::vector<std::pair<int, int>>{{0, 1}, {1, 2}}));
 }
 
 TEST(ReduceSupport, MutualSupportStaysAndContactChoosesTheEntry) {
   // 1 and 2 hold each other up (a tent); 0 touches only 1, yet removing 0 drops both.
-  const auto r = reduce_support(3, {{0, 1}, {0, 2}, {1, 2}, {2, 1}}, {{0, 1}, {1, 2}});
+  const auto r = reduce_support_clusters(3, {{0, 1}, {0, 2}, {1, 2}, {2, 1}}, {{0, 1}, {1, 2}});
   EXPECT_EQ(r, (std::vector<std::pair<int, int>>{{0, 1}, {1, 2}, {2, 1}}));
   // Without any contact to choose by, every edge between the two clusters stays.
-  EXPECT_EQ(reduce_support(3, {{0, 1}, {0, 2}, {1, 2}, {2, 1}}, {}),
+  EXPECT_EQ(reduce_support_clusters(3, {{0, 1}, {0, 2}, {1, 2}, {2, 1}}, {}),
             (std::vector<std::pair<int, int>>{{0, 1}, {0, 2}, {1, 2}, {2, 1}}));
 }
 
 TEST(ReduceSupport, ACycleOfThreeKeepsTheTouchingEdgesThatHoldItTogether) {
   // 1, 2, 3 each drop the other two; 1-3 do not touch.
   const std::vector<std::pair<int, int>> all{{1, 2}, {1, 3}, {2, 1}, {2, 3}, {3, 1}, {3, 2}};
-  EXPECT_EQ(reduce_support(4, all, {{1, 2}, {2, 3}}),
+  EXPECT_EQ(reduce_support_clusters(4, all, {{1, 2}, {2, 3}}),
             (std::vector<std::pair<int, int>>{{1, 2}, {2, 1}, {2, 3}, {3, 2}}));
   // When the touching edges alone do not connect the cluster, all of its edges stay.
-  EXPECT_EQ(reduce_support(4, all, {{1, 2}}), all);
+  EXPECT_EQ(reduce_support_clusters(4, all, {{1, 2}}), all);
 }

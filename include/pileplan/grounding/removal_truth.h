@@ -56,12 +56,6 @@ RemovalTruth removal_truth(const Scene& scene, const RemovalTruthParams& params 
 // point lies within `distance` of s's top and above s's outline.
 std::vector<std::pair<int, int>> surface_support(const Scene& scene, double distance);
 
-// Transitive reduction over strongly connected components: an edge between two clusters stays
-// when no path through a third cluster joins them; mutual support inside a cluster stays. Where
-// several edges join the same two clusters, or inside a cluster, the edges between touching
-// objects (`touching(a, b)`) are kept, the others only when no touching one exists.
-std::vector<std::pair<int, int>> reduce_support(int num_objects,
-                                                const std::vector<std::pair<int, int>>& edges,
-                                                const std::vector<std::pair<int, int>>& touching);
+// The truth is reduced with reduce_support_clusters (equilibrium_support.h), as eq's graph is.
 
 }  // namespace pileplan::grounding
