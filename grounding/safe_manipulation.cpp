@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "pileplan/error.h"
+#include "pileplan/grounding/vertical_extent.h"
 
 namespace pileplan::grounding {
 
@@ -35,26 +36,6 @@ HandAssignment choose_hands(const Eigen::Isometry3d& base_in_world, const Object
 }
 
 namespace {
-
-// Lowest and highest z of the object (its extent along the vertical).
-std::pair<double, double> vertical_extent(const Object& o) {
-  const Eigen::Matrix3d R = o.orientation.toRotationMatrix();
-  double half = 0;
-  switch (o.shape) {
-    case ShapeType::kBox:
-      for (int i = 0; i < 3; ++i) half += 0.5 * o.extents[i] * std::abs(R(2, i));
-      break;
-    case ShapeType::kCylinder: {
-      const double a = std::abs(R(2, 2));
-      half = 0.5 * o.height * a + o.radius * std::sqrt(std::max(0.0, 1 - a * a));
-      break;
-    }
-    case ShapeType::kSphere:
-      half = o.radius;
-      break;
-  }
-  return {o.position.z() - half, o.position.z() + half};
-}
 
 // The horizontal unit direction from the robot's base towards the object.
 Eigen::Vector3d away_from_robot(const Object& o, const Eigen::Isometry3d& base_in_world) {

@@ -10,6 +10,7 @@
 
 #include "pileplan/error.h"
 #include "pileplan/grounding/support_analysis.h"
+#include "pileplan/grounding/vertical_extent.h"
 
 namespace pileplan::grounding {
 
@@ -23,25 +24,6 @@ std::string lower(std::string s) {
 // A smooth start and stop: the share of the way covered at fraction u of the time.
 double smooth(double u) {
   return 0.5 * (1 - std::cos(std::numbers::pi * std::clamp(u, 0.0, 1.0)));
-}
-
-double lowest_z(const Object& o) {
-  const Eigen::Matrix3d R = o.orientation.toRotationMatrix();
-  double half = 0;
-  switch (o.shape) {
-    case ShapeType::kBox:
-      for (int i = 0; i < 3; ++i) half += 0.5 * o.extents[i] * std::abs(R(2, i));
-      break;
-    case ShapeType::kCylinder: {
-      const double a = std::abs(R(2, 2));
-      half = 0.5 * o.height * a + o.radius * std::sqrt(std::max(0.0, 1 - a * a));
-      break;
-    }
-    case ShapeType::kSphere:
-      half = o.radius;
-      break;
-  }
-  return o.position.z() - half;
 }
 
 }  // namespace
@@ -105,9 +87,9 @@ struct PlanExecutor::Impl {
     // Below the lowest static object (or the lowest object when none is static) is off the pile.
     double z = std::numeric_limits<double>::infinity();
     for (const auto& o : scene.objects)
-      if (o.is_static) z = std::min(z, lowest_z(o));
+      if (o.is_static) z = std::min(z, vertical_extent(o).first);
     if (!std::isfinite(z))
-      for (const auto& o : scene.objects) z = std::min(z, lowest_z(o));
+      for (const auto& o : scene.objects) z = std::min(z, vertical_extent(o).first);
     if (std::isfinite(z)) floor_z = z - params.lost_depth;
     if (params.initial_settle_seconds > 0) wait(params.initial_settle_seconds, -1, nullptr);
   }
