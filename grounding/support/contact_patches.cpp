@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <utility>
 
 #include "../contacts.h"
 #include "../separating_plane.h"
@@ -77,9 +79,36 @@ std::vector<Point2> as_polygon(const std::vector<Point2>& hull) {
   return {hull[0] - side, hull[1] - side, hull[1] + side, hull[0] + side};
 }
 
-// A segment through the hull's centroid along `dir`, covering the hull's extent along it
-// shortened by `d` at both ends; a point when nothing is left.
-std::vector<Point2> spine(const std::vector<Point2>& hull, const Point2& dir, double d) {
+// Where two segments' lines (point, direction) of the plane cross, when that lies on both.
+std::optional<Point2> crossing(const Point2& p, const Point2& d, const Point2& q, const Point2& e) {
+  const double det = d.x() * e.y() - d.y() * e.x();
+  if (std::abs(det) < 1e-12) return std::nullopt;
+  const Point2 r = q - p;
+  const double t = (r.x() * e.y() - r.y() * e.x()) / det, s = (r.x() * d.y() - r.y() * d.x()) / det;
+  if (t < -1e-9 || t > 1 + 1e-9 || s < -1e-9 || s > 1 + 1e-9) return std::nullopt;
+  return p + d * t;
+}
+
+// The part of segment p0 p1 inside a convex counter-clockwise polygon (Cyrus–Beck): two
+// points, one, or none.
+std::vector<Point2> clip_segment(const Point2& p0, const Point2& p1,
+                                 const std::vector<Point2>& polygon) {
+  if (polygon.size() < 3) return {};
+  double t0 = 0, t1 = 1;
+  for (std::size_t e = 0; e < polygon.size(); ++e) {
+    const Point2 a = polygon[e], b = polygon[(e + 1) % polygon.size()];
+    const double f0 = cross2(a, b, p0), f1 = cross2(a, b, p1);
+    if (f0 < 0 && f1 < 0) return {};
+    if (f0 < 0) t0 = std::max(t0, f0 / (f0 - f1));
+    if (f1 < 0) t1 = std::min(t1, f0 / (f0 - f1));
+  }
+  if (t0 > t1) return {};
+  if (t1 - t0 < 1e-9) return {p0 + (p1 - p0) * t0};
+  return {p0 + (p1 - p0) * t0, p0 + (p1 - p0) * t1};
+}
+
+// A segment along `dir` through the hull's centroid, covering the hull's extent along it.
+std::vector<Point2> spine(const std::vector<Point2>& hull, const Point2& dir) {
   Point2 c = Point2::Zero();
   for (const auto& p : hull) c += p;
   c /= static_cast<double>(hull.size());
@@ -88,21 +117,19 @@ std::vector<Point2> spine(const std::vector<Point2>& hull, const Point2& dir, do
     lo = std::min(lo, dir.dot(p - c));
     hi = std::max(hi, dir.dot(p - c));
   }
-  lo += d;
-  hi -= d;
-  if (hi - lo < 1e-6) return {c + dir * (0.5 * (lo + hi))};
+  if (hi - lo < 1e-6) return {c};
   return {c + dir * lo, c + dir * hi};
 }
 
-// The hull's longest direction (principal axis of its vertices).
-Point2 long_axis(const std::vector<Point2>& hull) {
-  Point2 c = Point2::Zero();
-  for (const auto& p : hull) c += p;
-  c /= static_cast<double>(hull.size());
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const auto& p : hull) cov += (p - c) * (p - c).transpose();
-  const double t = 0.5 * std::atan2(2 * cov(0, 1), cov(0, 0) - cov(1, 1));
-  return {std::cos(t), std::sin(t)};
+// A round shape's line or point of contact as a strip or square `e` to each side.
+std::vector<Point2> widen(const std::vector<Point2>& line, double e) {
+  if (e <= 0) return line;
+  if (line.size() == 1 || (line[1] - line[0]).norm() < 1e-9) {
+    const Point2 p = line[0];
+    return {p + Point2(-e, -e), p + Point2(e, -e), p + Point2(e, e), p + Point2(-e, e)};
+  }
+  const Point2 d = (line[1] - line[0]).normalized(), across(-d.y() * e, d.x() * e);
+  return {line[0] - across, line[1] - across, line[1] + across, line[0] + across};
 }
 
 // A cylinder touches with its side when the contact normal is across its axis.
@@ -137,7 +164,14 @@ std::vector<ContactPatch> find_contact_patches(const Scene& scene,
       const Eigen::Vector3d on_sphere = oa.shape == ShapeType::kSphere
                                             ? Eigen::Vector3d(oa.position + oa.radius * n)
                                             : Eigen::Vector3d(ob.position - ob.radius * n);
-      patch.points.push_back(on_sphere);
+      const Eigen::Vector3d u = n.unitOrthogonal(), w = n.cross(u);
+      const double e = params.rolling_resistance;
+      if (e > 0) {
+        for (const auto& [su, sw] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})
+          patch.points.push_back(on_sphere + e * (su * u + sw * w));
+      } else {
+        patch.points.push_back(on_sphere);
+      }
       out.push_back(std::move(patch));
       continue;
     }
@@ -178,16 +212,44 @@ std::vector<ContactPatch> find_contact_patches(const Scene& scene,
       return Point2(u.dot(ax), w.dot(ax));
     };
     if (hull.size() >= 3 && (side_a || side_b)) {
-      // A cylinder's side is round: it touches along a line (parallel lying cylinders, a
-      // cylinder on a flat face) or in a point (crossed cylinders).
+      // A cylinder's side is round: it touches along a line (a cylinder on a flat face,
+      // parallel lying cylinders) or in a point (crossed cylinders), under its axis — not under
+      // the middle of the prism faces that stand in for it, which sit off to one side.
+      auto axis_segment = [&](const Object& o) {
+        const Point2 c(u.dot(o.position), w.dot(o.position));
+        const Point2 half = axis_in_plane(o) * (0.5 * o.height);
+        return std::pair{Point2(c - half), Point2(c + half)};
+      };
       const Point2 da = axis_in_plane(oa), db = axis_in_plane(ob);
-      const Point2 d = side_a ? da : db;
-      if (side_a && side_b &&
+      const bool crossed =
+          side_a && side_b &&
           !(da.norm() > 1e-6 && db.norm() > 1e-6 &&
-            std::abs(da.normalized().dot(db.normalized())) > std::cos(10 * std::numbers::pi / 180)))
-        shape2d = spine(hull, long_axis(hull), 1e9);
-      else
-        shape2d = spine(hull, d.norm() > 1e-6 ? Point2(d.normalized()) : long_axis(hull), 0);
+            std::abs(da.normalized().dot(db.normalized())) > std::cos(10 * std::numbers::pi / 180));
+      std::vector<Point2> line;
+      if (crossed) {
+        const auto [a0, a1] = axis_segment(oa);
+        const auto [b0, b1] = axis_segment(ob);
+        if (auto p = crossing(a0, a1 - a0, b0, b1 - b0)) line = {*p};
+      } else {
+        // The cylinder's axis, within the other's face (a box) or its axis' extent (a
+        // parallel cylinder).
+        const auto [s0, s1] = axis_segment(side_a ? oa : ob);
+        std::vector<Point2> other;
+        if (side_a && side_b) {
+          const auto [b0, b1] = axis_segment(ob);
+          const Point2 d = (b1 - b0).normalized(), across = Point2(-d.y(), d.x()) * ob.radius;
+          other = {b0 - across, b1 - across, b1 + across, b0 + across};
+          if (cross2(other[0], other[1], other[2]) < 0) std::reverse(other.begin(), other.end());
+        } else {
+          other = flat(side_a ? face_b : face_a);
+        }
+        line = clip_segment(s0, s1, other);
+      }
+      // Where the axis misses the other's face (a cylinder on a box's edge), the line through
+      // the middle of where the prism's faces meet it.
+      const Point2 d = side_a ? da : db;
+      if (line.empty() && d.norm() > 1e-6) line = spine(hull, d.normalized());
+      if (!line.empty()) shape2d = widen(line, params.rolling_resistance);
     }
     // Sliver corners from as_polygon collapse to one point.
     std::vector<Point2> kept;

@@ -20,6 +20,9 @@ void EquilibriumSupportParams::validate() const {
   if (!std::isfinite(patches.margin) || patches.margin < 0) bad("margin", "must be >= 0 metres");
   if (patches.cylinder_sides < 6 || patches.cylinder_sides > 128)
     bad("cylinder_sides", "must be between 6 and 128");
+  if (!std::isfinite(patches.rolling_resistance) || patches.rolling_resistance < 0 ||
+      patches.rolling_resistance > 0.05)
+    bad("rolling_resistance", "must be in [0, 0.05] metres");
   if (!std::isfinite(friction_low) || friction_low < 0) bad("friction_low", "must be >= 0");
   if (!std::isfinite(friction_high) || friction_high < friction_low || friction_high > 10)
     bad("friction_high", "must be at least friction_low and at most 10");

@@ -104,6 +104,9 @@ TEST(ContactPatches, OffsetBoxesTouchInTheirOverlap) {
   }
 }
 
+// A lying cylinder touches along the line under its axis, wherever the faces of the prism that
+// stands in for it happen to lie (turned about its own axis here); a sphere in a point. With
+// rolling resistance the line is a strip and the point a square that far to each side.
 TEST(ContactPatches, LyingCylinderTouchesAlongASegmentAndASphereInAPoint) {
   Scene s;
   Object cyl;
@@ -112,23 +115,81 @@ TEST(ContactPatches, LyingCylinderTouchesAlongASegmentAndASphereInAPoint) {
   cyl.radius = 0.03;
   cyl.height = 0.14;
   cyl.position = {0, 0.2, kTop + 0.03};
-  cyl.orientation = about_x(90);  // axis along y
   Object ball;
   ball.id = "ball";
   ball.shape = ShapeType::kSphere;
   ball.radius = 0.04;
   ball.position = {0.3, 0, kTop + 0.04};
-  s.objects = {table(), cyl, ball};
-  const auto patches = find_contact_patches(s);
-  const ContactPatch* roll = patch_between(patches, 0, 1);
-  ASSERT_NE(roll, nullptr);
-  ASSERT_EQ(roll->points.size(), 2u);
-  EXPECT_NEAR(std::abs(roll->points[0].y() - roll->points[1].y()), 0.14, 0.01);
-  EXPECT_NEAR(roll->points[0].x(), 0, 1e-3);
-  const ContactPatch* b = patch_between(patches, 0, 2);
-  ASSERT_NE(b, nullptr);
-  ASSERT_EQ(b->points.size(), 1u);
-  EXPECT_NEAR((b->points[0] - Eigen::Vector3d(0.3, 0, kTop)).norm(), 0, 1e-6);
+  for (double spin : {0.0, 7.0, 13.0}) {
+    SCOPED_TRACE(spin);
+    // axis along y, turned about it by `spin` degrees
+    cyl.orientation = about_x(90) * Eigen::Quaterniond(Eigen::AngleAxisd(
+                                        spin * std::numbers::pi / 180, Eigen::Vector3d::UnitZ()));
+    s.objects = {table(), cyl, ball};
+    ContactPatchParams line;
+    line.rolling_resistance = 0;
+    const auto patches = find_contact_patches(s, line);
+    const ContactPatch* roll = patch_between(patches, 0, 1);
+    ASSERT_NE(roll, nullptr);
+    ASSERT_EQ(roll->points.size(), 2u);
+    EXPECT_NEAR(std::abs(roll->points[0].y() - roll->points[1].y()), 0.14, 1e-6);
+    for (const auto& q : roll->points) EXPECT_NEAR(q.x(), 0, 1e-6);
+    const ContactPatch* b = patch_between(patches, 0, 2);
+    ASSERT_NE(b, nullptr);
+    ASSERT_EQ(b->points.size(), 1u);
+    EXPECT_NEAR((b->points[0] - Eigen::Vector3d(0.3, 0, kTop)).norm(), 0, 1e-6);
+
+    const auto strips = find_contact_patches(s);  // 2 mm rolling resistance
+    const ContactPatch* strip = patch_between(strips, 0, 1);
+    ASSERT_NE(strip, nullptr);
+    ASSERT_EQ(strip->points.size(), 4u);
+    EXPECT_NEAR(patch_area(*strip), 0.14 * 0.004, 1e-6);
+    for (const auto& q : strip->points) EXPECT_NEAR(std::abs(q.x()), 0.002, 1e-6);
+    const ContactPatch* square = patch_between(strips, 0, 2);
+    ASSERT_NE(square, nullptr);
+    ASSERT_EQ(square->points.size(), 4u);
+    EXPECT_NEAR(patch_area(*square), 0.004 * 0.004, 1e-9);
+  }
+}
+
+// Rolling resistance e holds a lying cylinder of radius r on a slope up to tan θ = e / r, and no
+// friction holds it beyond: without it the least tilt rolls it.
+TEST(StaticEquilibrium, RollingResistanceHoldsALyingCylinderOnAGentleSlope) {
+  auto on_board = [](double deg) {
+    Scene s;
+    const Eigen::Quaterniond tilt = about_x(deg);
+    Object board = box("board", {0.4, 0.4, 0.02}, {0, 0, kTop + 0.1}, tilt);
+    board.is_static = true;
+    Object cyl;
+    cyl.id = "roll";
+    cyl.shape = ShapeType::kCylinder;
+    cyl.radius = 0.03;
+    cyl.height = 0.14;
+    // axis along x, across the slope; resting on the board's top face
+    cyl.orientation = tilt * Eigen::Quaterniond(
+                                 Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()));
+    cyl.position = board.position + tilt * Eigen::Vector3d(0, 0, 0.01 + 0.03);
+    s.objects = {table(), board, cyl};
+    return s;
+  };
+  auto rests = [](const Scene& s, double rolling) {
+    ContactPatchParams cp;
+    cp.rolling_resistance = rolling;
+    const auto patches = find_contact_patches(s, cp);
+    EquilibriumProblem pr;
+    pr.scene = &s;
+    pr.patches = &patches;
+    for (const auto& o : s.objects) pr.masses.push_back(o.mass_or(500));
+    pr.roles.assign(s.objects.size(), EquilibriumProblem::Role::kSolved);
+    EquilibriumParams ep;
+    ep.friction = 0.9;
+    return solve_equilibrium(pr, ep).cannot_rest.empty();
+  };
+  // e / r = 0.002 / 0.03: 3.8 degrees
+  EXPECT_TRUE(rests(on_board(2), 0.002));
+  EXPECT_FALSE(rests(on_board(6), 0.002));
+  EXPECT_FALSE(rests(on_board(2), 0));
+  EXPECT_TRUE(rests(on_board(0), 0));
 }
 
 TEST(StaticEquilibrium, RestingOverhangingAndFloatingObjects) {

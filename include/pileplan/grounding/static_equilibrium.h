@@ -28,6 +28,11 @@ struct ContactPatchParams {
   // [m]; what a slightly tilted face really rests on.
   double patch_depth = 0.003;
   int cylinder_sides = 16;  // the prism that stands in for a cylinder
+  // Rolling resistance [m]: a round shape's line or point of contact is widened to a strip or a
+  // square this far to each side, so that it resists rolling with a torque of up to this times
+  // its normal force (Bullet's rolling friction is the same length). Without it a lying cylinder
+  // or a ball is only neutrally balanced, and the least tilt of a contact normal rolls it.
+  double rolling_resistance = 0.002;
   bool broad_phase = true;
 };
 
@@ -41,7 +46,7 @@ struct EquilibriumParams {
   double default_density = 500;  // [kg/m³], for objects without mass or density
   // An object whose balance misses by more than this fraction of its weight (forces; torques
   // over its weight times its size) cannot be at rest.
-  double tolerance = 1e-5;
+  double tolerance = 1e-3;
   void validate() const;  // throws pileplan::Error naming the parameter
 };
 
