@@ -2,6 +2,7 @@
 
 #include "json_util.h"
 #include "pileplan/error.h"
+#include "pileplan/grounding/equilibrium_support.h"
 
 namespace pileplan::grounding {
 
@@ -56,8 +57,21 @@ SupportGraph truth_graph(const GroundTruth& truth, const Scene& scene) {
   return g;
 }
 
+SupportGraph reduced_truth(const SupportGraph& truth) {
+  std::vector<std::pair<int, int>> edges;
+  for (const SupportEdge& e : truth.edges())
+    if (e.from != e.to) edges.emplace_back(e.from, e.to);
+  // Every truth edge counts as touching: the truth names no contacts, and where two edges join
+  // the same two clusters both are the truth's word.
+  SupportGraph out;
+  for (int v = 0; v < truth.num_vertices(); ++v) out.add_vertex(truth.name(v));
+  for (const auto& [a, b] : reduce_support_clusters(truth.num_vertices(), edges, edges))
+    out.add_edge({a, b, SupportLabel::kCertain, {}});
+  return out;
+}
+
 Evaluation evaluate(const SupportGraph& hypothesis, const SupportGraph& truth) {
-  const SupportGraph reduced = truth.transitive_reduction();
+  const SupportGraph reduced = reduced_truth(truth);
   Evaluation e;
   const auto hyp = hypothesis.edges();
   const auto gt = reduced.edges();

@@ -49,7 +49,7 @@ int eval_one(const std::string& scene_path, const std::string& truth_path,
   const SupportGraph truth = truth_graph(load_ground_truth(truth_path), scene);
   const SupportGraph hyp = analyse_support(scene, params).graph;
   const Evaluation e = evaluate(hyp, truth);
-  const SupportGraph reduced = truth.transitive_reduction();
+  const SupportGraph reduced = reduced_truth(truth);
   std::vector<std::pair<std::string, std::string>> missed, wrong;
   for (const auto& t : reduced.edges())
     if (!hyp.has_edge(t.from, t.to)) missed.emplace_back(hyp.name(t.from), hyp.name(t.to));

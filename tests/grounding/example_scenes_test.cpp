@@ -58,3 +58,26 @@ TEST(ExampleScenes, RecommendedStrategyRecoversThePapersConstellations) {
     EXPECT_DOUBLE_EQ(e.recall, 1.0) << name;
   }
 }
+
+// A tent: two boards hold each other up and both stand on the table. The truth keeps both
+// table edges (the boards form one cluster that the table holds), whatever order they come in.
+TEST(Evaluation, MutualSupportKeepsEveryEdgeIntoTheCluster) {
+  for (bool table_edges_first : {true, false}) {
+    SupportGraph truth;
+    for (const char* v : {"table", "a", "b", "c"}) truth.add_vertex(v);
+    const std::vector<std::pair<int, int>> tent = {{1, 2}, {2, 1}, {2, 3}},
+                                           table = {{0, 1}, {0, 2}, {0, 3}};
+    for (const auto& part : table_edges_first ? std::vector{table, tent} : std::vector{tent, table})
+      for (const auto& [a, b] : part) truth.add_edge({a, b, SupportLabel::kCertain, {}});
+    // table -> c is implied by table -> b -> c: reduced away; b -> c and the tent stay.
+    const SupportGraph r = reduced_truth(truth);
+    EXPECT_EQ(r.edges().size(), 5u);
+    EXPECT_TRUE(r.has_edge(0, 1));
+    EXPECT_TRUE(r.has_edge(0, 2));
+    EXPECT_FALSE(r.has_edge(0, 3));
+    EXPECT_TRUE(r.has_edge(1, 2) && r.has_edge(2, 1) && r.has_edge(2, 3));
+    SupportGraph hyp = r;
+    EXPECT_DOUBLE_EQ(evaluate(hyp, truth).precision, 1.0);
+    EXPECT_DOUBLE_EQ(evaluate(hyp, truth).recall, 1.0);
+  }
+}

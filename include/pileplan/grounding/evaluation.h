@@ -36,8 +36,14 @@ struct Evaluation {
   double recall = 1;
 };
 
-// Compares the hypothesis as extracted (direct relations, labels ignored) with the transitively
-// reduced truth, as the paper does. Both graphs must have the same vertices.
+// The truth transitively reduced as the paper compares with it, over clusters of mutual
+// support: a tent's two boards hold each other up and both rest on the table, and a plain
+// reduction would keep only one of table -> board depending on the order it meets the edges.
+// Edges inside a cluster, and every edge joining two clusters that no third one joins, stay.
+SupportGraph reduced_truth(const SupportGraph& truth);
+
+// Compares the hypothesis as extracted (direct relations, labels ignored) with reduced_truth,
+// as the paper does. Both graphs must have the same vertices.
 Evaluation evaluate(const SupportGraph& hypothesis, const SupportGraph& truth);
 
 }  // namespace pileplan::grounding
