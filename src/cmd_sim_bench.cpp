@@ -275,7 +275,7 @@ void register_sim_bench(CLI::App& sim, CommandTable& table) {
   sub->add_option("--objects", o->objects, "movable objects per pile: N or LO-HI")
       ->capture_default_str();
   sub->add_option("--strategy", o->strategies,
-                  "a0, a10n, a10s, each with +ud for uncertainty detection; repeatable "
+                  "a0, a10n, a10s, each with +ud for uncertainty detection, or eq; repeatable "
                   "(default: a0 a10n a10n+ud a10s+ud)");
   sub->add_option("--jobs", o->jobs, "worker processes (default: one per core)")
       ->check(CLI::NonNegativeNumber);

@@ -12,6 +12,7 @@ add_library(pileplan_simulation
   pile_motifs.cpp
   pile_generator.cpp
   reach_check.cpp
+  way_out.cpp
   plan_execution.cpp
   closed_loop.cpp
   closed_loop_report.cpp

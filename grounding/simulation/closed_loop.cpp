@@ -248,16 +248,29 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
     remaining.erase(remaining.begin());
     LoopStep ls;
     ls.plan = plan_index;
+    bool blocked = false;
     try {
       ls.record = x.execute(step, step_name(executed, step));
     } catch (const StepFailure& f) {
-      r.outcome = f.kind() == StepFailure::Kind::kUnreachable ? LoopOutcome::kUnreachable
-                                                              : LoopOutcome::kStepFailed;
-      r.message = f.what();
-      break;
+      if (f.kind() != StepFailure::Kind::kBlocked || f.blockers().empty()) {
+        r.outcome = f.kind() == StepFailure::Kind::kUnreachable ? LoopOutcome::kUnreachable
+                                                                : LoopOutcome::kStepFailed;
+        r.message = f.what();
+        break;
+      }
+      // Nothing moved; what is above the object goes first (the executor's graph says so now).
+      blocked = true;
+      ls.record.step = step;
+      ls.record.object = step.arguments.empty() ? "" : step.arguments.front();
+      ls.record.scene_after = x.planning_scene();
+      std::string ids;
+      for (const auto& id : f.blockers()) ids += (ids.empty() ? "" : ", ") + id;
+      ls.replan = "blocked: " + ids + " above " + ls.record.object;
     }
-    ++executed;
-    count(r, ls.record);
+    if (!blocked) {
+      ++executed;
+      count(r, ls.record);
+    }
 
     // What the step taught or upset.
     const auto& m = ls.record.monitor;

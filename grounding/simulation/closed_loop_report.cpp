@@ -34,6 +34,9 @@ nlohmann::ordered_json step_json(const LoopStep& ls, std::size_t index) {
   j["supporter"] = r.monitor ? nlohmann::ordered_json(r.monitor->supporter) : nullptr;
   j["secured"] = r.monitor ? nlohmann::ordered_json(r.monitor->secured) : nullptr;
   j["object"] = r.object;
+  j["exit_path"] = nlohmann::ordered_json::array();
+  for (const auto& l : r.exit_path)
+    j["exit_path"].push_back({round6(l.x()), round6(l.y()), round6(l.z())});
   if (r.monitor) {
     const auto& v = r.monitor->verdict;
     j["monitor"] = {{"fell", v.fell},

@@ -11,6 +11,7 @@
 #include "pileplan/error.h"
 #include "pileplan/grounding/support_analysis.h"
 #include "pileplan/grounding/vertical_extent.h"
+#include "pileplan/grounding/way_out.h"
 
 namespace pileplan::grounding {
 
@@ -73,6 +74,8 @@ struct PlanExecutor::Impl {
   std::set<std::string> fallen_set;
   // What monitoring learnt: (supporter, secured) -> whether the secured object fell.
   std::map<std::pair<int, int>, bool> learnt;
+  // (object, what is above it) for objects that could not be taken out: the latter goes first.
+  std::set<std::pair<int, int>> blocked;
   double floor_z = -std::numeric_limits<double>::infinity();
 
   Impl(const Scene& s, const Eigen::Isometry3d& b, const ExecutionParams& p, ReachCheck* r)
@@ -151,15 +154,45 @@ struct PlanExecutor::Impl {
       step(monitored, trace);
     }
   }
-  // The hand takes the object up and out of the world.
-  void take_away(int object, int monitored, std::vector<ForceSample>* trace) {
+  // Which way the hand can take the object out: up, or up and out, or sliding out, away from
+  // the middle of the pile; nullopt when every way meets another object.
+  // Which way the hand can take the object out, away from the middle of the pile, and what is
+  // above it (as scene indices).
+  WayOut exit_path(int object) const {
+    const Scene now_scene = world.current_scene();
+    int index = -1;
+    Eigen::Vector2d middle = Eigen::Vector2d::Zero();
+    int movable = 0;
+    std::vector<int> scene_index;  // now_scene index -> scene index
+    for (std::size_t i = 0; i < now_scene.objects.size(); ++i) {
+      const Object& o = now_scene.objects[i];
+      scene_index.push_back(by_name.at(lower(o.id)));
+      if (o.id == obj(object).id) index = static_cast<int>(i);
+      if (o.is_static) continue;
+      middle += o.position.head<2>();
+      ++movable;
+    }
+    if (index < 0) return {{params.lift_height * Eigen::Vector3d::UnitZ()}, {}};
+    middle /= std::max(1, movable);
+    WayOutParams wp;
+    wp.distance = params.lift_height;
+    WayOut out = way_out(now_scene, index, now(object).position.head<2>() - middle, wp);
+    for (int& a : out.above) a = scene_index[static_cast<std::size_t>(a)];
+    return out;
+  }
+  // The hand takes the object out of the world along `legs`, the time shared by length.
+  void take_away(int object, const std::vector<Eigen::Vector3d>& legs, int monitored,
+                 std::vector<ForceSample>* trace) {
     if (auto h = hand_holding(object); h && state(*h).caught) {
       world.release(object);
       state(*h) = {};
     }
     world.make_kinematic(object);
-    carry(object, params.lift_height * Eigen::Vector3d::UnitZ(), params.lift_seconds, monitored,
-          trace);
+    double length = 0;
+    for (const auto& l : legs) length += l.norm();
+    for (const auto& l : legs)
+      carry(object, l, params.lift_seconds * (length > 0 ? l.norm() / length : 1), monitored,
+            trace);
     world.remove(object);
   }
 };
@@ -211,6 +244,14 @@ SupportGraph PlanExecutor::support_graph() const {
     if (a < 0 || b < 0 || !g.has_edge(a, b)) continue;
     g.remove_edge(a, b);
     if (fell) g.add_edge({a, b, SupportLabel::kCertain, std::nullopt});
+  }
+  // An object that could not be taken out holds up, for the planner, what was in its way.
+  for (const auto& [below, above] : w.blocked) {
+    const int a = g.find(w.obj(below).id), b = g.find(w.obj(above).id);
+    if (a < 0 || b < 0) continue;
+    if (g.has_edge(b, a)) g.remove_edge(b, a);
+    if (g.has_edge(a, b)) g.remove_edge(a, b);
+    g.add_edge({a, b, SupportLabel::kCertain, std::nullopt});
   }
   for (Hand h : {Hand::kLeft, Hand::kRight}) {
     const auto& st = w.hands[static_cast<int>(h)];
@@ -379,6 +420,30 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   std::optional<SupportGraph> graph_before;
   if (securing) graph_before = support_graph();
 
+  // A lifted object leaves without passing through another one (the secured one included):
+  // a kinematic body pushed through the pile would fling it.
+  std::vector<Eigen::Vector3d> exit;
+  if (action == Action::kLift || (action == Action::kPutAway && w.world.present(object))) {
+    WayOut way = w.exit_path(object);
+    if (way.legs.empty()) {
+      // What is above must go first: the graph says so from now on.
+      std::vector<std::string> ids;
+      std::string list;
+      for (int a : way.above) {
+        w.blocked.insert({object, a});
+        ids.push_back(w.obj(a).id);
+        list += (list.empty() ? "" : ", ") + w.obj(a).id;
+      }
+      throw StepFailure(StepFailure::Kind::kBlocked,
+                        name + ": " + w.obj(object).id +
+                            " cannot be taken out: every way up or out of the pile meets " +
+                            "another object" + (list.empty() ? "" : " (above it: " + list + ")"),
+                        ids);
+    }
+    exit = std::move(way.legs);
+  }
+  rec.exit_path = exit;
+
   std::vector<ForceSample> trace;
   std::vector<ForceSample>* monitor = securing ? &trace : nullptr;
   if (securing) {
@@ -387,11 +452,11 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   }
   switch (action) {
     case Action::kLift:
-      w.take_away(object, secured, monitor);
+      w.take_away(object, exit, secured, monitor);
       w.state(acting) = {object, false};
       break;
     case Action::kPutAway:
-      if (w.world.present(object)) w.take_away(object, secured, monitor);
+      if (w.world.present(object)) w.take_away(object, exit, secured, monitor);
       w.state(acting) = {};
       w.away.insert(object);
       break;

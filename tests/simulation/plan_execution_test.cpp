@@ -186,3 +186,47 @@ TEST(PlanExecution, SameStepsSamePoses) {
 
 }  // namespace
 }  // namespace pileplan::grounding
+
+namespace pileplan::grounding {
+namespace {
+
+// A box under a wide lid on two pillars, 4 cm below it: no way out up or sideways.
+Scene box_under_lid() {
+  return parse_scene(R"({"objects": [
+    {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
+    {"id": "low", "shape": "box", "extents": [0.06, 0.06, 0.06], "position": [0.6, 0, 0.83]},
+    {"id": "pillar_a", "shape": "box", "extents": [0.06, 0.06, 0.1], "position": [0.6, 0.2, 0.85]},
+    {"id": "pillar_b", "shape": "box", "extents": [0.06, 0.06, 0.1], "position": [0.6, -0.2, 0.85]},
+    {"id": "lid", "shape": "box", "extents": [0.5, 0.5, 0.02], "position": [0.6, 0, 0.91]}
+  ]})",
+                     "box_under_lid");
+}
+
+// Lifting the box is refused before anything moves; from then on the graph has the lid go first.
+TEST(PlanExecution, AnObjectThatCannotBeTakenOutIsRefusedAndWhatIsAboveGoesFirst) {
+  PlanExecutor x(box_under_lid(), Eigen::Isometry3d::Identity());
+  const Scene before = x.world().current_scene();
+  try {
+    x.execute(lift("low", "table", "left"), "step 1");
+    FAIL() << "lifted a box from under the lid";
+  } catch (const StepFailure& f) {
+    EXPECT_EQ(f.kind(), StepFailure::Kind::kBlocked);
+    EXPECT_EQ(f.blockers(), std::vector<std::string>{"lid"});
+    EXPECT_NE(std::string(f.what()).find("low cannot be taken out"), std::string::npos);
+  }
+  const Scene after = x.world().current_scene();
+  for (std::size_t i = 0; i < before.objects.size(); ++i)
+    EXPECT_TRUE(after.objects[i].position.isApprox(before.objects[i].position));
+  EXPECT_TRUE(has_edge(x.support_graph(), "low", "lid", SupportLabel::kCertain));
+  // The lid lifts straight up; then the box does.
+  const StepRecord lid = x.execute(lift("lid", "pillar_a", "left"), "step 2");
+  ASSERT_EQ(lid.exit_path.size(), 1u);
+  EXPECT_GT(lid.exit_path[0].z(), 0.2);
+  EXPECT_TRUE(lid.unintended_falls.empty());
+  const StepRecord low = x.execute(lift("low", "table", "right"), "step 3");
+  EXPECT_FALSE(low.exit_path.empty());
+  EXPECT_TRUE(low.unintended_falls.empty());
+}
+
+}  // namespace
+}  // namespace pileplan::grounding

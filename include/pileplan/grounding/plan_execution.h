@@ -86,6 +86,9 @@ struct StepRecord {
   HandTarget acting_target;                   // where the acting hand took the object (world frame)
   std::optional<HandTarget> securing_target;  // safe steps: the secure pose
   std::optional<MonitorRecord> monitor;       // safe steps
+  // lift, put-away of a caught object: the way the hand took the object out, as legs (offsets in
+  // the world frame, one after the other; see way_out.h); empty otherwise
+  std::vector<Eigen::Vector3d> exit_path;
   std::vector<ObjectMotion> moved;            // in scene order
   std::vector<std::string> unintended_falls;  // ids, in scene order
   Scene scene_after;                          // present objects at their poses after settling
@@ -96,12 +99,16 @@ struct StepRecord {
 // busy, the robot cannot reach): not bad input, the world disagrees with the plan.
 class StepFailure : public std::runtime_error {
  public:
-  enum class Kind { kNotExecutable, kUnreachable };
-  StepFailure(Kind kind, const std::string& what) : std::runtime_error(what), kind_(kind) {}
+  // kBlocked: the object cannot be taken out, `blockers` are in every way (nothing moved).
+  enum class Kind { kNotExecutable, kUnreachable, kBlocked };
+  StepFailure(Kind kind, const std::string& what, std::vector<std::string> blockers = {})
+      : std::runtime_error(what), kind_(kind), blockers_(std::move(blockers)) {}
   Kind kind() const noexcept { return kind_; }
+  const std::vector<std::string>& blockers() const noexcept { return blockers_; }
 
  private:
   Kind kind_;
+  std::vector<std::string> blockers_;
 };
 
 class PlanExecutor {

@@ -1,0 +1,110 @@
+#include "pileplan/grounding/way_out.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "../contacts.h"
+
+namespace pileplan::grounding {
+
+namespace {
+
+Object shrunk(Object o, double by) {
+  switch (o.shape) {
+    case ShapeType::kBox:
+      for (int k = 0; k < 3; ++k) o.extents[k] = std::max(o.extents[k] - 2 * by, o.extents[k] / 2);
+      break;
+    case ShapeType::kCylinder:
+      o.radius = std::max(o.radius - by, o.radius / 2);
+      o.height = std::max(o.height - 2 * by, o.height / 2);
+      break;
+    case ShapeType::kSphere:
+      o.radius = std::max(o.radius - by, o.radius / 2);
+      break;
+  }
+  return o;
+}
+
+// The radius of a ball round the object's centre that holds it.
+double bounding_radius(const Object& o) {
+  switch (o.shape) {
+    case ShapeType::kBox:
+      return 0.5 * o.extents.norm();
+    case ShapeType::kCylinder:
+      return std::hypot(o.radius, 0.5 * o.height);
+    case ShapeType::kSphere:
+      return o.radius;
+  }
+  return 0;
+}
+
+}  // namespace
+
+WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
+               const WayOutParams& params) {
+  // The moved object and only what its sweep could reach.
+  Scene probe;
+  const Object& moved = scene.objects[static_cast<std::size_t>(object)];
+  probe.objects.push_back(shrunk(moved, params.clearance));
+  std::vector<int> index_of{object};  // probe index -> scene index
+  double longest_out = 0;
+  for (double o : params.out) longest_out = std::max(longest_out, o);
+  const double reach = params.distance + longest_out + bounding_radius(moved);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    if (static_cast<int>(i) != object && (scene.objects[i].position - moved.position).norm() <
+                                             reach + bounding_radius(scene.objects[i])) {
+      probe.objects.push_back(scene.objects[i]);
+      index_of.push_back(static_cast<int>(i));
+    }
+
+  // Whether the straight leg from `from` by `offset` meets nothing; with `met`, every object it
+  // meets (the whole leg is tested), else it stops at the first.
+  auto clear = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& offset,
+                   std::vector<int>* met = nullptr) {
+    const int n = std::max(1, static_cast<int>(std::ceil(offset.norm() / params.sample)));
+    bool free = true;
+    for (int k = 1; k <= n; ++k) {
+      probe.objects[0].position = from + offset * (static_cast<double>(k) / n);
+      for (const ObjectContacts& c : find_contacts(probe, 0.0)) {
+        if (c.a != 0) continue;
+        if (!met) return false;
+        free = false;
+        met->push_back(index_of[static_cast<std::size_t>(c.b)]);
+      }
+    }
+    return free;
+  };
+  WayOut out;
+  const Eigen::Vector3d up = params.distance * Eigen::Vector3d::UnitZ();
+  const bool up_free = clear(moved.position, up, &out.above);
+  std::sort(out.above.begin(), out.above.end());
+  out.above.erase(std::unique(out.above.begin(), out.above.end()), out.above.end());
+  if (up_free) {
+    out.legs = {up};
+    return out;
+  }
+  const double start = outward.squaredNorm() > 1e-12 ? std::atan2(outward.y(), outward.x()) : 0.0;
+  for (double elevation : {std::numbers::pi / 4, 0.0}) {
+    // Headings nearest `outward` first: 0, +45°, -45°, +90°, ...
+    for (int k : {0, 1, -1, 2, -2, 3, -3, 4}) {
+      const double h = start + k * std::numbers::pi / 4;
+      const Eigen::Vector3d d(std::cos(elevation) * std::cos(h), std::cos(elevation) * std::sin(h),
+                              std::sin(elevation));
+      // The legs out are tested as they grow: a longer one starts where a shorter one ended.
+      double done = 0;
+      for (double o : params.out) {
+        if (o <= done) continue;
+        if (!clear(moved.position + done * d, (o - done) * d)) break;
+        done = o;
+        if (clear(moved.position + o * d, up)) {
+          out.legs = {o * d, up};
+          return out;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace pileplan::grounding

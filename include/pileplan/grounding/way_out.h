@@ -1,0 +1,36 @@
+// Which way a hand can take an object out of the pile: straight up when nothing is above it,
+// else first out (up and out, or sliding along what it rests on) from under what is above and
+// then up — never through another object (a carried object is kinematic in the simulation, and
+// one pushed through the pile flings it).
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "pileplan/grounding/scene.h"
+
+namespace pileplan::grounding {
+
+struct WayOutParams {
+  double distance = 0.3;  // how far up the object is carried at the end [m]
+  double sample = 0.005;  // the path is tested every this [m]
+  double clearance =
+      0.003;  // the object shrunk by this, so that what it touches now is no obstacle
+  std::vector<double> out = {0.03, 0.06, 0.1, 0.15, 0.2};  // how far out first, tried in order [m]
+};
+
+struct WayOut {
+  // The legs (offsets, world frame, one after the other); empty when no way is free.
+  std::vector<Eigen::Vector3d> legs;
+  std::vector<int> above;  // objects the way straight up meets (scene indices, sorted)
+};
+
+// The way `object` of `scene` can be carried without meeting another object: straight up
+// `distance`; else out along one of 16 ways (45° up and out, then level, each over eight headings
+// starting from `outward`, in the table plane, e.g. away from the pile's middle) by the shortest
+// of `out` that frees the way up, then up. No legs when every candidate meets something.
+WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
+               const WayOutParams& params = {});
+
+}  // namespace pileplan::grounding

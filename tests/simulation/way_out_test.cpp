@@ -1,0 +1,76 @@
+// The way a hand takes an object out of the pile: never through another object.
+#include <gtest/gtest.h>
+
+#include "../../grounding/contacts.h"
+#include "pileplan/grounding/scene.h"
+#include "pileplan/grounding/way_out.h"
+
+namespace pileplan::grounding {
+namespace {
+
+Object box(const std::string& id, Eigen::Vector3d size, Eigen::Vector3d pos, bool fixed = false) {
+  Object o;
+  o.id = id;
+  o.shape = ShapeType::kBox;
+  o.extents = size;
+  o.position = pos;
+  o.is_static = fixed;
+  return o;
+}
+
+// Table top at z = 0.8; a small box on it at x = 0.6.
+Scene base() {
+  Scene s;
+  s.objects = {box("table", {0.8, 1.2, 0.04}, {0.8, 0, 0.78}, true),
+               box("low", {0.06, 0.06, 0.06}, {0.6, 0, 0.83})};
+  return s;
+}
+
+// Sampled along the legs, the object (shrunk as way_out shrinks it) meets nothing.
+bool path_is_free(Scene s, int object, const std::vector<Eigen::Vector3d>& legs) {
+  s.objects[static_cast<std::size_t>(object)].extents.array() -= 0.006;
+  Eigen::Vector3d at = s.objects[static_cast<std::size_t>(object)].position;
+  for (const auto& leg : legs) {
+    for (int k = 1; k <= 100; ++k) {
+      s.objects[static_cast<std::size_t>(object)].position = at + leg * (k / 100.0);
+      for (const auto& c : find_contacts(s, 0.0))
+        if (c.a == object || c.b == object) return false;
+    }
+    at += leg;
+  }
+  return true;
+}
+
+TEST(WayOut, NothingAboveGoesStraightUp) {
+  const Scene s = base();
+  const WayOut w = way_out(s, 1, {1, 0});
+  ASSERT_EQ(w.legs.size(), 1u);
+  EXPECT_TRUE(w.legs[0].isApprox(Eigen::Vector3d(0, 0, 0.3)));
+  EXPECT_TRUE(w.above.empty());
+}
+
+// A plank 3 cm above the box: the way out slides level from under it (45° up and out meets the
+// plank), then goes up, and meets nothing.
+TEST(WayOut, UnderAnOverhangItSlidesOutFirst) {
+  Scene s = base();
+  s.objects.push_back(box("plank", {0.2, 0.3, 0.02}, {0.56, 0, 0.90}, true));
+  const WayOut w = way_out(s, 1, {-1, 0});
+  ASSERT_EQ(w.legs.size(), 2u);
+  EXPECT_EQ(w.above, std::vector<int>{2});
+  EXPECT_NEAR(w.legs[0].z(), 0, 1e-9);  // level: 45° up and out meets the plank
+  EXPECT_GE(w.legs[0].head<2>().norm(), 0.03);
+  EXPECT_TRUE(w.legs[1].isApprox(Eigen::Vector3d(0, 0, 0.3)));
+  EXPECT_TRUE(path_is_free(s, 1, w.legs));
+}
+
+// Under a lid wider than the longest way out there is no way; the lid is what is above.
+TEST(WayOut, EnclosedHasNoWayAndNamesWhatIsAbove) {
+  Scene s = base();
+  s.objects.push_back(box("lid", {0.6, 0.6, 0.02}, {0.6, 0, 0.90}));
+  const WayOut w = way_out(s, 1, {1, 0});
+  EXPECT_TRUE(w.legs.empty());
+  EXPECT_EQ(w.above, std::vector<int>{2});
+}
+
+}  // namespace
+}  // namespace pileplan::grounding
