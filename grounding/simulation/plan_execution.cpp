@@ -158,9 +158,9 @@ struct PlanExecutor::Impl {
   // the middle of the pile; nullopt when every way meets another object.
   // Which way the hand can take the object out, away from the middle of the pile, and what is
   // above it (as scene indices).
-  WayOut exit_path(int object) const {
+  WayOut exit_path(int object, int held) const {
     const Scene now_scene = world.current_scene();
-    int index = -1;
+    int index = -1, held_index = -1;
     Eigen::Vector2d middle = Eigen::Vector2d::Zero();
     int movable = 0;
     std::vector<int> scene_index;  // now_scene index -> scene index
@@ -168,6 +168,7 @@ struct PlanExecutor::Impl {
       const Object& o = now_scene.objects[i];
       scene_index.push_back(by_name.at(lower(o.id)));
       if (o.id == obj(object).id) index = static_cast<int>(i);
+      if (held >= 0 && o.id == obj(held).id) held_index = static_cast<int>(i);
       if (o.is_static) continue;
       middle += o.position.head<2>();
       ++movable;
@@ -176,7 +177,7 @@ struct PlanExecutor::Impl {
     middle /= std::max(1, movable);
     WayOutParams wp;
     wp.distance = params.lift_height;
-    WayOut out = way_out(now_scene, index, now(object).position.head<2>() - middle, wp);
+    WayOut out = way_out(now_scene, index, now(object).position.head<2>() - middle, wp, held_index);
     for (int& a : out.above) a = scene_index[static_cast<std::size_t>(a)];
     return out;
   }
@@ -424,7 +425,7 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   // a kinematic body pushed through the pile would fling it.
   std::vector<Eigen::Vector3d> exit;
   if (action == Action::kLift || (action == Action::kPutAway && w.world.present(object))) {
-    WayOut way = w.exit_path(object);
+    WayOut way = w.exit_path(object, securing ? secured : -1);
     if (way.legs.empty()) {
       // What is above must go first: the graph says so from now on.
       std::vector<std::string> ids;

@@ -42,7 +42,7 @@ double bounding_radius(const Object& o) {
 }  // namespace
 
 WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
-               const WayOutParams& params) {
+               const WayOutParams& params, int held) {
   // The moved object and only what its sweep could reach.
   Scene probe;
   const Object& moved = scene.objects[static_cast<std::size_t>(object)];
@@ -82,6 +82,18 @@ WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
   out.above.erase(std::unique(out.above.begin(), out.above.end()), out.above.end());
   if (up_free) {
     out.legs = {up};
+    return out;
+  }
+  // What rests on it would be dragged along a way out from under it.
+  std::vector<int> resting;
+  for (int a : out.above) {
+    if (a == held) continue;
+    Scene pair;
+    pair.objects = {moved, scene.objects[static_cast<std::size_t>(a)]};
+    if (!find_contacts(pair, params.touching).empty()) resting.push_back(a);
+  }
+  if (!resting.empty()) {
+    out.above = resting;
     return out;
   }
   const double start = outward.squaredNorm() > 1e-12 ? std::atan2(outward.y(), outward.x()) : 0.0;

@@ -18,6 +18,9 @@ struct WayOutParams {
   double clearance =
       0.003;  // the object shrunk by this, so that what it touches now is no obstacle
   std::vector<double> out = {0.03, 0.06, 0.1, 0.15, 0.2};  // how far out first, tried in order [m]
+  // What rests on the object is dragged along when it is pulled out from under: an object above
+  // that touches it (within this) blocks every way but up [m].
+  double touching = 0.002;
 };
 
 struct WayOut {
@@ -29,8 +32,11 @@ struct WayOut {
 // The way `object` of `scene` can be carried without meeting another object: straight up
 // `distance`; else out along one of 16 ways (45° up and out, then level, each over eight headings
 // starting from `outward`, in the table plane, e.g. away from the pile's middle) by the shortest
-// of `out` that frees the way up, then up. No legs when every candidate meets something.
+// of `out` that frees the way up, then up. No legs when every candidate meets something, or when
+// an object above touches it (it rests on it, if not only on it) and is not `held` (by the other
+// hand: a safe step pulls an object out from under the one it secures); `above` then lists only
+// those.
 WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
-               const WayOutParams& params = {});
+               const WayOutParams& params = {}, int held = -1);
 
 }  // namespace pileplan::grounding
