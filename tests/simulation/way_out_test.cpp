@@ -72,5 +72,20 @@ TEST(WayOut, EnclosedHasNoWayAndNamesWhatIsAbove) {
   EXPECT_EQ(w.above, std::vector<int>{2});
 }
 
+// A board resting on the box and on a pillar beside it would be dragged along if the box were
+// pulled out from under it: blocked, unless the other hand holds the board.
+TEST(WayOut, WhatRestsOnItBlocksEveryWayButUpUnlessHeld) {
+  Scene s = base();
+  s.objects.push_back(box("pillar", {0.06, 0.06, 0.06}, {0.5, 0, 0.83}));
+  s.objects.push_back(box("board", {0.2, 0.08, 0.02}, {0.55, 0, 0.87}));
+  const WayOut blocked = way_out(s, 1, {1, 0});
+  EXPECT_TRUE(blocked.legs.empty());
+  EXPECT_EQ(blocked.above, std::vector<int>{3});
+  const WayOut secured = way_out(s, 1, {1, 0}, {}, 3);
+  ASSERT_EQ(secured.legs.size(), 2u);
+  EXPECT_NEAR(secured.legs[0].z(), 0, 1e-9);  // slides out from under the held board
+  EXPECT_TRUE(path_is_free(s, 1, secured.legs));
+}
+
 }  // namespace
 }  // namespace pileplan::grounding
