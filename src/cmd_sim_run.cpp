@@ -11,6 +11,7 @@
 #include "pileplan/exit_codes.h"
 #include "pileplan/grounding/closed_loop.h"
 #include "pileplan/grounding/reach_check.h"
+#include "pileplan/grounding/storyboard.h"
 #include "pileplan/planner/pddl.h"
 
 namespace pileplan::cli {
@@ -18,7 +19,7 @@ namespace pileplan::cli {
 namespace {
 
 struct SimRunOptions {
-  std::string scene, plan, domain, goal, format = "text", output;
+  std::string scene, plan, domain, goal, format = "text", output, storyboard;
   RobotOptions robot;
   bool clear = false;
   grounding::SupportParams support;
@@ -59,7 +60,43 @@ int report(const char* command, const grounding::ClosedLoopResult& r, const SimR
   return rc;
 }
 
+// One picture per executed step in --storyboard DIR, from a camera in front of the robot.
+grounding::StepObserver storyboard_observer(const SimRunOptions& o, const grounding::Scene& scene,
+                                            const Eigen::Isometry3d& base) {
+  if (o.storyboard.empty()) return {};
+  grounding::SceneDrawingOptions d;
+  d.robot_base = base;
+  d.labels = true;
+  auto board = std::make_shared<grounding::Storyboard>(scene, o.storyboard, d);
+  auto count = std::make_shared<int>(0);
+  return [board, count](const grounding::LoopStep& ls, const grounding::PlanExecutor&) {
+    const grounding::StepRecord& r = ls.record;
+    grounding::StoryboardStep s;
+    s.summary.step = ++*count;
+    s.summary.action = r.step.action;
+    s.summary.object = r.object;
+    auto hand = [](const std::string& h) -> std::optional<grounding::Hand> {
+      if (h == "left") return grounding::Hand::kLeft;
+      if (h == "right") return grounding::Hand::kRight;
+      return std::nullopt;
+    };
+    s.summary.acting = hand(r.acting_hand);
+    if (r.step.safe) {
+      s.summary.securing = hand(r.step.securing_hand);
+      s.summary.secured = r.step.secured;
+    }
+    s.summary.fallen = r.unintended_falls;
+    s.object = r.object;
+    s.scene_after = r.scene_after;
+    if (s.summary.acting) s.acting_target = r.acting_target;
+    s.securing_target = r.securing_target;
+    board->add(s);
+  };
+}
+
 void add_output_options(CLI::App* sub, SimRunOptions& o) {
+  sub->add_option("--storyboard", o.storyboard,
+                  "write one picture per step here (DIR/step_001.png, ...)");
   sub->add_option("--format", o.format, "report format")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();
@@ -80,7 +117,10 @@ int run_execute(const SimRunOptions& o) {
     reach = std::make_unique<grounding::ReachCheck>(robot->model, robot->config, robot->ik,
                                                     robot->base, params.manipulation);
   }
-  return report("execute", grounding::execute_plan(scene, plan, base, params, reach.get()), o);
+  return report("execute",
+                grounding::execute_plan(scene, plan, base, params, reach.get(),
+                                        storyboard_observer(o, scene, base)),
+                o);
 }
 
 int run_loop(const SimRunOptions& o) {
@@ -98,7 +138,10 @@ int run_loop(const SimRunOptions& o) {
   lo.max_steps = o.max_steps;
   if (o.time_limit > 0) lo.time_limit_seconds = o.time_limit;
   if (o.search_time_limit > 0) lo.search.time_limit_seconds = o.search_time_limit;
-  return report("run", grounding::run_closed_loop(domain, scene, robot.model, robot.config, lo), o);
+  return report("run",
+                grounding::run_closed_loop(domain, scene, robot.model, robot.config, lo,
+                                           storyboard_observer(o, scene, robot.base)),
+                o);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@ add_library(pileplan_drawing
   scene_painter.cpp
   png_output.cpp
   step_title.cpp
+  storyboard.cpp
 )
 add_library(pileplan::drawing ALIAS pileplan_drawing)
 set_target_properties(pileplan_drawing PROPERTIES EXPORT_NAME drawing)

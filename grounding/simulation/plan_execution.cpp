@@ -158,9 +158,10 @@ struct PlanExecutor::Impl {
   // the middle of the pile; nullopt when every way meets another object.
   // Which way the hand can take the object out, away from the middle of the pile, and what is
   // above it (as scene indices).
-  WayOut exit_path(int object, int held) const {
+  WayOut exit_path(int object, const std::vector<int>& held) const {
     const Scene now_scene = world.current_scene();
-    int index = -1, held_index = -1;
+    int index = -1;
+    std::vector<int> held_index;
     Eigen::Vector2d middle = Eigen::Vector2d::Zero();
     int movable = 0;
     std::vector<int> scene_index;  // now_scene index -> scene index
@@ -168,7 +169,8 @@ struct PlanExecutor::Impl {
       const Object& o = now_scene.objects[i];
       scene_index.push_back(by_name.at(lower(o.id)));
       if (o.id == obj(object).id) index = static_cast<int>(i);
-      if (held >= 0 && o.id == obj(held).id) held_index = static_cast<int>(i);
+      for (int h : held)
+        if (o.id == obj(h).id) held_index.push_back(static_cast<int>(i));
       if (o.is_static) continue;
       middle += o.position.head<2>();
       ++movable;
@@ -418,6 +420,10 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   std::vector<std::optional<Pose>> before(w.scene.objects.size());
   for (std::size_t i = 0; i < before.size(); ++i)
     if (w.world.present(static_cast<int>(i))) before[i] = w.world.pose(static_cast<int>(i));
+  std::vector<char> held_before(w.scene.objects.size(), 0);
+  for (Hand h : {Hand::kLeft, Hand::kRight})
+    if (w.state(h).object >= 0 && w.state(h).caught)
+      held_before[static_cast<std::size_t>(w.state(h).object)] = 1;
   std::optional<SupportGraph> graph_before;
   if (securing) graph_before = support_graph();
 
@@ -425,7 +431,13 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   // a kinematic body pushed through the pile would fling it.
   std::vector<Eigen::Vector3d> exit;
   if (action == Action::kLift || (action == Action::kPutAway && w.world.present(object))) {
-    WayOut way = w.exit_path(object, securing ? secured : -1);
+    // Held objects stay put when it is pulled out from under them: the secured one, and what a
+    // hand caught earlier.
+    std::vector<int> held;
+    if (securing) held.push_back(secured);
+    for (Hand h : {Hand::kLeft, Hand::kRight})
+      if (w.state(h).object >= 0 && w.state(h).caught) held.push_back(w.state(h).object);
+    WayOut way = w.exit_path(object, held);
     if (way.legs.empty()) {
       // What is above must go first: the graph says so from now on.
       std::vector<std::string> ids;
@@ -519,7 +531,8 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
     m.displacement = displacement(w.scene.objects[i], *before[i], w.world.pose(k));
     m.lost = lost;
     if (!m.lost && !w.params.motion.exceeded(m.displacement)) continue;
-    m.unintended = k != object && k != secured;
+    // What a hand holds (caught while securing it) moves with the hand, not by falling.
+    m.unintended = k != object && k != secured && !held_before[i];
     if (m.unintended) {
       rec.unintended_falls.push_back(m.id);
       if (w.fallen_set.insert(m.id).second) w.fallen.push_back(m.id);

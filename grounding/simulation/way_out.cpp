@@ -42,7 +42,7 @@ double bounding_radius(const Object& o) {
 }  // namespace
 
 WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
-               const WayOutParams& params, int held) {
+               const WayOutParams& params, const std::vector<int>& held) {
   // The moved object and only what its sweep could reach.
   Scene probe;
   const Object& moved = scene.objects[static_cast<std::size_t>(object)];
@@ -87,7 +87,7 @@ WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
   // What rests on it would be dragged along a way out from under it.
   std::vector<int> resting;
   for (int a : out.above) {
-    if (a == held) continue;
+    if (std::find(held.begin(), held.end(), a) != held.end()) continue;
     Scene pair;
     pair.objects = {moved, scene.objects[static_cast<std::size_t>(a)]};
     if (!find_contacts(pair, params.touching).empty()) resting.push_back(a);

@@ -1,9 +1,13 @@
 // pileplan sim execute, sim run and sim bench from the command line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "../common/run_cli.h"
 #include "../common/test_paths.h"
@@ -74,6 +78,30 @@ TEST(SimCli, RunClearsAPileAndIsDeterministic) {
   EXPECT_TRUE(j["fallen"].empty());
   const auto b = run_cli(args, "sim_run_b");
   EXPECT_EQ(a.out, b.out);
+}
+
+// --storyboard DIR: one picture per step, named in step order.
+TEST(SimCli, RunWritesAStoryboardPagePerStep) {
+  const std::string dir = ::testing::TempDir() + "sim_run_storyboard";
+  std::filesystem::remove_all(dir);
+  const auto r = run_cli("sim run --scene " + scene("fig3b_top_down") + kRobot + kDomain +
+                             " --clear --format json --storyboard " + dir,
+                         "sim_run_storyboard");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto steps = nlohmann::json::parse(r.out)["steps"].size();
+  std::vector<std::string> pages;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    pages.push_back(e.path().filename().string());
+  std::sort(pages.begin(), pages.end());
+  ASSERT_EQ(pages.size(), steps);
+  EXPECT_EQ(pages.front(), "step_001.png");
+  char last[32];
+  std::snprintf(last, sizeof last, "step_%03zu.png", steps);
+  EXPECT_EQ(pages.back(), last);
+  std::ifstream png(dir + "/step_001.png", std::ios::binary);
+  char magic[4] = {};
+  png.read(magic, 4);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
 }
 
 TEST(SimCli, AGoalOverSceneIds) {

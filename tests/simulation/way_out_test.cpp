@@ -81,7 +81,7 @@ TEST(WayOut, WhatRestsOnItBlocksEveryWayButUpUnlessHeld) {
   const WayOut blocked = way_out(s, 1, {1, 0});
   EXPECT_TRUE(blocked.legs.empty());
   EXPECT_EQ(blocked.above, std::vector<int>{3});
-  const WayOut secured = way_out(s, 1, {1, 0}, {}, 3);
+  const WayOut secured = way_out(s, 1, {1, 0}, {}, {3});
   ASSERT_EQ(secured.legs.size(), 2u);
   EXPECT_NEAR(secured.legs[0].z(), 0, 1e-9);  // slides out from under the held board
   EXPECT_TRUE(path_is_free(s, 1, secured.legs));

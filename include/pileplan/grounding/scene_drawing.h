@@ -68,12 +68,6 @@ struct SceneDrawingOptions {
 // 16..8192 px, an index out of range, an invalid camera or a camera inside an object.
 DrawingCamera picture_camera(const Scene& scene, const SceneDrawingOptions& options);
 
-// The camera the picture uses: options.camera, or the default view of the scene and the hand
-// markers. Storyboards take it once from their first step and pass it to every step, so that
-// the view stays put while objects leave. Throws pileplan::Error for a size outside
-// 16..8192 px, an index out of range, an invalid camera or a camera inside an object.
-DrawingCamera picture_camera(const Scene& scene, const SceneDrawingOptions& options);
-
 // The picture as PNG bytes. Deterministic: the same input gives the same bytes. Throws
 // pileplan::Error as picture_camera() does.
 std::vector<std::uint8_t> render_scene_png(const Scene& scene, const SceneDrawingOptions& options);

@@ -33,10 +33,9 @@ struct WayOut {
 // `distance`; else out along one of 16 ways (45° up and out, then level, each over eight headings
 // starting from `outward`, in the table plane, e.g. away from the pile's middle) by the shortest
 // of `out` that frees the way up, then up. No legs when every candidate meets something, or when
-// an object above touches it (it rests on it, if not only on it) and is not `held` (by the other
-// hand: a safe step pulls an object out from under the one it secures); `above` then lists only
-// those.
+// an object above touches it (it rests on it, if not only on it) and is not `held` (by a hand: a
+// safe step pulls an object out from under the one it secures); `above` then lists only those.
 WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
-               const WayOutParams& params = {}, int held = -1);
+               const WayOutParams& params = {}, const std::vector<int>& held = {});
 
 }  // namespace pileplan::grounding
