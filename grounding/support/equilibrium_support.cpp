@@ -435,6 +435,24 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
     }
     out.graph.add_edge(edge);
   }
+  // An object that cannot be at rest in the analysis (it may be moving, or rest on what the
+  // shapes do not show) still lies on what is below it: uncertain support from each, so that a
+  // plan secures it rather than finds no supporter at all.
+  for (int y : out.unstable) {
+    if (!out.graph.supporters(y).empty()) continue;
+    for (const ContactPatch& p : out.patches) {
+      if (p.a != y && p.b != y) continue;
+      const int x = p.a == y ? p.b : p.a;
+      const double up_into_y = p.a == y ? -p.normal.z() : p.normal.z();
+      if (up_into_y <= 0.1 || out.graph.has_edge(x, y)) continue;
+      SupportEdge edge{x, y, SupportLabel::kUncertain, {}};
+      edge.reason = names[static_cast<std::size_t>(y)] +
+                    " cannot be at rest in the analysis (nominal case); it lies on " +
+                    names[static_cast<std::size_t>(x)];
+      out.reasons.push_back({{x, y}, edge.reason});
+      out.graph.add_edge(edge);
+    }
+  }
   std::sort(out.reasons.begin(), out.reasons.end());
   return out;
 }

@@ -501,3 +501,21 @@ TEST(EquilibriumSupport, ShortcutsGiveThePlainRemovalTestsAnswer) {
     EXPECT_GE(relation.size(), 4u) << "seed " << seed;  // the piles have stacks to fall
   }
 }
+
+// A box tipping over one edge of the pedestal it stands on cannot be at rest; it still lies on
+// the pedestal, which then supports it uncertainly (with the reason), so that a plan has a
+// supporter for it. A floating box gets nothing.
+TEST(EquilibriumSupport, AnObjectThatCannotRestLiesUncertainlyOnWhatIsBelowIt) {
+  Scene s;
+  Object tipping = box("tipping", {0.1, 0.1, 0.1}, {0, 0, 0}, about_x(30));
+  set_on_table(tipping);
+  tipping.position.z() += 0.1;  // on the pedestal's top
+  s.objects = {table(), box("pedestal", {0.1, 0.1, 0.1}, {0, 0, kTop + 0.05}), tipping,
+               box("floating", {0.05, 0.05, 0.05}, {0.4, 0.3, kTop + 0.2})};
+  const EquilibriumSupport r = equilibrium_support(s);
+  EXPECT_EQ(r.unstable, (std::vector<int>{2, 3}));
+  ASSERT_TRUE(has(r.graph, "pedestal", "tipping"));
+  EXPECT_EQ(label(r.graph, "pedestal", "tipping"), SupportLabel::kUncertain);
+  EXPECT_NE(r.graph.edge(1, 2)->reason.find("cannot be at rest"), std::string::npos);
+  EXPECT_TRUE(r.graph.supporters(3).empty());
+}
