@@ -153,8 +153,9 @@ TEST(EvalCli, TableCoversEveryStrategyAndScene) {
   EXPECT_EQ(j["strategies"].size(), 7u);
   EXPECT_DOUBLE_EQ(j["strategies"]["a10N+UD"]["mean_recall"], 1.0);
   // This A cannot rest at all (its centre 15 cm beyond C, B pressing its far end down): eq
-  // reports no support for it, where the rules read some from the geometry.
-  EXPECT_DOUBLE_EQ(j["strategies"]["eq"]["mean_recall"], 0.5);
+  // finds no support that holds it, only the uncertain one of what it lies on (C -> A), where
+  // the rules read more from the geometry.
+  EXPECT_DOUBLE_EQ(j["strategies"]["eq"]["mean_recall"], 4.0 / 6.0);
   EXPECT_DOUBLE_EQ(j["strategies"]["a10N"]["mean_recall"], 5.0 / 6.0);
   const auto text = run_cli("eval --table " + dir, "eval_table_text");
   EXPECT_NE(text.out.find("a10N+UD"), std::string::npos);
