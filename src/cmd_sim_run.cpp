@@ -86,6 +86,7 @@ grounding::StepObserver storyboard_observer(const SimRunOptions& o, const ground
       s.summary.secured = r.step.secured;
     }
     s.summary.fallen = r.unintended_falls;
+    if (ls.replan.rfind("blocked", 0) == 0) s.summary.note = ls.replan;  // nothing moved
     s.object = r.object;
     s.scene_after = r.scene_after;
     if (s.summary.acting) s.acting_target = r.acting_target;

@@ -16,6 +16,7 @@ std::string step_title(const StepSummary& s) {
     for (std::size_t i = 0; i < s.fallen.size(); ++i) t += (i ? ", " : "") + s.fallen[i];
     t += " fell";
   }
+  if (!s.note.empty()) t += " \u2014 " + s.note;
   return t;
 }
 

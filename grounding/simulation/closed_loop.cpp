@@ -262,7 +262,7 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
       blocked = true;
       ls.record.step = step;
       ls.record.object = step.arguments.empty() ? "" : step.arguments.front();
-      ls.record.scene_after = x.planning_scene();
+      ls.record.scene_after = x.world().current_scene();
       std::string ids;
       for (const auto& id : f.blockers()) ids += (ids.empty() ? "" : ", ") + id;
       ls.replan = "blocked: " + ids + " above " + ls.record.object;

@@ -349,6 +349,8 @@ TEST(SceneDrawing, StepTitles) {
   plain.object = "cup";
   plain.acting = pg::Hand::kLeft;
   EXPECT_EQ(pg::step_title(plain), "step 1: push cup (left)");
+  plain.note = "blocked: box_12 above cup";
+  EXPECT_EQ(pg::step_title(plain), "step 1: push cup (left) \u2014 blocked: box_12 above cup");
 }
 
 // Storyboard pictures as plan execution draws them, written to the test directory for a person
@@ -394,8 +396,8 @@ TEST(SceneDrawing, StoryboardSteps) {
                {pg::Hand::kLeft, pg::HandRole::kSecuring, secure}};
     s.objects[fell].orientation = Eigen::Quaterniond(k.fell_turn);
     s.objects[fell].position = k.fell_at;
-    const pg::StepSummary st{1,         "lift",  k.target, pg::Hand::kRight, pg::Hand::kLeft,
-                             k.secured, {k.fell}};
+    const pg::StepSummary st{1,         "lift",   k.target, pg::Hand::kRight, pg::Hand::kLeft,
+                             k.secured, {k.fell}, ""};
     o.title = pg::step_title(st);
     const std::string path = ::testing::TempDir() + k.picture;
     pg::write_scene_png(s, o, path);

@@ -29,7 +29,7 @@ TEST(Storyboard, PagesShowWhatLeftAndWhatFellFromOneView) {
   pg::Storyboard board(s, dir);
 
   pg::StoryboardStep one;
-  one.summary = {1, "lift", "box_c", pg::Hand::kLeft, std::nullopt, "", {}};
+  one.summary = {1, "lift", "box_c", pg::Hand::kLeft, std::nullopt, "", {}, ""};
   one.object = "box_c";
   one.scene_after = without(s, "box_c");
   one.acting_target = pg::target_pose(s.objects[s.find("box_c")], pg::Approach::kFromAbove,
@@ -44,7 +44,7 @@ TEST(Storyboard, PagesShowWhatLeftAndWhatFellFromOneView) {
   EXPECT_EQ(std::filesystem::path(p1).filename(), "step_001.png");
 
   pg::StoryboardStep two;
-  two.summary = {2, "lift", "box_b", pg::Hand::kLeft, std::nullopt, "", {"box_a"}};
+  two.summary = {2, "lift", "box_b", pg::Hand::kLeft, std::nullopt, "", {"box_a"}, ""};
   two.object = "box_b";
   two.scene_after = without(one.scene_after, "box_b");
   two.scene_after.objects[static_cast<std::size_t>(two.scene_after.find("box_a"))].position.x() +=

@@ -87,6 +87,7 @@ struct StepSummary {
   std::optional<Hand> securing;  // safe steps
   std::string secured;
   std::vector<std::string> fallen;
+  std::string note;  // appended after a dash, e.g. "blocked: box_12 above cyl_5"
 };
 std::string step_title(const StepSummary& step);
 
