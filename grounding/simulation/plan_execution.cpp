@@ -439,19 +439,24 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
       if (w.state(h).object >= 0 && w.state(h).caught) held.push_back(w.state(h).object);
     WayOut way = w.exit_path(object, held);
     if (way.legs.empty()) {
-      // What is above must go first: the graph says so from now on.
+      // What is above must go first: the graph says so from now on. A static object above
+      // never goes: then the step cannot be executed at all.
       std::vector<std::string> ids;
       std::string list;
+      bool movable_above = false;
       for (int a : way.above) {
+        list += (list.empty() ? "" : ", ") + w.obj(a).id;
+        if (w.obj(a).is_static) continue;
+        movable_above = true;
         w.blocked.insert({object, a});
         ids.push_back(w.obj(a).id);
-        list += (list.empty() ? "" : ", ") + w.obj(a).id;
       }
-      throw StepFailure(StepFailure::Kind::kBlocked,
-                        name + ": " + w.obj(object).id +
-                            " cannot be taken out: every way up or out of the pile meets " +
-                            "another object" + (list.empty() ? "" : " (above it: " + list + ")"),
-                        ids);
+      throw StepFailure(
+          movable_above ? StepFailure::Kind::kBlocked : StepFailure::Kind::kNotExecutable,
+          name + ": " + w.obj(object).id +
+              " cannot be taken out: every way up or out of the pile meets " + "another object" +
+              (list.empty() ? "" : " (above it: " + list + ")"),
+          ids);
     }
     exit = std::move(way.legs);
   }

@@ -230,3 +230,24 @@ TEST(PlanExecution, AnObjectThatCannotBeTakenOutIsRefusedAndWhatIsAboveGoesFirst
 
 }  // namespace
 }  // namespace pileplan::grounding
+
+namespace pileplan::grounding {
+namespace {
+
+// Under a static shelf nothing can make way: the step cannot be executed (not a replan).
+TEST(PlanExecution, AnObjectUnderAStaticShelfCannotBeTakenOut) {
+  Scene s = box_under_lid();
+  s.objects.back().is_static = true;  // the lid is a shelf now
+  PlanExecutor x(s, Eigen::Isometry3d::Identity());
+  try {
+    x.execute(lift("low", "table", "left"), "step 1");
+    FAIL() << "lifted a box from under a shelf";
+  } catch (const StepFailure& f) {
+    EXPECT_EQ(f.kind(), StepFailure::Kind::kNotExecutable);
+    EXPECT_TRUE(f.blockers().empty());
+    EXPECT_NE(std::string(f.what()).find("above it: lid"), std::string::npos) << f.what();
+  }
+}
+
+}  // namespace
+}  // namespace pileplan::grounding

@@ -99,7 +99,8 @@ struct StepRecord {
 // busy, the robot cannot reach): not bad input, the world disagrees with the plan.
 class StepFailure : public std::runtime_error {
  public:
-  // kBlocked: the object cannot be taken out, `blockers` are in every way (nothing moved).
+  // kBlocked: the object cannot be taken out, the movable `blockers` above it are in the way
+  // (nothing moved); with only static objects in the way the step is kNotExecutable.
   enum class Kind { kNotExecutable, kUnreachable, kBlocked };
   StepFailure(Kind kind, const std::string& what, std::vector<std::string> blockers = {})
       : std::runtime_error(what), kind_(kind), blockers_(std::move(blockers)) {}
