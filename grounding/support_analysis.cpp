@@ -91,13 +91,14 @@ void detect_uncertain_support(const Scene& scene, const SupportParams& params,
 SupportResult analyse_support(const Scene& scene, const SupportParams& params) {
   params.validate();
   validate_scene(scene);  // FCL and CGAL misbehave far outside a scene's numeric range
-  SupportResult result{SupportGraph(ids(scene)), {}};
+  SupportResult result{SupportGraph(ids(scene)), {}, {}};
   if (params.strategy == SupportStrategy::kEquilibrium) {
     EquilibriumSupportParams ep = params.equilibrium;
     ep.patches.margin = params.contact_margin;
     ep.patches.broad_phase = params.use_broad_phase;
     EquilibriumSupport eq = equilibrium_support(scene, ep);
     result.graph = std::move(eq.graph);
+    result.unstable = eq.unstable;
     for (const ContactPatch& p : eq.patches) {
       ContactPair pair{p.a, p.b, p.points, Eigen::Vector3d::Zero(), p.normal, 90};
       for (const auto& q : p.points) pair.plane_point += q / static_cast<double>(p.points.size());

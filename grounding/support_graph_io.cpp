@@ -15,7 +15,8 @@
 
 namespace pileplan::grounding {
 
-std::string support_graph_to_json(const SupportGraph& g, const SupportParams* params) {
+std::string support_graph_to_json(const SupportGraph& g, const SupportParams* params,
+                                  const std::vector<std::string>* unstable) {
   nlohmann::ordered_json doc;
   doc["objects"] = nlohmann::ordered_json::array();
   for (int v = 0; v < g.num_vertices(); ++v) doc["objects"].push_back(g.name(v));
@@ -35,6 +36,7 @@ std::string support_graph_to_json(const SupportGraph& g, const SupportParams* pa
     if (!e.reason.empty()) j["reason"] = e.reason;
     doc["edges"].push_back(std::move(j));
   }
+  if (unstable) doc["unstable"] = *unstable;
   return doc.dump(2) + "\n";
 }
 
@@ -42,7 +44,7 @@ SupportGraph parse_support_graph_json(const std::string& json_text, const std::s
   JsonReader r{source};
   const auto doc = r.parse(json_text);
   r.require_object(doc, "(document)");
-  r.allow_keys(doc, "(document)", {"objects", "parameters", "edges"});
+  r.allow_keys(doc, "(document)", {"objects", "parameters", "edges", "unstable"});
   SupportGraph g;
   const auto& objs = r.at(doc, "objects", "(document)");
   if (!objs.is_array()) r.fail("objects", "must be an array of ids");

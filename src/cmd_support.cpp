@@ -28,13 +28,21 @@ void register_support(CLI::App& app, CommandTable& table) {
     const Scene scene = load_scene(o->scene);
     const SupportResult r = analyse_support(scene, o->params);
     std::string text;
-    if (o->format == "json")
-      text = support_graph_to_json(r.graph, &o->params);
-    else if (o->format == "dot")
+    std::vector<std::string> unstable;
+    for (int i : r.unstable) unstable.push_back(scene.objects[static_cast<std::size_t>(i)].id);
+    const bool eq = o->params.strategy == SupportStrategy::kEquilibrium;
+    if (o->format == "json") {
+      text = support_graph_to_json(r.graph, &o->params, eq ? &unstable : nullptr);
+    } else if (o->format == "dot") {
       text = support_graph_to_dot(r.graph);
-    else if (o->format == "text")
+    } else if (o->format == "text") {
       text = support_graph_to_text(r.graph);
-    else {
+      if (!unstable.empty()) {
+        text += "cannot be at rest in the analysis:";
+        for (const auto& id : unstable) text += " " + id;
+        text += "\n";
+      }
+    } else {
       try {
         text = render_svg(support_graph_to_dot(r.graph));
       } catch (const ToolMissingError& e) {

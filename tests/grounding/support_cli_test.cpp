@@ -203,6 +203,25 @@ TEST(SupportCli, EquilibriumStrategyGivesReasons) {
   EXPECT_NE(bad.err.find("friction-high"), std::string::npos) << bad.err;
 }
 
+// eq names what cannot be at rest (this A: its centre 15 cm beyond C) in JSON and text; the
+// JSON still reads back as a graph. The rules have no such notion: no key.
+TEST(SupportCli, EquilibriumNamesObjectsThatCannotRest) {
+  const auto scene = write_temp("fig3b_unstable.json", kFig3b);
+  const auto j = run_cli("support " + scene + " --strategy eq --format json", "support_unstable");
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  const auto doc = nlohmann::json::parse(j.out);
+  EXPECT_EQ(doc["unstable"], nlohmann::json::array({"A"}));
+  const auto graph = write_temp("fig3b_unstable_graph.json", j.out);
+  EXPECT_EQ(run_cli("correct " + graph + " --target C --secured A --hand left --no-fall",
+                    "support_unstable_read")
+                .exit_code,
+            0);
+  const auto t = run_cli("support " + scene + " --strategy eq", "support_unstable_text");
+  EXPECT_NE(t.out.find("cannot be at rest in the analysis: A\n"), std::string::npos) << t.out;
+  const auto rules = run_cli("support " + scene + " --format json", "support_rules");
+  EXPECT_FALSE(nlohmann::json::parse(rules.out).contains("unstable"));
+}
+
 // a10n: a lying cylinder in the middle of the table rests on it (FCL's cylinder-box normal
 // pointed sideways there, and the edge was lost).
 TEST(SupportCli, LyingCylinderRestsOnTheTableUnderA10n) {

@@ -53,6 +53,9 @@ struct ContactPair {
 struct SupportResult {
   SupportGraph graph;                 // vertices in scene order, named by object id
   std::vector<ContactPair> contacts;  // sorted by (a, b)
+  // eq only: objects that cannot be at rest even with the whole pile there (nominal case),
+  // sorted scene indices; a badly perceived scene, or an object that is moving.
+  std::vector<int> unstable;
 };
 
 SupportResult analyse_support(const Scene& scene, const SupportParams& params = {});

@@ -11,7 +11,9 @@ namespace pileplan::grounding {
 
 // {"objects": [ids], "parameters": {...}, "edges": [{"from", "to", "label", "support_ratio"?}]}
 // where `from` supports `to`. `params` may be null (then no "parameters").
-std::string support_graph_to_json(const SupportGraph& graph, const SupportParams* params = nullptr);
+// With `unstable` (eq's objects that cannot be at rest, as ids), an "unstable" array too.
+std::string support_graph_to_json(const SupportGraph& graph, const SupportParams* params = nullptr,
+                                  const std::vector<std::string>* unstable = nullptr);
 
 // Reads the JSON written by support_graph_to_json ("parameters" is ignored). Throws
 // pileplan::Error naming the file and field.
