@@ -70,19 +70,51 @@ bool broad_phase_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, 
   return false;  // false: keep going
 }
 
+std::unique_ptr<fcl::CollisionObjectd> collision_object(const Object& o, double margin) {
+  fcl::Transform3d tf = fcl::Transform3d::Identity();
+  tf.linear() = o.orientation.toRotationMatrix();
+  tf.translation() = o.position;
+  auto obj = std::make_unique<fcl::CollisionObjectd>(inflated_geometry(o, margin), tf);
+  obj->computeAABB();
+  return obj;
+}
+
 }  // namespace
+
+struct IntersectionTest::Impl {
+  double margin = 0;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> others;
+};
+
+IntersectionTest::IntersectionTest(const std::vector<Object>& others, double margin)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->margin = margin;
+  for (const Object& o : others) impl_->others.push_back(collision_object(o, margin));
+}
+
+IntersectionTest::~IntersectionTest() = default;
+
+std::vector<int> IntersectionTest::hits(const Object& moving, bool first_only) const {
+  const auto m = collision_object(moving, impl_->margin);
+  std::vector<int> out;
+  const fcl::CollisionRequestd request(1, false);
+  for (std::size_t i = 0; i < impl_->others.size(); ++i) {
+    const fcl::CollisionObjectd& o = *impl_->others[i];
+    if (!m->getAABB().overlap(o.getAABB())) continue;
+    fcl::CollisionResultd result;
+    if (fcl::collide(m.get(), &o, request, result) == 0) continue;
+    out.push_back(static_cast<int>(i));
+    if (first_only) break;
+  }
+  return out;
+}
 
 std::vector<ObjectContacts> find_contacts(const Scene& scene, double margin, bool broad_phase) {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
   objects.reserve(scene.objects.size());
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const Object& o = scene.objects[i];
-    fcl::Transform3d tf = fcl::Transform3d::Identity();
-    tf.linear() = o.orientation.toRotationMatrix();
-    tf.translation() = o.position;
-    auto obj = std::make_unique<fcl::CollisionObjectd>(inflated_geometry(o, margin), tf);
+    auto obj = collision_object(scene.objects[i], margin);
     obj->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
-    obj->computeAABB();
     objects.push_back(std::move(obj));
   }
   std::vector<ObjectContacts> out;

@@ -43,20 +43,21 @@ double bounding_radius(const Object& o) {
 
 WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
                const WayOutParams& params, const std::vector<int>& held) {
-  // The moved object and only what its sweep could reach.
-  Scene probe;
+  // The obstacles: only what the sweep could reach.
   const Object& moved = scene.objects[static_cast<std::size_t>(object)];
-  probe.objects.push_back(shrunk(moved, params.clearance));
-  std::vector<int> index_of{object};  // probe index -> scene index
   double longest_out = 0;
   for (double o : params.out) longest_out = std::max(longest_out, o);
   const double reach = params.distance + longest_out + bounding_radius(moved);
+  std::vector<Object> near;
+  std::vector<int> index_of;  // obstacle -> scene index
   for (std::size_t i = 0; i < scene.objects.size(); ++i)
     if (static_cast<int>(i) != object && (scene.objects[i].position - moved.position).norm() <
                                              reach + bounding_radius(scene.objects[i])) {
-      probe.objects.push_back(scene.objects[i]);
+      near.push_back(scene.objects[i]);
       index_of.push_back(static_cast<int>(i));
     }
+  const IntersectionTest obstacles(near, 0.0);
+  Object probe = shrunk(moved, params.clearance);
 
   // Whether the straight leg from `from` by `offset` meets nothing; with `met`, every object it
   // meets (the whole leg is tested), else it stops at the first.
@@ -65,13 +66,12 @@ WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
     const int n = std::max(1, static_cast<int>(std::ceil(offset.norm() / params.sample)));
     bool free = true;
     for (int k = 1; k <= n; ++k) {
-      probe.objects[0].position = from + offset * (static_cast<double>(k) / n);
-      for (const ObjectContacts& c : find_contacts(probe, 0.0)) {
-        if (c.a != 0) continue;
-        if (!met) return false;
-        free = false;
-        met->push_back(index_of[static_cast<std::size_t>(c.b)]);
-      }
+      probe.position = from + offset * (static_cast<double>(k) / n);
+      const std::vector<int> hit = obstacles.hits(probe, met == nullptr);
+      if (hit.empty()) continue;
+      if (!met) return false;
+      free = false;
+      for (int h : hit) met->push_back(index_of[static_cast<std::size_t>(h)]);
     }
     return free;
   };
@@ -88,9 +88,10 @@ WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
   std::vector<int> resting;
   for (int a : out.above) {
     if (std::find(held.begin(), held.end(), a) != held.end()) continue;
-    Scene pair;
-    pair.objects = {moved, scene.objects[static_cast<std::size_t>(a)]};
-    if (!find_contacts(pair, params.touching).empty()) resting.push_back(a);
+    if (!IntersectionTest({scene.objects[static_cast<std::size_t>(a)]}, params.touching)
+             .hits(moved, true)
+             .empty())
+      resting.push_back(a);
   }
   if (!resting.empty()) {
     out.above = resting;
