@@ -52,11 +52,7 @@ std::string Storyboard::add(const StoryboardStep& step) {
   Scene drawn;
   SceneDrawingOptions o = page_options(step, drawn);
   // The view of the first page, kept: the camera does not follow objects as they leave.
-  if (!options_.camera) {
-    SceneDrawingOptions fo = o;
-    fo.hidden.clear();
-    options_.camera = picture_camera(initial_, fo);
-  }
+  if (!options_.camera) options_.camera = picture_camera(initial_, o);
   o.camera = options_.camera;
   char name[32];
   std::snprintf(name, sizeof name, "step_%03d.png", ++pages_);

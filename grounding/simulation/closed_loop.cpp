@@ -261,7 +261,7 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
       // Nothing moved; what is above the object goes first (the executor's graph says so now).
       blocked = true;
       ls.record.step = step;
-      ls.record.object = step.arguments.empty() ? "" : step.arguments.front();
+      ls.record.object = f.object();
       ls.record.scene_after = x.world().current_scene();
       std::string ids;
       for (const auto& id : f.blockers()) ids += (ids.empty() ? "" : ", ") + id;

@@ -154,8 +154,6 @@ struct PlanExecutor::Impl {
       step(monitored, trace);
     }
   }
-  // Which way the hand can take the object out: up, or up and out, or sliding out, away from
-  // the middle of the pile; nullopt when every way meets another object.
   // Which way the hand can take the object out, away from the middle of the pile, and what is
   // above it (as scene indices).
   WayOut exit_path(int object, const std::vector<int>& held) const {
@@ -454,9 +452,9 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
       throw StepFailure(
           movable_above ? StepFailure::Kind::kBlocked : StepFailure::Kind::kNotExecutable,
           name + ": " + w.obj(object).id +
-              " cannot be taken out: every way up or out of the pile meets " + "another object" +
+              " cannot be taken out: every way up or out of the pile meets another object" +
               (list.empty() ? "" : " (above it: " + list + ")"),
-          ids);
+          ids, w.obj(object).id);
     }
     exit = std::move(way.legs);
   }

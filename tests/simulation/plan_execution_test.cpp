@@ -212,6 +212,7 @@ TEST(PlanExecution, AnObjectThatCannotBeTakenOutIsRefusedAndWhatIsAboveGoesFirst
   } catch (const StepFailure& f) {
     EXPECT_EQ(f.kind(), StepFailure::Kind::kBlocked);
     EXPECT_EQ(f.blockers(), std::vector<std::string>{"lid"});
+    EXPECT_EQ(f.object(), "low");
     EXPECT_NE(std::string(f.what()).find("low cannot be taken out"), std::string::npos);
   }
   const Scene after = x.world().current_scene();

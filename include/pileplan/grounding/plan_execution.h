@@ -102,14 +102,20 @@ class StepFailure : public std::runtime_error {
   // kBlocked: the object cannot be taken out, the movable `blockers` above it are in the way
   // (nothing moved); with only static objects in the way the step is kNotExecutable.
   enum class Kind { kNotExecutable, kUnreachable, kBlocked };
-  StepFailure(Kind kind, const std::string& what, std::vector<std::string> blockers = {})
-      : std::runtime_error(what), kind_(kind), blockers_(std::move(blockers)) {}
+  StepFailure(Kind kind, const std::string& what, std::vector<std::string> blockers = {},
+              std::string object = {})
+      : std::runtime_error(what),
+        kind_(kind),
+        blockers_(std::move(blockers)),
+        object_(std::move(object)) {}
   Kind kind() const noexcept { return kind_; }
   const std::vector<std::string>& blockers() const noexcept { return blockers_; }
+  const std::string& object() const noexcept { return object_; }  // kBlocked: what was stuck
 
  private:
   Kind kind_;
   std::vector<std::string> blockers_;
+  std::string object_;
 };
 
 class PlanExecutor {
