@@ -16,6 +16,9 @@ option(PILEPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PILEPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PILEPLAN_WERROR "Treat warnings as errors" OFF)
 option(PILEPLAN_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; ASan+UBSan everywhere)" OFF)
+# The Python package (python/): on by default where pybind11 is found. Not in sanitizer and
+# fuzz builds, whose runtime a plain python3 does not load.
+option(PILEPLAN_PYTHON "Build the Python bindings (pybind11)" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -45,9 +48,18 @@ find_package(Threads REQUIRED)
 
 include(GNUInstallDirs)
 
+include(cmake/PileplanPython.cmake)
+if(PILEPLAN_PYTHON_ENABLED)
+  # The extension module is a shared object: the static libraries it links go in it.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 add_subdirectory(planner)
 add_subdirectory(grounding)
 add_subdirectory(src)
+if(PILEPLAN_PYTHON_ENABLED)
+  add_subdirectory(python)
+endif()
 
 if(PILEPLAN_BUILD_TESTS)
   enable_testing()

@@ -8,6 +8,7 @@ PILEPLAN_APT_PACKAGES=(
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev liburdfdom-dev liborocos-kdl-dev libpcl-dev libpng-dev libbullet-dev libcairo2-dev coinor-libclp-dev
   graphviz clang libclang-rt-14-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 
 # pileplan_run_logged LOG DESCRIPTION COMMAND...: one line, the command's output in LOG.

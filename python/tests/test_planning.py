@@ -1,0 +1,110 @@
+import json
+import subprocess
+
+import pytest
+
+import pileplan
+from conftest import BLOCKS, DOMAIN, FIG1, ROBOT
+
+BLOCKS_DOMAIN = BLOCKS / "domain.pddl"
+PROBLEM = BLOCKS / "probBLOCKS-4-0.pddl"
+
+TINY_DOMAIN = """(define (domain switch)
+  (:predicates (on) (off))
+  (:action turn-on :parameters () :precondition (off) :effect (and (on) (not (off)))))"""
+TINY_PROBLEM = "(define (problem p) (:domain switch) (:init (off)) (:goal (on)))"
+
+
+def test_plan_blocks_from_files():
+    p = pileplan.plan(str(BLOCKS_DOMAIN), str(PROBLEM))
+    assert p.solved and p.status == "solved"
+    assert p.steps and all(s.startswith("(") for s in p.steps)
+    assert p.cost == len(p.steps)
+    assert p.stats["status"] == "solved" and p.stats["expanded"] > 0
+    assert p.to_ipc().splitlines()[0] == p.steps[0]
+    assert pileplan.validate(str(BLOCKS_DOMAIN), str(PROBLEM), p).valid
+
+
+def test_plan_from_pddl_text_and_search_options():
+    p = pileplan.plan(TINY_DOMAIN, TINY_PROBLEM)
+    assert p.steps == ["(turn-on)"]
+    a = pileplan.plan(str(BLOCKS_DOMAIN), str(PROBLEM), search="astar-lmcut", time_limit=30)
+    assert a.solved and a.optimal and a.search.startswith("astar-lmcut")
+    assert a.cost <= pileplan.plan(str(BLOCKS_DOMAIN), str(PROBLEM)).cost
+
+
+def test_plan_outcomes_are_statuses_not_exceptions():
+    unsolvable = TINY_PROBLEM.replace("(:init (off))", "(:init)")
+    p = pileplan.plan(TINY_DOMAIN, unsolvable)
+    assert p.status == "unsolvable" and not p.solved and p.steps == []
+
+
+def test_pddl_errors_carry_file_line_and_column(tmp_path):
+    bad = tmp_path / "bad.pddl"
+    bad.write_text("(define (domain d)\n  (:predicates (p))\n  (:action a :parameters (\n")
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.plan(str(bad), str(PROBLEM))
+    assert e.value.file == str(bad)
+    assert isinstance(e.value.line, int) and e.value.line >= 3
+    assert isinstance(e.value.column, int)
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.plan(TINY_DOMAIN, "(define (problem p) (:domain switch) (:init (offf)) (:goal (on)))")
+    assert e.value.file == "<problem>" and e.value.line == 1
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.plan(TINY_DOMAIN, TINY_PROBLEM, search="nonsense")
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.plan(TINY_DOMAIN, TINY_PROBLEM, time_limit=-1)
+    assert e.value.field == "time_limit"
+
+
+def test_validate_reports_the_failing_step():
+    v = pileplan.validate(TINY_DOMAIN, TINY_PROBLEM, ["(turn-on)", "(turn-on)"])
+    assert not v.valid and v.failed_step == 2 and "precondition" in v.message
+    assert pileplan.validate(TINY_DOMAIN, TINY_PROBLEM, "(turn-on)\n").valid
+    assert not pileplan.validate(TINY_DOMAIN, TINY_PROBLEM, [])
+
+
+def test_plan_scene_of_fig1_has_the_safe_step(robot):
+    p = pileplan.plan_scene(str(DOMAIN), str(FIG1), robot, clear=True)
+    assert p.solved
+    safe = [s for s in p.steps if s.safe]
+    assert len(safe) == 1
+    s = safe[0]
+    assert s.action == "lift" and s.arguments[0] == "filters" and s.secured == "container"
+    assert s.acting_hand != s.securing_hand
+    assert s.details["ik"]["feasible"] is True or "joint_values" in s.details["ik"]
+    assert p.stats["safe_variants"] >= 1
+    assert all(not t.safe for t in p.steps if t is not s)
+    # A goal instead of clearing.
+    g = pileplan.plan_scene(str(DOMAIN), str(FIG1), robot, goal="(away cup)")
+    assert g.solved and g.steps[-1].ipc.startswith("(put-away")
+
+
+def test_plan_scene_json_is_the_cli_output(cli, tmp_path):
+    p = pileplan.plan_scene(str(DOMAIN), str(FIG1), str(ROBOT), clear=True)
+    out = tmp_path / "plan.json"
+    subprocess.run([cli, "plan", "--domain", str(DOMAIN), "--scene", str(FIG1), "--robot",
+                    str(ROBOT), "--clear", "--format", "json", "--plan-file", str(out)],
+                   check=True, capture_output=True)
+    assert p.to_json() == out.read_text()
+    assert json.loads(p.to_json())["steps"][0]["action"] == p.steps[0].action
+
+
+def test_plan_scene_names_what_can_never_be_lifted(robot):
+    scene = {"objects": [
+        {"id": "table", "shape": "box", "extents": [1.2, 0.8, 0.04], "position": [0.8, 0, 0.78],
+         "static": True},
+        {"id": "floating", "shape": "box", "extents": [0.05, 0.05, 0.05],
+         "position": [0.6, 0, 1.2]}]}
+    p = pileplan.plan_scene(str(DOMAIN), scene, robot)
+    assert p.status == "unsolvable" and "floating" in p.message and p.steps == []
+
+
+def test_plan_scene_argument_errors(robot):
+    with pytest.raises(pileplan.Error):
+        pileplan.plan_scene(str(DOMAIN), str(FIG1), robot, clear=True, goal="(away cup)")
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.plan_scene(str(DOMAIN), str(FIG1), robot, goal="(away nothing)")
+    assert "nothing" in str(e.value)
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.plan_scene(str(DOMAIN), str(FIG1), robot, hip="knee")

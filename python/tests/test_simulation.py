@@ -1,0 +1,30 @@
+import pytest
+
+import pileplan
+from conftest import DOMAIN, SCENES
+
+
+def test_generate_pile_is_seeded():
+    a = pileplan.generate_pile("stack", objects=4, seed=3)
+    b = pileplan.generate_pile("stack", objects=4, seed=3)
+    assert a.to_json() == b.to_json()
+    assert len([o for o in a.objects if not o.is_static]) == 4
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.generate_pile("heap")
+    assert e.value.field == "kind"
+
+
+def test_removal_truth_and_eq_agree_on_a_stack():
+    scene = pileplan.generate_pile("stack", objects=4, seed=3)
+    truth = pileplan.removal_truth(scene)
+    assert truth.support and all(len(p) == 2 for p in truth.support)
+    ev = pileplan.evaluate(pileplan.support_graph(scene, strategy="eq"), truth)
+    assert ev.recall == 1.0 and ev.precision == 1.0
+
+
+def test_closed_loop_clears_a_small_pile(robot):
+    report = pileplan.run_closed_loop(str(DOMAIN), str(SCENES / "fig3a_stack.json"), robot,
+                                      strategy="eq")
+    assert report["outcome"] == "goal-reached" and report["cleared"]
+    assert report["unintended_falls"] == 0
+    assert report["lifts"] >= 2

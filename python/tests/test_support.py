@@ -1,0 +1,112 @@
+import json
+import subprocess
+
+import pytest
+
+import pileplan
+from conftest import FIG1, SCENES
+
+
+def test_support_graph_of_fig1_has_the_uncertain_edge():
+    g = pileplan.support_graph(pileplan.load_scene(str(FIG1)))
+    e = g.edge("filters", "container")
+    assert e is not None and e.label == "uncertain"
+    assert e.support_ratio == pytest.approx(0.4, abs=1e-3)
+    assert tuple(pileplan.Edge.__iter__(e)) == ("filters", "container", "uncertain")
+    assert g.edge("container", "filters").label == "certain"
+    assert g.supporters("filters") == ["container", "box_2"] or \
+        sorted(g.supporters("filters")) == ["box_2", "container"]
+    assert "filters" in g.supported("container")
+    assert g.predecessors("filters") == g.supporters("filters")
+    assert g.successors("table") == g.supported("table")
+    assert len(g) == len(g.edges) == 8
+    assert g.vertices[0] == "table"
+    with pytest.raises(KeyError):
+        g.supporters("nothing")
+    # Without UD the uncertain edge is gone.
+    assert pileplan.support_graph(str(FIG1), ud=False).edge("filters", "container") is None
+
+
+@pytest.mark.parametrize("strategy", ["a10n", "a0", "a10s", "eq"])
+def test_to_json_is_the_cli_output(cli, strategy):
+    g = pileplan.support_graph(str(FIG1), strategy=strategy)
+    out = subprocess.run([cli, "support", str(FIG1), "--strategy", strategy, "--format", "json"],
+                         check=True, capture_output=True, text=True).stdout
+    assert g.to_json() == out
+    assert pileplan.SupportGraph.from_json(g.to_json()).edges == g.edges
+    assert g.to_dict()["parameters"]["strategy"] == strategy
+
+
+def test_parameters_reach_the_analysis():
+    scene = pileplan.load_scene(str(FIG1))
+    # r_s of the filters is 0.4: a lower threshold keeps UD from flagging it.
+    g = pileplan.support_graph(scene, min_support_ratio=0.3)
+    assert g.edge("filters", "container") is None
+    assert pileplan.support_graph(scene, min_support_ratio=0.5).edge("filters", "container")
+
+
+def test_bad_arguments_raise_errors_naming_them():
+    scene = pileplan.load_scene(str(FIG1))
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.support_graph(scene, strategy="a42")
+    assert e.value.field == "strategy"
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.support_graph(scene, marginn=0.1)
+    assert e.value.field == "marginn"
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.support_graph(scene, margin=-1)
+    assert e.value.field is not None and "margin" in e.value.field
+
+
+def test_dot_and_text():
+    g = pileplan.support_graph(str(FIG1))
+    assert g.to_dot().startswith("digraph")
+    assert "filters -> container  uncertain" in g.to_text()
+
+
+def test_evaluate_matches_the_cli(cli):
+    truth = SCENES / "fig1_coffee_filters.truth.json"
+    g = pileplan.support_graph(str(FIG1), strategy="a0", ud=False)
+    ev = pileplan.evaluate(g, str(truth))
+    out = json.loads(subprocess.run(
+        [cli, "eval", str(FIG1), str(truth), "--strategy", "a0", "--no-ud",
+         "--format", "json"], check=True, capture_output=True, text=True).stdout)
+    assert ev.precision == pytest.approx(out["precision"])
+    assert ev.recall == pytest.approx(out["recall"])
+    assert [list(p) for p in ev.missed] == out["missed"]
+    assert [list(p) for p in ev.false_positives] == out["false_positives"]
+    # The truth as pairs or as a graph gives the same numbers.
+    pairs = pileplan.load_truth(str(truth)).support
+    assert pileplan.evaluate(g, pairs).recall == ev.recall
+    perfect = pileplan.evaluate(g, g)
+    assert perfect.precision == 1.0
+
+
+def test_evaluate_names_an_unknown_object():
+    g = pileplan.support_graph(str(FIG1))
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.evaluate(g, [("table", "box_1"), ("table", "ghost")])
+    assert e.value.field == "support[1][1]"
+
+
+def test_eq_names_what_cannot_rest():
+    scene = pileplan.Scene.from_dict({"objects": [
+        {"id": "table", "shape": "box", "extents": [1, 1, 0.04], "position": [0, 0, 0.7],
+         "static": True},
+        {"id": "floating", "shape": "box", "extents": [0.1, 0.1, 0.1],
+         "position": [0, 0, 1.2]}]})
+    g = pileplan.support_graph(scene, strategy="eq")
+    assert g.unstable == ["floating"]
+    assert json.loads(g.to_json())["unstable"] == ["floating"]
+    assert pileplan.support_graph(scene).unstable == []
+
+
+def test_load_support_graph(tmp_path):
+    g = pileplan.support_graph(str(FIG1))
+    p = tmp_path / "g.json"
+    p.write_text(g.to_json())
+    assert pileplan.load_support_graph(str(p)).edges == g.edges
+    p.write_text('{"objects": ["a"], "edges": [{"from": "a", "to": "b", "label": "certain"}]}')
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.load_support_graph(str(p))
+    assert e.value.file == str(p) and e.value.field.startswith("edges[0]")
