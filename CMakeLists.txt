@@ -57,9 +57,6 @@ endif()
 add_subdirectory(planner)
 add_subdirectory(grounding)
 add_subdirectory(src)
-if(PILEPLAN_PYTHON_ENABLED)
-  add_subdirectory(python)
-endif()
 
 if(PILEPLAN_BUILD_TESTS)
   enable_testing()
@@ -69,6 +66,11 @@ endif()
 if(PILEPLAN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(tests/benchmarks)
+endif()
+
+# After enable_testing(): its pytest suite registers CTests.
+if(PILEPLAN_PYTHON_ENABLED)
+  add_subdirectory(python)
 endif()
 
 # Installed package: find_package(pileplan) gives pileplan::planner and pileplan::grounding.

@@ -39,4 +39,20 @@ echo "install check: support_graph on examples/scenes/fig1_coffee_filters.json"
 graph=$("$tmp/embed/support_graph" examples/scenes/fig1_coffee_filters.json 2>>"$log")
 echo "$graph" | sed 's/^/  /'
 echo "$graph" | grep -q 'filters' || { echo "install check: support_graph printed no graph" >&2; exit 1; }
+# The Python package, where the build has it: imported from the prefix, not from the build tree.
+pydir=$(sed -n 's/^PILEPLAN_PYTHON_INSTALL_DIR:STRING=//p' "$build/CMakeCache.txt")
+python=$(sed -n 's/^Python_EXECUTABLE:[A-Z]*=//p' "$build/CMakeCache.txt")
+if [ -n "$pydir" ] && [ -d "$tmp/prefix/$pydir/pileplan" ]; then
+  echo "install check: import pileplan from <tmp>/$pydir, plan Fig. 1"
+  root=$PWD
+  out=$(cd "$tmp" && PYTHONPATH="$tmp/prefix/$pydir" "$python" -c "
+import pileplan, sys
+assert pileplan.__file__.startswith('$tmp/prefix'), pileplan.__file__
+p = pileplan.plan_scene('$root/domains/pile.pddl', '$root/examples/scenes/fig1_coffee_filters.json',
+                        '$root/examples/robots/armar3_upper_body.urdf', clear=True)
+print(p, [s.ipc for s in p.steps if s.safe])
+sys.exit(0 if p.solved and any(s.safe for s in p.steps) else 1)
+" 2>>"$log") || { echo "install check: the installed Python package failed; see $log" >&2; exit 1; }
+  echo "$out" | sed 's/^/  /'
+fi
 echo "install check: passed"

@@ -56,6 +56,12 @@ __all__ = [
     "run_closed_loop", "support_graph", "validate",
 ]
 
+# The classes print as pileplan.X (in reprs and tracebacks), not pileplan._pileplan.X.
+for _name in __all__:
+    _obj = getattr(_pileplan, _name, None)
+    if isinstance(_obj, type):
+        _obj.__module__ = __name__
+
 PathOrText = Union[str, "_os.PathLike[str]"]
 
 

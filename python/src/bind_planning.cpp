@@ -1,6 +1,7 @@
 // Planning: PDDL tasks (plan, validate) and pile scenes with a robot (plan_scene), the search
 // run with the GIL released.
 
+#include <algorithm>
 #include <chrono>
 #include <nlohmann/json.hpp>
 
@@ -261,6 +262,18 @@ void init_planning(py::module_& m) {
       },
       py::arg("domain"), py::arg("problem"), py::arg("search"), py::arg("time_limit"),
       py::arg("memory_limit"));
+  // The same call timed in C++ only: what the Python call adds is measured against it.
+  m.def(
+      "_plan_seconds",
+      [](const std::string& domain, const std::string& problem, const std::string& search,
+         int repeats) {
+        const auto so = search_options(search, std::nullopt, std::nullopt);
+        py::gil_scoped_release release;
+        const auto t0 = Clock::now();
+        for (int i = 0; i < repeats; ++i) plan_pddl(domain, problem, so);
+        return since(t0) / std::max(repeats, 1);
+      },
+      py::arg("domain"), py::arg("problem"), py::arg("search"), py::arg("repeats"));
   m.attr("DEFAULT_SEARCH") = planner::SearchOptions{}.search;
 
   py::class_<PyValidation>(m, "Validation", "Whether a plan solves a PDDL problem.")
