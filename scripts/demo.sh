@@ -39,6 +39,16 @@ $pp plan --domain domains/pile.pddl --scene "$scene" --robot "$robot" \
   --graph "$out/fig1_corrected.json" --goal "(holding right filters)" 2>/dev/null
 
 echo
+echo "== Pictures of Fig. 1: the scene with its support edges, the clearing plan's storyboard,"
+echo "   an interactive 3D view (one HTML file, works offline)"
+$pp draw "$scene" -o "$out/fig1.png"
+$pp plan --domain domains/pile.pddl --scene "$scene" --robot "$robot" --clear --format json \
+  --plan-file "$out/fig1_clear.json" --storyboard "$out/fig1_storyboard" 2>/dev/null
+$pp view "$scene" --plan "$out/fig1_clear.json" -o "$out/fig1_view.html" >/dev/null
+echo "(picture: $out/fig1.png; storyboard: $out/fig1_storyboard/index.html;"
+echo " viewer: $out/fig1_view.html, step slider through the plan, $out/fig1_view.html#step=5 the safe step)"
+
+echo
 echo "== Clearing examples/scenes/pile_of_ten.json (13 objects)"
 $pp plan --domain domains/pile.pddl --scene examples/scenes/pile_of_ten.json --robot "$robot" --clear
 

@@ -9,6 +9,7 @@ PILEPLAN_APT_PACKAGES=(
   coinor-libipopt-dev liburdfdom-dev liborocos-kdl-dev libpcl-dev libpng-dev libbullet-dev libcairo2-dev coinor-libclp-dev
   graphviz clang libclang-rt-14-dev
   python3-dev pybind11-dev python3-numpy python3-pytest
+  chromium  # headless, for the viewer's browser tests (pileplan view); they skip without it
 )
 
 # pileplan_run_logged LOG DESCRIPTION COMMAND...: one line, the command's output in LOG.

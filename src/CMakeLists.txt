@@ -18,6 +18,7 @@ add_executable(pileplan
   cmd_sim_bench.cpp
   worker_pool.cpp
   cmd_draw.cpp
+  cmd_view.cpp
 )
 target_link_libraries(pileplan PRIVATE pileplan_cli pileplan::grounding pileplan::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(pileplan PRIVATE pileplan::drawing)
@@ -25,8 +26,9 @@ target_link_libraries(pileplan PRIVATE pileplan::simulation)
 pileplan_target_options(pileplan)
 
 # `pileplan perceive` runs this program (beside pileplan): only it links PCL.
-add_executable(pileplan-perceive perceive_main.cpp cmd_perceive.cpp)
-target_link_libraries(pileplan-perceive PRIVATE pileplan_cli pileplan::perception pileplan::grounding CLI11::CLI11)
+add_executable(pileplan-perceive perceive_main.cpp cmd_perceive.cpp cmd_draw.cpp)
+target_link_libraries(pileplan-perceive PRIVATE pileplan_cli pileplan::perception pileplan::drawing pileplan::grounding CLI11::CLI11)
+target_sources(pileplan-perceive PRIVATE cmd_view.cpp)  # `view --cloud` runs here
 pileplan_target_options(pileplan-perceive)
 
 install(TARGETS pileplan pileplan-perceive EXPORT pileplanTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

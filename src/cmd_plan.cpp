@@ -16,6 +16,7 @@
 #include "pileplan/error.h"
 #include "pileplan/exit_codes.h"
 #include "pileplan/grounding/pile_plugin.h"
+#include "pileplan/grounding/plan_storyboard.h"
 #include "pileplan/grounding/robot_model.h"
 #include "pileplan/grounding/scene_planning.h"
 #include "pileplan/grounding/support_analysis.h"
@@ -44,7 +45,7 @@ struct PlanOptions {
   bool clear = false;
   grounding::SupportParams support;
   std::string search = planner::SearchOptions{}.search;
-  std::string plan_file, stats_file;
+  std::string plan_file, stats_file, storyboard;
   double time_limit = 0;         // seconds; 0: none
   std::size_t memory_limit = 0;  // MB; 0: none
 };
@@ -58,7 +59,9 @@ struct TaskSource {
   GroundTask task;
   std::shared_ptr<planner::SafeExpansion> expansion;  // scene tasks: the safe variants
   nlohmann::ordered_json stats = nlohmann::ordered_json::object();
-  double seconds = 0;  // time spent building the task
+  double seconds = 0;                     // time spent building the task
+  std::optional<grounding::Scene> scene;  // scene tasks: for the storyboard
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
 };
 
 // `start`: when the run began, which --time-limit counts from. Instantiation throws
@@ -125,6 +128,8 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
       grounding::build_scene_task(domain, scene, graph, robot.model, robot.config, so);
   src.task = std::move(st.task);
   src.expansion = std::make_shared<planner::SafeExpansion>(std::move(st.expansion));
+  src.scene = scene;
+  src.base = robot.base;
   src.seconds = seconds_since(t0);
   src.stats["support_analysis_seconds"] = analysis;
   src.stats["task_and_safe_variants_seconds"] = seconds_since(t1);
@@ -194,6 +199,13 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&, Clock:
       const auto check = planner::validate_ground_plan(task, r.plan);
       if (!check.valid) throw std::logic_error("plan fails its own task: " + check.message);
       write_output(o.plan_file, format_scene_plan(task, r, *src.expansion, o.format));
+      if (!o.storyboard.empty() && src.scene) {
+        const auto pages = grounding::write_plan_storyboard(
+            *src.scene, grounding::scene_plan_steps(task, *src.expansion, r.plan), src.base,
+            o.storyboard);
+        std::cerr << "pileplan plan: storyboard: " << o.storyboard << "/index.html ("
+                  << pages.size() << " pictures)\n";
+      }
     } else {
       write_output(o.plan_file, format_ipc_plan(task, r.plan));
     }
@@ -320,6 +332,9 @@ void register_plan(CLI::App& app, CommandTable& table) {
                   "megabytes for instantiation and for the search (exit code 13)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--stats", o->stats_file, "write statistics as JSON here instead of stderr");
+  sub->add_option("--storyboard", o->storyboard,
+                  "write one picture per step and an index page (DIR/index.html) here")
+      ->needs(scene);
   table.add(sub, [o]() {
     if (o->scene.empty()) {
       if (o->problem.empty()) throw CLI::ValidationError("plan", "needs --problem or --scene");

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
 #include <functional>
 #include <utility>
 #include <vector>
@@ -29,7 +32,15 @@ void register_plan(CLI::App& app, CommandTable& table);
 void register_validate(CLI::App& app, CommandTable& table);
 void register_render(CLI::App& app, CommandTable& table);
 void register_sim(CLI::App& app, CommandTable& table);  // cmd_sim.cpp: the group `sim`
-void register_draw(CLI::App& app, CommandTable& table);
+// A cloud's points and colours (empty: none), as pileplan-perceive reads them; pileplan itself
+// has no reader (it does not link PCL) and hands `draw --cloud` to pileplan-perceive.
+using CloudLoader =
+    std::function<std::pair<std::vector<Eigen::Vector3f>, std::vector<std::array<std::uint8_t, 3>>>(
+        const std::string& path)>;
+void register_draw(CLI::App& app, CommandTable& table, const CloudLoader& load_cloud = {});
 void register_perceive(CLI::App& app, CommandTable& table);
+// cmd_view.cpp; `view --cloud` runs in pileplan-perceive too (view_reads_cloud tells main()).
+void register_view(CLI::App& app, CommandTable& table, const CloudLoader& load_cloud = {});
+bool view_reads_cloud(int argc, char** argv);
 
 }  // namespace pileplan::cli

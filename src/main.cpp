@@ -1,8 +1,8 @@
 // pileplan: the command-line program. A thin layer that wires files to the libraries.
 //
-// `pileplan perceive` runs the program pileplan-perceive installed beside this one: only it
-// links PCL, whose I/O library loads VTK and OpenNI at start-up (about 0.1 s of CPU), a cost
-// that every planning call would otherwise pay.
+// `pileplan perceive` (and `draw --cloud`) runs the program pileplan-perceive installed beside
+// this one: only it links PCL, whose I/O library loads VTK and OpenNI at start-up (about 0.1 s
+// of CPU), a cost that every planning call would otherwise pay.
 #include <unistd.h>
 
 #include <cstring>
@@ -16,6 +16,15 @@
 #include "pileplan/exit_codes.h"
 
 namespace {
+
+// `draw --cloud` reads a cloud, which only pileplan-perceive can: it runs there.
+bool draws_a_cloud(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "draw") != 0) return false;
+  for (int i = 2; i < argc; ++i)
+    if (std::strcmp(argv[i], "--cloud") == 0 || std::strncmp(argv[i], "--cloud=", 8) == 0)
+      return true;
+  return false;
+}
 
 int run_perceive(int argc, char** argv) {
   std::error_code ec;
@@ -38,6 +47,9 @@ int run_perceive(int argc, char** argv) {
 int main(int argc, char** argv) {
   using namespace pileplan;
   if (argc >= 2 && std::strcmp(argv[1], "perceive") == 0) return run_perceive(argc, argv);
+  if (draws_a_cloud(argc, argv)) return run_perceive(argc, argv);
+  if (argc >= 2 && std::strcmp(argv[1], "view") == 0 && cli::view_reads_cloud(argc, argv))
+    return run_perceive(argc, argv);
 
   CLI::App app{"pileplan: support relations and safe bimanual manipulation planning for piles"};
   app.require_subcommand(1);
@@ -53,6 +65,7 @@ int main(int argc, char** argv) {
   cli::register_render(app, table);
   cli::register_sim(app, table);
   cli::register_draw(app, table);
+  cli::register_view(app, table);
   // Listed for --help only; main() hands it to pileplan-perceive before parsing.
   app.add_subcommand("perceive",
                      "Point cloud(s) to a scene: table plane, segmentation, box/cylinder/sphere "

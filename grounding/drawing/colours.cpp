@@ -60,6 +60,20 @@ Rgb background_colour() {
 Rgb hand_colour(HandRole role) {
   return role == HandRole::kActing ? hex(0xc2185b) : hex(0x1f5fae);
 }
+Rgb edge_colour(SupportLabel label) {
+  switch (label) {
+    case SupportLabel::kUnknown:
+      return hex(0x1f4fd6);
+    case SupportLabel::kUncertain:
+      return hex(0xd7191c);
+    case SupportLabel::kCertain:
+      break;
+  }
+  return hex(0x111111);
+}
+Rgb mismatch_colour() {
+  return hex(0xffa31a);
+}
 Rgb fell_colour() {
   return hex(0xe41a1c);
 }

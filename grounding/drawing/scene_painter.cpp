@@ -154,25 +154,45 @@ Eigen::Vector2d tag_size(cairo_t* cr, const std::string& text, double size, bool
   return {te.x_advance + 2 * pad, fe.ascent + fe.descent + pad};
 }
 
+struct ArrowStyle {
+  bool dashed = false;
+  Rgb halo{1, 1, 1};
+  double halo_width = 3;  // added to the line's width
+};
+
+void arrow(cairo_t* cr, const Eigen::Vector2d& from, const Eigen::Vector2d& to, const Rgb& colour,
+           double width, double head, const ArrowStyle& style);
+
 void arrow(cairo_t* cr, const Eigen::Vector2d& from, const Eigen::Vector2d& to, const Rgb& colour,
            double width, double head) {
+  arrow(cr, from, to, colour, width, head, ArrowStyle{});
+}
+
+void arrow(cairo_t* cr, const Eigen::Vector2d& from, const Eigen::Vector2d& to, const Rgb& colour,
+           double width, double head, const ArrowStyle& style) {
   Eigen::Vector2d d = to - from;
   const double len = d.norm();
   if (len < 1e-6) return;
   d /= len;
   const Eigen::Vector2d n(-d.y(), d.x());
   const Eigen::Vector2d base = to - d * std::min(head, len);
-  for (int pass = 0; pass < 2; ++pass) {  // white halo, then the colour
-    const double extra = pass == 0 ? 3 : 0;
+  for (int pass = 0; pass < 2; ++pass) {  // the halo, then the colour
+    const double extra = pass == 0 ? style.halo_width : 0;
     if (pass == 0)
-      cairo_set_source_rgba(cr, 1, 1, 1, 0.95);
+      set(cr, style.halo, 1, 0.95);
     else
       set(cr, colour);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     cairo_set_line_width(cr, width + extra);
+    if (pass == 1 && style.dashed) {
+      const double dash[] = {2.6 * width, 1.8 * width};
+      cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+      cairo_set_dash(cr, dash, 2, 0);
+    }
     cairo_move_to(cr, from.x(), from.y());
     cairo_line_to(cr, base.x(), base.y());
     cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
     const Polygon2 tip{to + d * extra * 0.5, base + n * (head * 0.45 + extra * 0.5),
                        base - n * (head * 0.45 + extra * 0.5)};
     polygon_path(cr, tip);
@@ -220,7 +240,17 @@ std::optional<Eigen::AlignedBox2d> paint_hand(const Canvas& c, const HandMarker&
 }
 
 struct LegendEntry {
-  enum Kind { kActing, kSecuring, kFell, kRemoved, kHighlighted } kind;
+  enum Kind {
+    kActing,
+    kSecuring,
+    kFell,
+    kRemoved,
+    kHighlighted,
+    kCertain,
+    kUnknown,
+    kUncertain,
+    kMismatch
+  } kind;
   std::string text;
 };
 
@@ -256,6 +286,22 @@ Eigen::AlignedBox2d paint_legend(const Canvas& c, const std::vector<LegendEntry>
               hand_colour(e.kind == LegendEntry::kActing ? HandRole::kActing : HandRole::kSecuring),
               2.5 * c.unit, 9 * c.unit);
         break;
+      case LegendEntry::kCertain:
+      case LegendEntry::kUnknown:
+      case LegendEntry::kUncertain:
+      case LegendEntry::kMismatch: {
+        const SupportLabel l = e.kind == LegendEntry::kUnknown     ? SupportLabel::kUnknown
+                               : e.kind == LegendEntry::kUncertain ? SupportLabel::kUncertain
+                                                                   : SupportLabel::kCertain;
+        ArrowStyle st;
+        st.dashed = l == SupportLabel::kUncertain;
+        if (e.kind == LegendEntry::kMismatch) {
+          st.halo = mismatch_colour();
+          st.halo_width = 4.5 * c.unit;
+        }
+        arrow(cr, {gx, cy}, {gx + glyph, cy}, edge_colour(l), 2 * c.unit, 8 * c.unit, st);
+        break;
+      }
       default: {
         const Rgb colour = e.kind == LegendEntry::kFell      ? fell_colour()
                            : e.kind == LegendEntry::kRemoved ? Rgb{0.45, 0.45, 0.45}
@@ -312,6 +358,113 @@ void check_indices(const Scene& scene, const std::vector<int>& v, const char* wh
                   std::to_string(scene.objects.size()) + ")");
 }
 
+// Where an edge's arrow starts and ends: from inside the supporter, through the contact
+// region's centre, into the supported object, at most kEdgeReach into each. A static supporter
+// (a table, its centre far to the side) is entered straight against the supported object.
+constexpr double kEdgeReach = 0.05;  // [m]
+
+std::pair<Eigen::Vector3d, Eigen::Vector3d> edge_ends(const Scene& scene, const DrawnEdge& e) {
+  const Object& a = scene.objects[static_cast<std::size_t>(e.from)];
+  const Object& b = scene.objects[static_cast<std::size_t>(e.to)];
+  const Eigen::Vector3d c = e.contact ? *e.contact : 0.5 * (a.position + b.position);
+  auto into = [&](const Eigen::Vector3d& centre) {
+    const Eigen::Vector3d d = centre - c;
+    const double len = d.norm();
+    return len > 1e-9 ? Eigen::Vector3d(c + d / len * std::min(0.7 * len, kEdgeReach)) : c;
+  };
+  Eigen::Vector3d start = into(a.position), end = into(b.position);
+  if (a.is_static) start = c - (end - c);
+  if (b.is_static) end = c - (start - c);
+  return {start, end};
+}
+
+std::string edge_title(const Scene& scene, const DrawnEdge& e) {
+  std::ostringstream t;
+  t << scene.objects[static_cast<std::size_t>(e.from)].id << " supports "
+    << scene.objects[static_cast<std::size_t>(e.to)].id << ": " << to_string(e.label);
+  if (e.support_ratio) {
+    t.precision(2);
+    t << std::fixed << " (r_s = " << *e.support_ratio << ")";
+  }
+  if (e.mark == EdgeMark::kMissed) t << ", missed by the hypothesis";
+  if (e.mark == EdgeMark::kFalse) t << ", not in the truth";
+  return t.str();
+}
+
+// Every edge over the objects; an edge whose reverse is drawn too moves aside, so that the two
+// arrows of a mutual or doubted pair lie side by side.
+// The arrow heads and r_s tags go into `reserved`: labels keep off them.
+void paint_edges(const Canvas& c, const Scene& scene, const SceneDrawingOptions& o,
+                 PaintedScene* painted, std::vector<Eigen::AlignedBox2d>& reserved) {
+  cairo_t* cr = c.cr;
+  const double width = 2.2 * c.unit, head = 10 * c.unit;
+  std::vector<std::pair<Eigen::Vector2d, const DrawnEdge*>> ratio_tags;
+  for (const DrawnEdge& e : o.edges) {
+    if (contains_index(o.hidden, e.from) || contains_index(o.hidden, e.to)) continue;
+    const auto [s3, t3] = edge_ends(scene, e);
+    const auto seg = project_segment(c.camera, c.camera.to_camera(s3), c.camera.to_camera(t3));
+    if (!seg) continue;
+    Eigen::Vector2d from = seg->first, to = seg->second;
+    const bool reverse_drawn = std::any_of(o.edges.begin(), o.edges.end(), [&](const DrawnEdge& r) {
+      return r.from == e.to && r.to == e.from;
+    });
+    if (reverse_drawn && (to - from).norm() > 1e-6) {
+      // Aside along the normal of the pair's canonical direction: the two go opposite ways.
+      Eigen::Vector2d d = (to - from).normalized();
+      if (e.from > e.to) d = -d;
+      const Eigen::Vector2d n(-d.y(), d.x());
+      const double side = e.from < e.to ? 1 : -1;
+      from += side * 4.5 * c.unit * n;
+      to += side * 4.5 * c.unit * n;
+    }
+    ArrowStyle st;
+    st.dashed = e.label == SupportLabel::kUncertain;
+    if (e.mark != EdgeMark::kNone) {
+      st.halo = mismatch_colour();
+      st.halo_width = 5 * c.unit;
+    }
+    arrow(cr, from, to, edge_colour(e.label), width, head, st);
+    const Eigen::Vector2d pad(head, head);
+    reserved.emplace_back(to - pad, to + pad);
+    if (e.support_ratio) ratio_tags.emplace_back(0.5 * (from + to), &e);
+    if (painted)
+      painted->edges.push_back({scene.objects[static_cast<std::size_t>(e.from)].id + "-to-" +
+                                    scene.objects[static_cast<std::size_t>(e.to)].id,
+                                edge_title(scene, e), Polygon2{from, to}, std::nullopt, 0});
+  }
+  // r_s beside its edge, after every arrow, so that no arrow crosses a tag.
+  for (const auto& [at, e] : ratio_tags) {
+    std::ostringstream t;
+    t.precision(2);
+    t << std::fixed << "r_s " << *e->support_ratio;
+    const double size = c.text(11);
+    const Eigen::Vector2d p = at + Eigen::Vector2d(0, -12 * c.unit);
+    tag(cr, t.str(), p, size, {1, 1, 1}, 0.9, edge_colour(e->label), edge_colour(e->label), false);
+    const Eigen::Vector2d half = tag_size(cr, t.str(), size, false) / 2;
+    reserved.emplace_back(p - half, p + half);
+    if (painted) painted->edges.push_back({"", t.str(), Polygon2{}, p, size});
+  }
+}
+
+// The perceived points, each a small square in its colour (grey without colours).
+void paint_cloud(const Canvas& c, const SceneDrawingOptions& o) {
+  cairo_t* cr = c.cr;
+  const double r = std::max(0.8, 1.1 * c.unit);
+  const bool coloured = o.cloud_colours.size() == o.cloud.size();
+  for (std::size_t i = 0; i < o.cloud.size(); ++i) {
+    if (!o.cloud[i].allFinite()) continue;
+    const auto p = c.camera.project(o.cloud[i].cast<double>());
+    if (!p) continue;
+    if (coloured)
+      cairo_set_source_rgb(cr, o.cloud_colours[i][0] / 255.0, o.cloud_colours[i][1] / 255.0,
+                           o.cloud_colours[i][2] / 255.0);
+    else
+      cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
+    cairo_rectangle(cr, p->x() - r, p->y() - r, 2 * r, 2 * r);
+    cairo_fill(cr);
+  }
+}
+
 std::string format_point(const Eigen::Vector3d& p) {
   std::ostringstream s;
   s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
@@ -330,6 +483,14 @@ DrawingCamera picture_camera(const Scene& scene, const SceneDrawingOptions& o) {
   check_indices(scene, o.removed, "removed");
   check_indices(scene, o.fallen, "fallen");
   check_indices(scene, o.highlighted, "highlighted");
+  for (std::size_t k = 0; k < o.edges.size(); ++k) {
+    const int n = static_cast<int>(scene.objects.size());
+    const DrawnEdge& e = o.edges[k];
+    if (e.from < 0 || e.from >= n || e.to < 0 || e.to >= n || e.from == e.to ||
+        (e.contact && !e.contact->allFinite()))
+      throw Error("scene drawing: edges[" + std::to_string(k) +
+                  "]: needs two different objects of the scene and a finite contact");
+  }
   for (std::size_t k = 0; k < o.hands.size(); ++k) {
     const HandTarget& t = o.hands[k].target;
     if (!t.position.allFinite() || !t.approach.allFinite() || t.approach.norm() < 1e-9)
@@ -353,7 +514,8 @@ DrawingCamera picture_camera(const Scene& scene, const SceneDrawingOptions& o) {
   return camera;
 }
 
-void paint_scene(cairo_t* cr, const Scene& scene, const SceneDrawingOptions& o) {
+void paint_scene(cairo_t* cr, const Scene& scene, const SceneDrawingOptions& o,
+                 PaintedScene* painted) {
   const DrawingCamera camera = picture_camera(scene, o);
   const CameraProjection proj(camera, o.width, o.height);
   const Canvas c{cr, proj, std::max(0.5, o.height / 720.0), proj.axes() * kLightInCamera};
@@ -373,6 +535,12 @@ void paint_scene(cairo_t* cr, const Scene& scene, const SceneDrawingOptions& o) 
   for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i)
     if (!contains_index(o.hidden, i)) objects.push_back(project_object(scene.objects[i], i, proj));
   const std::vector<int> order = painter_order(objects, proj);
+  // With a cloud the shapes are half transparent over it: the picture shows where the points
+  // lie against the fitted shapes.
+  if (!o.cloud.empty()) {
+    paint_cloud(c, o);
+    cairo_push_group(cr);
+  }
   for (int k : order) {
     const ProjectedObject& po = objects[k];
     const Rgb colour = object_colour(scene, po.index);
@@ -387,6 +555,11 @@ void paint_scene(cairo_t* cr, const Scene& scene, const SceneDrawingOptions& o) 
     }
   }
 
+  if (!o.cloud.empty()) {
+    cairo_pop_group_to_source(cr);
+    cairo_paint_with_alpha(cr, 0.6);
+  }
+
   // Overlays lie on top of every object: what they mark may be partly hidden.
   for (const ProjectedObject& po : objects) {
     if (!po.in_view()) continue;
@@ -397,6 +570,7 @@ void paint_scene(cairo_t* cr, const Scene& scene, const SceneDrawingOptions& o) 
     if (contains_index(o.fallen, po.index)) outline(c, po, fell_colour(), 3 * c.unit, false);
   }
   std::vector<Eigen::AlignedBox2d> reserved;
+  paint_edges(c, scene, o, painted, reserved);
   const double top = o.title.empty() ? 0 : title_height(c);
   if (!o.title.empty()) reserved.emplace_back(Eigen::Vector2d(0, 0), Eigen::Vector2d(o.width, top));
   for (const HandMarker& m : o.hands)
@@ -412,6 +586,17 @@ void paint_scene(cairo_t* cr, const Scene& scene, const SceneDrawingOptions& o) 
   if (!o.highlighted.empty()) legend.push_back({LegendEntry::kHighlighted, "acted on"});
   if (!o.removed.empty()) legend.push_back({LegendEntry::kRemoved, "removed in this step"});
   if (!o.fallen.empty()) legend.push_back({LegendEntry::kFell, "fell"});
+  auto any_edge = [&](auto pred) { return std::any_of(o.edges.begin(), o.edges.end(), pred); };
+  if (any_edge([](const DrawnEdge& e) { return e.label == SupportLabel::kCertain; }))
+    legend.push_back({LegendEntry::kCertain, "supports (certain)"});
+  if (any_edge([](const DrawnEdge& e) { return e.label == SupportLabel::kUnknown; }))
+    legend.push_back({LegendEntry::kUnknown, "may support (unknown, near-vertical)"});
+  if (any_edge([](const DrawnEdge& e) { return e.label == SupportLabel::kUncertain; }))
+    legend.push_back({LegendEntry::kUncertain, "may support (uncertain, r_s)"});
+  if (any_edge([](const DrawnEdge& e) { return e.mark == EdgeMark::kMissed; }))
+    legend.push_back({LegendEntry::kMismatch, "missed by the hypothesis"});
+  if (any_edge([](const DrawnEdge& e) { return e.mark == EdgeMark::kFalse; }))
+    legend.push_back({LegendEntry::kMismatch, "not in the truth"});
   if (o.legend && !legend.empty()) reserved.push_back(paint_legend(c, legend, true));
 
   if (o.labels) {
@@ -421,6 +606,10 @@ void paint_scene(cairo_t* cr, const Scene& scene, const SceneDrawingOptions& o) 
       sizes.push_back(tag_size(cr, scene.objects[po.index].id, size, false));
     const auto at = place_labels(objects, sizes, proj, reserved);
     for (std::size_t k = 0; k < objects.size(); ++k) {
+      if (painted)
+        painted->objects.push_back({scene.objects[objects[k].index].id,
+                                    scene.objects[objects[k].index].id, objects[k].outline, at[k],
+                                    size});
       if (!at[k]) continue;
       const int i = objects[k].index;
       const bool fell = contains_index(o.fallen, i);
@@ -429,7 +618,12 @@ void paint_scene(cairo_t* cr, const Scene& scene, const SceneDrawingOptions& o) 
           fell ? fell_colour() : Rgb{0.55, 0.55, 0.55}, false);
     }
   }
+  if (!o.labels && painted)
+    for (const ProjectedObject& po : objects)
+      painted->objects.push_back(
+          {scene.objects[po.index].id, scene.objects[po.index].id, po.outline, std::nullopt, 0});
   if (!o.title.empty()) paint_title(c, o.title);
+  if (painted) painted->title = o.title;
 }
 
 }  // namespace pileplan::grounding

@@ -44,6 +44,16 @@ SceneDrawingOptions Storyboard::page_options(const StoryboardStep& step, Scene& 
     o.hands.push_back({*step.summary.acting, HandRole::kActing, *step.acting_target});
   if (step.securing_target && step.summary.securing)
     o.hands.push_back({*step.summary.securing, HandRole::kSecuring, *step.securing_target});
+  if (step.doubted_edge) {
+    const int a = drawn.find(step.doubted_edge->first), b = drawn.find(step.doubted_edge->second);
+    if (a >= 0 && b >= 0 && a != b) {
+      DrawnEdge e;
+      e.from = a;
+      e.to = b;
+      e.label = SupportLabel::kUncertain;
+      o.edges.push_back(e);
+    }
+  }
   o.title = step_title(step.summary);
   return o;
 }

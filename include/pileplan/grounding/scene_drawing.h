@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -13,6 +14,8 @@
 #include "pileplan/grounding/drawing_camera.h"
 #include "pileplan/grounding/safe_manipulation.h"
 #include "pileplan/grounding/scene.h"
+#include "pileplan/grounding/support_analysis.h"
+#include "pileplan/grounding/support_graph.h"
 
 namespace pileplan::grounding {
 
@@ -31,6 +34,32 @@ Rgb background_colour();
 enum class HandRole { kActing, kSecuring };
 Rgb hand_colour(HandRole role);
 Rgb fell_colour();
+// Support edges in the paper's colours: certain black, unknown blue, uncertain red (dashed).
+Rgb edge_colour(SupportLabel label);
+// The mark of an edge that differs from the truth (missed, or not in the truth).
+Rgb mismatch_colour();
+
+// Compared with ground truth: an edge of the truth that the hypothesis lacks (drawn in the
+// truth's panel), or one of the hypothesis that the truth lacks.
+enum class EdgeMark { kNone, kMissed, kFalse };
+
+// A support edge drawn as an arrow from inside the supporter, through the contact region, into
+// the supported object.
+struct DrawnEdge {
+  int from = 0, to = 0;  // object indices: `from` supports `to`
+  SupportLabel label = SupportLabel::kCertain;
+  std::optional<double> support_ratio;  // UD's r_s, written beside the edge
+  EdgeMark mark = EdgeMark::kNone;
+  // Centre of the objects' contact region [world]; none: halfway between their centres.
+  std::optional<Eigen::Vector3d> contact;
+};
+
+// The edges of `graph` (vertices named by object ids) over `scene`, with the centres of the
+// contact regions in `contacts` (analyse_support's). Throws pileplan::Error naming `source`
+// and the vertex when the graph names an object that the scene lacks.
+std::vector<DrawnEdge> drawn_edges(const Scene& scene, const SupportGraph& graph,
+                                   const std::vector<ContactPair>& contacts,
+                                   const std::string& source = "");
 
 // A hand's target as an arrow that ends at the target position, coming along the approach
 // direction, labelled with the hand ("left", "right") and its role.
@@ -59,6 +88,10 @@ struct SceneDrawingOptions {
   std::vector<int> fallen;       // outlined in fell_colour() (fell in this step)
   std::vector<int> highlighted;  // outlined in the acting hand's colour (acted on)
   std::vector<HandMarker> hands;
+  std::vector<DrawnEdge> edges;  // support edges, over the objects
+  // A perceived cloud drawn under the shapes (world frame), the shapes then half transparent.
+  std::vector<Eigen::Vector3f> cloud;
+  std::vector<std::array<std::uint8_t, 3>> cloud_colours;  // per point, or empty: grey
   bool legend = true;  // a key to the overlays that the picture uses (none without overlays)
 };
 
@@ -71,6 +104,26 @@ DrawingCamera picture_camera(const Scene& scene, const SceneDrawingOptions& opti
 // The picture as PNG bytes. Deterministic: the same input gives the same bytes. Throws
 // pileplan::Error as picture_camera() does.
 std::vector<std::uint8_t> render_scene_png(const Scene& scene, const SceneDrawingOptions& options);
+
+enum class PictureFormat { kPng, kSvg, kPdf };
+// From a file name's extension (.png, .svg, .pdf, any case); throws pileplan::Error naming the
+// file for another one.
+PictureFormat picture_format_for(const std::string& path);
+
+// One picture of several panels side by side (e.g. the hypothesis and the truth), each drawn
+// with its own options (its width and height; the picture is as high as the highest). SVG keeps
+// text searchable: every object is a group `<g id="object-ID">` with a `<title>` and its label
+// as `<text>`, every edge a `<g class="edge">` with a `<title>` ("a supports b: uncertain").
+std::vector<std::uint8_t> render_scene_picture(const Scene& scene,
+                                               const std::vector<SceneDrawingOptions>& panels,
+                                               PictureFormat format);
+// Writes it beside `path` and renames it; the format from the extension. Throws
+// pileplan::Error naming the file.
+void write_scene_picture(const Scene& scene, const std::vector<SceneDrawingOptions>& panels,
+                         const std::string& path);
+// The same in the given format, whatever the name says (storyboards write step_001.png, ...).
+void write_scene_picture(const Scene& scene, const std::vector<SceneDrawingOptions>& panels,
+                         const std::string& path, PictureFormat format);
 
 // Writes the picture to `path` beside its final name and renames it, so a failure never leaves
 // half a file. Throws pileplan::Error naming the file when it cannot be written.

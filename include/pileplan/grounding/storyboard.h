@@ -18,6 +18,8 @@ struct StoryboardStep {
   std::string object;   // the object the acting hand acted on
   Scene scene_after;    // the objects still in the world, at their poses after the step
   std::optional<HandTarget> acting_target, securing_target;
+  // The uncertain edge (supporter, secured) that made a safe step safe, drawn red dashed.
+  std::optional<std::pair<std::string, std::string>> doubted_edge;
 };
 
 class Storyboard {
