@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "../common/run_cli.h"
@@ -213,4 +214,39 @@ TEST(PlanStoryboard, AStepNamingAnUnknownObjectOrAnUnwritableDirectoryIsAnError)
   step.arguments = {"cup", "table", "right"};
   EXPECT_THROW(write_plan_storyboard(scene, {step}, Eigen::Isometry3d::Identity(), file + "/sb"),
                pileplan::Error);
+}
+
+TEST(SupportPicture, ThePerceivedCloudLiesUnderTheShapes) {
+  // pileplan draw --cloud runs in pileplan-perceive, the one program with a cloud reader.
+  const std::string cloud = source_path("tests/data/pointclouds/mosd/learn17.pcd");
+  const std::string scene = ::testing::TempDir() + "learn17_scene.json";
+  ASSERT_EQ(run_cli("perceive " + cloud + " -o " + scene, "cloud_perceive").exit_code, 0);
+  const std::string with = ::testing::TempDir() + "learn17_cloud.png";
+  const std::string without = ::testing::TempDir() + "learn17_bare.png";
+  const auto r =
+      run_cli("draw " + scene + " --size 320x240 --cloud " + cloud + " -o " + with, "cloud_draw");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(run_cli("draw " + scene + " --size 320x240 -o " + without, "cloud_bare").exit_code, 0);
+  const pileplan::test::Picture a(pileplan::test::read_bytes(with));
+  const pileplan::test::Picture b(pileplan::test::read_bytes(without));
+  ASSERT_EQ(a.pixels().size(), b.pixels().size());
+  // The points show through the half-transparent shapes: most of the picture changes, and the
+  // flat shading of the bare picture gives way to the cloud's texture (many more colours).
+  int changed = 0;
+  for (std::size_t i = 0; i < a.pixels().size(); ++i) {
+    const auto &p = a.pixels()[i], &q = b.pixels()[i];
+    changed += std::abs(p.r - q.r) + std::abs(p.g - q.g) + std::abs(p.b - q.b) > 30;
+  }
+  EXPECT_GT(changed, static_cast<int>(a.pixels().size() / 5));
+  auto colours = [](const pileplan::test::Picture& p) {
+    std::set<int> c;
+    for (const auto& x : p.pixels()) c.insert((x.r / 8) << 10 | (x.g / 8) << 5 | (x.b / 8));
+    return c.size();
+  };
+  EXPECT_GT(colours(a), 2 * colours(b));
+  const auto missing =
+      run_cli("draw " + scene + " --cloud no_such.pcd -o " + with + ".x.png", "cloud_missing");
+  EXPECT_EQ(missing.exit_code, pileplan::kExitInputError);
+  EXPECT_NE(missing.err.find("no_such.pcd"), std::string::npos) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(with + ".x.png"));
 }
