@@ -36,7 +36,9 @@ SceneDrawingOptions Storyboard::page_options(const StoryboardStep& step, Scene& 
     } else {
       o.hidden.push_back(static_cast<int>(i));
     }
-    if (d.id == step.object && after >= 0) o.highlighted.push_back(static_cast<int>(i));
+    // The object acted on, whether it stays or leaves in this step (then a ghost, outlined).
+    if (d.id == step.object && (after >= 0 || before >= 0))
+      o.highlighted.push_back(static_cast<int>(i));
     for (const auto& f : step.summary.fallen)  // a ghost, too, when it fell off the table
       if (f == d.id) o.fallen.push_back(static_cast<int>(i));
   }

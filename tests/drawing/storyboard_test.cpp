@@ -36,7 +36,8 @@ TEST(Storyboard, PagesShowWhatLeftAndWhatFellFromOneView) {
                                       Eigen::Isometry3d::Identity());
   pg::Scene drawn;
   const pg::SceneDrawingOptions o1 = board.page_options(one, drawn);
-  EXPECT_EQ(o1.removed, std::vector<int>{s.find("box_c")});  // a ghost where it was
+  EXPECT_EQ(o1.removed, std::vector<int>{s.find("box_c")});      // a ghost where it was
+  EXPECT_EQ(o1.highlighted, std::vector<int>{s.find("box_c")});  // and the object acted on
   EXPECT_TRUE(o1.hidden.empty());
   EXPECT_EQ(o1.hands.size(), 1u);
   EXPECT_EQ(o1.title, "step 1: lift box_c (left)");
