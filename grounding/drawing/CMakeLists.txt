@@ -14,6 +14,7 @@ add_library(pileplan_drawing
   scene_painter.cpp
   png_output.cpp
   picture_output.cpp
+  file_output.cpp
   support_edges.cpp
   step_title.cpp
   storyboard.cpp

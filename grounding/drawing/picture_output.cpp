@@ -4,16 +4,13 @@
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <memory>
 #include <sstream>
 
+#include "file_output.h"
 #include "pileplan/error.h"
 #include "pileplan/grounding/scene_drawing.h"
 #include "scene_painter.h"
@@ -26,29 +23,6 @@ cairo_status_t append(void* closure, const unsigned char* data, unsigned int len
   auto* out = static_cast<std::vector<std::uint8_t>*>(closure);
   out->insert(out->end(), data, data + length);
   return CAIRO_STATUS_SUCCESS;
-}
-
-std::string xml(const std::string& text) {
-  std::string out;
-  for (char ch : text) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
 }
 
 std::string number(double v) {
@@ -67,11 +41,11 @@ std::string svg_layer(const std::vector<PaintedScene>& painted, const std::vecto
     const std::string at = painted.size() > 1 ? "panel-" + std::to_string(p + 1) + "-" : "";
     s << "<g class=\"panel\" transform=\"translate(" << number(x0[p]) << ",0)\">\n";
     if (!painted[p].title.empty())
-      s << "<text class=\"title\" x=\"10\" y=\"22\" font-size=\"17\">" << xml(painted[p].title)
-        << "</text>\n";
+      s << "<text class=\"title\" x=\"10\" y=\"22\" font-size=\"17\">"
+        << markup_escape(painted[p].title) << "</text>\n";
     for (const PaintedItem& o : painted[p].objects) {
-      s << "<g class=\"object\" id=\"" << at << "object-" << xml(o.id) << "\"><title>"
-        << xml(o.title) << "</title>";
+      s << "<g class=\"object\" id=\"" << at << "object-" << markup_escape(o.id) << "\"><title>"
+        << markup_escape(o.title) << "</title>";
       if (o.outline.size() >= 3) {
         s << "<polygon points=\"";
         for (std::size_t i = 0; i < o.outline.size(); ++i)
@@ -81,7 +55,8 @@ std::string svg_layer(const std::vector<PaintedScene>& painted, const std::vecto
       if (o.label_at)
         s << "<text x=\"" << number(o.label_at->x()) << "\" y=\"" << number(o.label_at->y())
           << "\" font-size=\"" << number(o.font_size)
-          << "\" text-anchor=\"middle\" dominant-baseline=\"central\">" << xml(o.id) << "</text>";
+          << "\" text-anchor=\"middle\" dominant-baseline=\"central\">" << markup_escape(o.id)
+          << "</text>";
       s << "</g>\n";
     }
     for (const PaintedItem& e : painted[p].edges) {
@@ -89,12 +64,12 @@ std::string svg_layer(const std::vector<PaintedScene>& painted, const std::vecto
         if (e.label_at)
           s << "<text class=\"ratio\" x=\"" << number(e.label_at->x()) << "\" y=\""
             << number(e.label_at->y()) << "\" font-size=\"" << number(e.font_size)
-            << "\" text-anchor=\"middle\" dominant-baseline=\"central\">" << xml(e.title)
+            << "\" text-anchor=\"middle\" dominant-baseline=\"central\">" << markup_escape(e.title)
             << "</text>\n";
         continue;
       }
-      s << "<g class=\"edge\" id=\"" << at << "edge-" << xml(e.id) << "\"><title>" << xml(e.title)
-        << "</title>";
+      s << "<g class=\"edge\" id=\"" << at << "edge-" << markup_escape(e.id) << "\"><title>"
+        << markup_escape(e.title) << "</title>";
       if (e.outline.size() == 2)
         s << "<line x1=\"" << number(e.outline[0].x()) << "\" y1=\"" << number(e.outline[0].y())
           << "\" x2=\"" << number(e.outline[1].x()) << "\" y2=\"" << number(e.outline[1].y())
@@ -211,18 +186,8 @@ void write_scene_picture(const Scene& scene, const std::vector<SceneDrawingOptio
 void write_scene_picture(const Scene& scene, const std::vector<SceneDrawingOptions>& panels,
                          const std::string& path, PictureFormat format) {
   const std::vector<std::uint8_t> bytes = render_scene_picture(scene, panels, format);
-  // Beside the final name (same file system, so rename is atomic), unique per process.
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  auto fail = [&](const std::string& what, int err) {
-    std::remove(tmp.c_str());
-    throw Error(SourceLocation{path, 0, 0, ""}, what + ": " + std::strerror(err));
-  };
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) fail("cannot open file for writing", errno);
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  const int write_errno = errno;
-  if (std::fclose(f) != 0 || !written) fail("cannot write file", written ? errno : write_errno);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot write file", errno);
+  write_file_beside(path,
+                    std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace pileplan::grounding

@@ -1,16 +1,12 @@
 #include "pileplan/grounding/plan_storyboard.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "file_output.h"
 #include "pileplan/error.h"
 #include "pileplan/grounding/safe_manipulation.h"
 #include "pileplan/grounding/storyboard.h"
@@ -48,44 +44,6 @@ HandTarget target_from_json(const nlohmann::json& j) {
   return t;
 }
 
-std::string html(const std::string& text) {
-  std::string out;
-  for (char ch : text) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
-}
-
-void write_text_beside(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  auto fail = [&](int err) {
-    std::remove(tmp.c_str());
-    throw Error(SourceLocation{path, 0, 0, ""},
-                std::string("cannot write file: ") + std::strerror(err));
-  };
-  if (!f) fail(errno);
-  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  const int e = errno;
-  if (std::fclose(f) != 0 || !written) fail(written ? errno : e);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail(errno);
-}
-
 std::string index_page(const std::vector<PlanStoryboardPage>& pages) {
   std::ostringstream s;
   s << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
@@ -98,15 +56,15 @@ std::string index_page(const std::vector<PlanStoryboardPage>& pages) {
        ".safe h2 { color: #c2185b; }\n"
        "</style>\n</head>\n<body>\n<h1>Plan storyboard</h1>\n<ol>\n";
   for (const auto& p : pages)
-    s << "<li><a href=\"#" << p.picture.substr(0, p.picture.size() - 4) << "\">" << html(p.title)
-      << "</a></li>\n";
+    s << "<li><a href=\"#" << p.picture.substr(0, p.picture.size() - 4) << "\">"
+      << markup_escape(p.title) << "</a></li>\n";
   s << "</ol>\n";
   for (const auto& p : pages) {
     const bool safe = p.text.find("safe bimanual step") != std::string::npos;
     s << "<section id=\"" << p.picture.substr(0, p.picture.size() - 4) << "\""
-      << (safe ? " class=\"safe\"" : "") << ">\n<h2>" << html(p.title) << "</h2>\n<p>"
-      << html(p.text) << "</p>\n<img src=\"" << p.picture << "\" alt=\"" << html(p.title)
-      << "\">\n</section>\n";
+      << (safe ? " class=\"safe\"" : "") << ">\n<h2>" << markup_escape(p.title) << "</h2>\n<p>"
+      << markup_escape(p.text) << "</p>\n<img src=\"" << p.picture << "\" alt=\""
+      << markup_escape(p.title) << "\">\n</section>\n";
   }
   s << "</body>\n</html>\n";
   return s.str();
@@ -185,7 +143,7 @@ std::vector<PlanStoryboardPage> write_plan_storyboard(const Scene& scene,
     pages.push_back(
         {std::filesystem::path(path).filename().string(), step_title(page.summary), text});
   }
-  write_text_beside((std::filesystem::path(directory) / "index.html").string(), index_page(pages));
+  write_file_beside((std::filesystem::path(directory) / "index.html").string(), index_page(pages));
   return pages;
 }
 

@@ -9,12 +9,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string_view>
 
+#include "file_output.h"
 #include "pileplan/error.h"
 
 namespace pileplan::embedded {
@@ -81,29 +81,6 @@ Json vec3(const Eigen::Vector3d& v) {
 std::string lower(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
-}
-
-std::string html_escape(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // JSON inside <script>: a "<" only occurs in strings, where \u003c reads the same, and then no
@@ -181,25 +158,6 @@ std::optional<Hand> hand_named(const std::string& name) {
   if (n == "left") return Hand::kLeft;
   if (n == "right") return Hand::kRight;
   return std::nullopt;
-}
-
-void write_file(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw Error(SourceLocation{path, 0, 0, ""}, "cannot open file for writing");
-    f << text;
-    f.flush();
-    if (!f) {
-      f.close();
-      std::remove(tmp.c_str());
-      throw Error(SourceLocation{path, 0, 0, ""}, "cannot write file");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw Error(SourceLocation{path, 0, 0, ""}, "cannot write file");
-  }
 }
 
 // The hand markers' arrows, as in the PNG pictures [m] (scene_viewer.js draws them).
@@ -576,13 +534,13 @@ std::string scene_viewer_html(const Scene& scene, const SceneViewerOptions& opti
   html += "<meta name=\"generator\" content=\"pileplan view, three.js " +
           std::string(viewer_three_version()) + "\">\n";
   html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  html += "<title>" + html_escape(title) + "</title>\n<style>" + kStyle + "</style>\n";
+  html += "<title>" + markup_escape(title) + "</title>\n<style>" + kStyle + "</style>\n";
   html += "<!-- three.js " + std::string(viewer_three_version()) +
           " (MIT, Copyright 2010-2024 three.js authors), inlined: the page needs no network -->\n";
   html += "<script type=\"importmap\">" + imports.dump() + "</script>\n</head>\n";
   html += "<body data-status=\"loading\" data-objects=\"" + std::to_string(scene.objects.size()) +
           "\">\n";
-  html += "<div id=\"bar\">\n<div id=\"heading\">" + html_escape(title) + "</div>\n";
+  html += "<div id=\"bar\">\n<div id=\"heading\">" + markup_escape(title) + "</div>\n";
   html +=
       "<div id=\"stepper\"><button id=\"prev\" title=\"previous step\">&#9664;</button>"
       "<input type=\"range\" id=\"step\" min=\"0\" max=\"" +
@@ -590,7 +548,7 @@ std::string scene_viewer_html(const Scene& scene, const SceneViewerOptions& opti
       "\" value=\"0\" aria-label=\"plan step\">"
       "<button id=\"next\" title=\"next step\">&#9654;</button>"
       "<span id=\"step-count\"></span></div>\n";
-  html += "<div id=\"step-title\">" + html_escape(steps.front().title) + "</div>\n";
+  html += "<div id=\"step-title\">" + markup_escape(steps.front().title) + "</div>\n";
   html +=
       "<div id=\"toggles\"><label><input type=\"checkbox\" id=\"show-labels\" checked> "
       "labels</label><label><input type=\"checkbox\" id=\"show-edges\" checked> support "
@@ -609,7 +567,7 @@ std::string scene_viewer_html(const Scene& scene, const SceneViewerOptions& opti
 
 void write_scene_viewer(const Scene& scene, const SceneViewerOptions& options,
                         const std::string& path) {
-  write_file(path, scene_viewer_html(scene, options));
+  write_file_beside(path, scene_viewer_html(scene, options));
 }
 
 }  // namespace pileplan::grounding
