@@ -1,6 +1,10 @@
 // plan(): builds the search components for a configuration and runs them.
 #include "pileplan/planner/planner.h"
 
+#include <unistd.h>
+
+#include <algorithm>
+
 #include <chrono>
 
 #include "pileplan/exit_codes.h"
@@ -40,6 +44,13 @@ int exit_code(PlanStatus status) {
       return kExitMemoryLimit;
   }
   return kExitInternalError;
+}
+
+std::size_t default_memory_limit_mb(double fraction) {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || page <= 0 || !(fraction > 0)) return 0;
+  const double mb = static_cast<double>(pages) * static_cast<double>(page) / (1024.0 * 1024.0);
+  return static_cast<std::size_t>(mb * std::min(fraction, 1.0));
 }
 
 PlanResult plan(const GroundTask& task, const SearchOptions& options) {

@@ -46,8 +46,9 @@ struct PlanOptions {
   grounding::SupportParams support;
   std::string search = planner::SearchOptions{}.search;
   std::string plan_file, stats_file, storyboard;
-  double time_limit = 0;         // seconds; 0: none
-  std::size_t memory_limit = 0;  // MB; 0: none
+  double time_limit = 0;              // seconds; 0: none
+  std::size_t memory_limit = 0;       // MB; 0: none
+  bool default_memory_limit = false;  // scene tasks: memory_limit is planner's default
 };
 
 double seconds_since(Clock::time_point t) {
@@ -288,7 +289,12 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&, Clock:
     case PlanStatus::kMemoryLimit:
       if (o.memory_limit > 0)
         std::cerr << "pileplan plan: memory limit of " << o.memory_limit << " MB reached"
-                  << (stopped_early ? " while instantiating the task" : "") << "\n";
+                  << (stopped_early ? " while instantiating the task" : "")
+                  << (o.default_memory_limit
+                          ? " (the default of scene tasks: half of the machine's memory; "
+                            "--memory-limit sets another)"
+                          : "")
+                  << "\n";
       else
         std::cerr << "pileplan plan: out of memory"
                   << (stopped_early ? " while instantiating the task" : "") << "\n";
@@ -329,7 +335,8 @@ void register_plan(CLI::App& app, CommandTable& table) {
   sub->add_option("--time-limit", o->time_limit, "seconds for the whole run (exit code 12)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--memory-limit", o->memory_limit,
-                  "megabytes for instantiation and for the search (exit code 13)")
+                  "megabytes for instantiation and for the search (exit code 13); scene tasks "
+                  "default to half of the machine's memory")
       ->check(CLI::PositiveNumber);
   sub->add_option("--stats", o->stats_file, "write statistics as JSON here instead of stderr");
   sub->add_option("--storyboard", o->storyboard,
@@ -341,6 +348,11 @@ void register_plan(CLI::App& app, CommandTable& table) {
       return run_plan(*o, load_pddl_task);
     }
     if (o->robot.robot.empty()) throw CLI::ValidationError("plan", "--scene needs --robot");
+    // A search that cannot end stops at a limit of its own, never by the kernel's hand.
+    if (o->memory_limit == 0) {
+      o->memory_limit = planner::default_memory_limit_mb();
+      o->default_memory_limit = o->memory_limit > 0;
+    }
     if (o->goal.empty() && !o->clear && o->problem.empty())
       throw CLI::ValidationError("plan",
                                  "--scene needs --goal, --clear or a --problem with a goal");

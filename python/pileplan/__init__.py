@@ -189,6 +189,7 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
     facts and goals. graph: plan with this support graph instead of analysing the scene.
     Steps that might make an object fall are safe bimanual steps (``step.safe``), each
     checked by bimanual IK. robot_pose: the robot base in the scene (x, y, z, yaw).
+    memory_limit [MB]: by default half of the machine's memory (as the CLI), 0 for none.
     support: the keyword arguments of :func:`support_graph`.
     """
     if goal is not None and clear:

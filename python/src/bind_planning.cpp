@@ -157,6 +157,7 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
   const double analysis = since(start);
   Json stats;
   stats["support_analysis_seconds"] = analysis;
+  if (q.memory_limit_mb > 0) stats["memory_limit_mb"] = q.memory_limit_mb;
   if (q.clear) {
     // As `plan --clear`: a pile that no plan can clear is named at once, without a search.
     const auto dead = grounding::find_support_deadlocks(scene, graph);
@@ -357,6 +358,9 @@ void init_planning(py::module_& m) {
         q.clear = clear;
         if (graph) q.graph = graph->graph;
         q.support = support_params(strategy, ud, kw);
+        // As the CLI: a scene search stops at half of the machine's memory unless told.
+        if (!memory_limit) memory_limit = planner::default_memory_limit_mb();
+        if (memory_limit && *memory_limit == 0) memory_limit.reset();
         q.search = search_options(search, time_limit, memory_limit);
         q.memory_limit_mb = memory_limit.value_or(0);
         if (robot_pose.size() != 4) argument_error("robot_pose", "expected (x, y, z, yaw)");

@@ -74,6 +74,7 @@ def test_plan_scene_of_fig1_has_the_safe_step(robot):
     assert s.acting_hand != s.securing_hand
     assert s.details["ik"]["feasible"] is True or "joint_values" in s.details["ik"]
     assert p.stats["safe_variants"] >= 1
+    assert p.stats["memory_limit_mb"] > 0  # half of the machine's memory unless told
     assert all(not t.safe for t in p.steps if t is not s)
     # A goal instead of clearing.
     g = pileplan.plan_scene(str(DOMAIN), str(FIG1), robot, goal="(away cup)")

@@ -208,6 +208,40 @@ TEST(SafePlanCli, SceneTaskInstantiationStopsAtTheMemoryLimit) {
   EXPECT_EQ(t.exit_code, pileplan::kExitTimeLimit) << t.err;
 }
 
+// Without --memory-limit a scene task runs under half of the machine's memory (a search that
+// cannot end stops with exit 13, not by the kernel); --memory-limit still decides when given.
+TEST(SafePlanCli, SceneTasksHaveADefaultMemoryLimit) {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  double total_kb = 0;
+  while (meminfo >> key) {
+    if (key == "MemTotal:") {
+      meminfo >> total_kb;
+      break;
+    }
+  }
+  ASSERT_GT(total_kb, 0);
+  const double half_mb = total_kb / 1024 / 2;
+  EXPECT_NEAR(static_cast<double>(pileplan::planner::default_memory_limit_mb()), half_mb,
+              0.02 * half_mb);
+  EXPECT_NEAR(static_cast<double>(pileplan::planner::default_memory_limit_mb(0.25)), half_mb / 2,
+              0.02 * half_mb);
+  const std::string stats = ::testing::TempDir() + "scene_default_memory.json";
+  const std::string base = "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
+                           source_path("examples/scenes/fig1_coffee_filters.json") + " --robot " +
+                           source_path("examples/robots/armar3_upper_body.urdf") +
+                           " --clear --stats " + stats;
+  ASSERT_EQ(pileplan::test::run_cli(base, "scene_default_memory").exit_code, 0);
+  nlohmann::json j;
+  std::ifstream(stats) >> j;
+  EXPECT_EQ(j.at("memory_limit_mb").get<std::size_t>(),
+            pileplan::planner::default_memory_limit_mb());
+  ASSERT_EQ(pileplan::test::run_cli(base + " --memory-limit 777", "scene_given_memory").exit_code,
+            0);
+  std::ifstream(stats) >> j;
+  EXPECT_EQ(j.at("memory_limit_mb").get<std::size_t>(), 777u);
+}
+
 // A pile that no plan can clear says which object and why, before any search (a box floating
 // above the table: perception lost what it rests on).
 TEST(SafePlanCli, ClearingAnUnsupportedObjectIsNamedAtOnce) {

@@ -79,6 +79,12 @@ struct PlanResult {
   SearchStatistics stats;
 };
 
+// The memory limit that scene planning uses when none is given: `fraction` of the machine's
+// physical memory [MB], so that a search that cannot end (a pile no plan clears) stops with
+// kMemoryLimit instead of being killed by the kernel. 0 when the size cannot be read.
+inline constexpr double kDefaultMemoryFraction = 0.5;
+std::size_t default_memory_limit_mb(double fraction = kDefaultMemoryFraction);
+
 // Searches `task`. Never throws for search outcomes (limits, unsolvable); throws
 // pileplan::Error for a bad configuration name or a malformed task. Reentrant: every call
 // builds its own search structures and only reads `task`.
