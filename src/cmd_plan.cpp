@@ -271,6 +271,10 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&, Clock:
     case PlanStatus::kUnsolvable:
       if (stopped_early)
         std::cerr << deadlock_message;
+      else if (r.stats.initial_h < 0 && r.stats.expanded == 0)
+        // Complement atoms make the relaxation see negative preconditions that never hold.
+        std::cerr << "pileplan plan: unsolvable: no relaxed plan exists (the delete relaxation "
+                     "reaches no goal from the initial state)\n";
       else
         std::cerr << "pileplan plan: the task is unsolvable (search space exhausted)\n";
       if (src.expansion)

@@ -7,7 +7,7 @@ namespace pileplan::planner::search {
 FFHeuristic::FFHeuristic(const SearchTask& task, CostType costs)
     : RelaxationHeuristic(task, costs),
       op_mark_(task.num_operators(), 0),
-      prop_mark_(task.num_facts(), 0) {}
+      prop_mark_(num_props(), 0) {}
 
 std::int64_t FFHeuristic::evaluate(const Word* s, std::vector<OpId>* preferred) {
   relaxed_plan_.clear();

@@ -7,8 +7,32 @@ namespace pileplan::planner::search {
 
 RelaxationHeuristic::RelaxationHeuristic(const SearchTask& task, CostType costs)
     : task_(&task), costs_(costs) {
-  const std::size_t n = task.num_facts();
+  const std::size_t facts = task.num_facts();
   const auto& ops = task.task().operators;
+  // Complement atoms, as Fast Downward's translator makes them: "f is false" is a proposition
+  // of its own for every fact that some precondition, effect condition or goal needs false. A
+  // delete of f adds it, the state has it where f is false. The relaxation then sees that
+  // (not (supp y x)) is reached only by an operator that deletes (supp y x), and a task whose
+  // negative preconditions can never hold has no relaxed plan: h = infinity.
+  std::vector<std::int64_t> complement(facts, -1);
+  auto note = [&](const Literal& l) {
+    if (!l.value && complement[l.fact] < 0) {
+      complement[l.fact] = static_cast<std::int64_t>(facts + complemented_.size());
+      complemented_.push_back(l.fact);
+    }
+  };
+  for (const Operator& op : ops) {
+    for (const Literal& l : op.precondition) note(l);
+    for (const Effect& e : op.effects)
+      for (const Literal& c : e.conditions) note(c);
+  }
+  for (const Literal& l : task.task().goal) note(l);
+  const std::size_t n = facts + complemented_.size();
+  num_props_ = n;
+  // A literal as a proposition: the fact, or its complement (none if it has no complement).
+  auto prop = [&](const Literal& l) -> std::int64_t {
+    return l.value ? static_cast<std::int64_t>(l.fact) : complement[l.fact];
+  };
   auto add = [&](OpId i, std::vector<FactId> pre, std::vector<FactId> eff) {
     std::sort(pre.begin(), pre.end());
     pre.erase(std::unique(pre.begin(), pre.end()), pre.end());
@@ -30,18 +54,18 @@ RelaxationHeuristic::RelaxationHeuristic(const SearchTask& task, CostType costs)
   for (OpId i = 0; i < ops.size(); ++i) {
     const Operator& op = ops[i];
     std::vector<FactId> base, adds;
-    for (const Literal& l : op.precondition)
-      if (l.value) base.push_back(l.fact);
+    for (const Literal& l : op.precondition) base.push_back(static_cast<FactId>(prop(l)));
     for (const Effect& e : op.effects) {
-      if (!e.literal.value) continue;
+      // An add adds the fact; a delete adds the fact's complement, where it has one.
+      const std::int64_t p = prop(e.literal);
+      if (p < 0) continue;
       if (e.conditions.empty()) {
-        adds.push_back(e.literal.fact);
+        adds.push_back(static_cast<FactId>(p));
         continue;
       }
       std::vector<FactId> pre = base;
-      for (const Literal& c : e.conditions)
-        if (c.value) pre.push_back(c.fact);
-      add(i, std::move(pre), {e.literal.fact});
+      for (const Literal& c : e.conditions) pre.push_back(static_cast<FactId>(prop(c)));
+      add(i, std::move(pre), {static_cast<FactId>(p)});
     }
     add(i, base, std::move(adds));
   }
@@ -58,11 +82,13 @@ RelaxationHeuristic::RelaxationHeuristic(const SearchTask& task, CostType costs)
       pre_of_[fill[facts_[k]]++] = u;
   }
   is_goal_.assign(n, 0);
-  for (const Literal& l : task.task().goal)
-    if (l.value && !is_goal_[l.fact]) {
-      is_goal_[l.fact] = 1;
-      goal_facts_.push_back(l.fact);
+  for (const Literal& l : task.task().goal) {
+    const auto g = static_cast<FactId>(prop(l));
+    if (!is_goal_[g]) {
+      is_goal_[g] = 1;
+      goal_facts_.push_back(g);
     }
+  }
   prop_cost_.assign(n, kInfinity);
   supporter_.assign(n, -1);
   unsatisfied_.resize(relaxed_.size());
@@ -77,7 +103,7 @@ std::int64_t RelaxationHeuristic::explore(const Word* s, Aggregation agg) {
     unsatisfied_[u] = static_cast<std::int32_t>(relaxed_[u].pre_end - relaxed_[u].pre_begin);
   queue_.clear();
 
-  const std::size_t n = prop_cost_.size();
+  const std::size_t n = task_->num_facts();
   for (std::size_t w = 0; w < task_->num_words(); ++w) {
     Word bits = s[w];
     while (bits) {
@@ -87,6 +113,13 @@ std::int64_t RelaxationHeuristic::explore(const Word* s, Aggregation agg) {
       prop_cost_[f] = 0;
       queue_.push(0, f);
     }
+  }
+  // The complements of the facts the state lacks.
+  for (std::size_t k = 0; k < complemented_.size(); ++k) {
+    const FactId f = complemented_[k];
+    if ((s[f / 64] >> (f % 64)) & 1) continue;
+    prop_cost_[n + k] = 0;
+    queue_.push(0, static_cast<FactId>(n + k));
   }
   auto reach = [&](std::uint32_t u, std::int64_t cost) {
     for (std::uint32_t k = relaxed_[u].eff_begin; k < relaxed_[u].eff_end; ++k) {

@@ -1,7 +1,8 @@
 // The shared base of the delete-relaxation heuristics (h_add, h_max, h_FF): the task's
 // operators as relaxed operators (the unconditional adds of an operator form one relaxed
-// operator with the operator's positive preconditions; each conditional add forms another, its
-// positive conditions added to the preconditions; negative literals and deletes are ignored)
+// operator with the operator's preconditions; each conditional add forms another, its
+// conditions added to the preconditions). A fact needed false somewhere gets a complement
+// proposition: negative literals become positive ones on it, deletes of the fact add it)
 // and a generalised Dijkstra exploration that computes proposition costs under sum or max
 // aggregation. Subclasses only aggregate the goal and, for FF, extract a plan.
 #pragma once
@@ -18,6 +19,8 @@ class RelaxationHeuristic : public Heuristic {
   RelaxationHeuristic(const SearchTask& task, CostType costs);
 
   std::size_t num_relaxed_operators() const { return relaxed_.size(); }
+  // Facts and their complements: the propositions of the relaxation.
+  std::size_t num_props() const { return num_props_; }
 
  protected:
   enum class Aggregation { kSum, kMax };
@@ -40,7 +43,9 @@ class RelaxationHeuristic : public Heuristic {
   CostType costs_;
   std::vector<RelaxedOperator> relaxed_;
   std::vector<FactId> facts_;
-  std::vector<FactId> goal_facts_;  // positive goal facts, duplicate-free
+  std::vector<FactId> goal_facts_;    // goal propositions (complements for negative goals)
+  std::vector<FactId> complemented_;  // facts with a complement: proposition num_facts() + k
+  std::size_t num_props_ = 0;
 
   // Results of the last explore().
   std::vector<std::int64_t> prop_cost_;

@@ -169,33 +169,47 @@ TEST(SupportPicture, BadInputGivesAnErrorAndNoFile) {
 
 TEST(PlanStoryboard, OnePicturePerStepAndAnIndexPage) {
   const std::string dir = ::testing::TempDir() + "plan_storyboard_fig1";
+  const std::string plan = ::testing::TempDir() + "plan_storyboard_plan.json";
   std::filesystem::remove_all(dir);
-  const auto r = run_cli(
-      "plan --domain " + source_path("domains/pile.pddl") + " --scene " + fig1() + " --robot " +
-          source_path("examples/robots/armar3_upper_body.urdf") + " --clear --stats " +
-          ::testing::TempDir() + "plan_storyboard_stats.json --storyboard " + dir,
-      "plan_storyboard");
+  const auto r =
+      run_cli("plan --domain " + source_path("domains/pile.pddl") + " --scene " + fig1() +
+                  " --robot " + source_path("examples/robots/armar3_upper_body.urdf") +
+                  " --clear --format json --plan-file " + plan + " --stats " +
+                  ::testing::TempDir() + "plan_storyboard_stats.json --storyboard " + dir,
+              "plan_storyboard");
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto steps = parse_scene_plan_json(text_of(plan), plan);
+  ASSERT_EQ(steps.size(), 11u);
   EXPECT_NE(r.err.find("index.html (11 pictures)"), std::string::npos) << r.err;
-  for (int k = 1; k <= 11; ++k) {
+  int safe = 0, lift = 0;  // 1-based: the safe step, and a plain lift
+  for (std::size_t k = 0; k < steps.size(); ++k) {
     char name[32];
-    std::snprintf(name, sizeof name, "/step_%03d.png", k);
+    std::snprintf(name, sizeof name, "/step_%03zu.png", k + 1);
     EXPECT_TRUE(std::filesystem::exists(dir + name)) << name;
+    if (steps[k].safe && !safe) safe = static_cast<int>(k + 1);
+    if (!steps[k].safe && steps[k].action == "lift" && !lift) lift = static_cast<int>(k + 1);
   }
+  ASSERT_GT(safe, 0);
+  ASSERT_GT(lift, 0);
   EXPECT_FALSE(std::filesystem::exists(dir + "/step_012.png"));
+  char safe_png[32], lift_png[32];
+  std::snprintf(safe_png, sizeof safe_png, "step_%03d.png", safe);
+  std::snprintf(lift_png, sizeof lift_png, "step_%03d.png", lift);
   const std::string index = text_of(dir + "/index.html");
-  EXPECT_NE(index.find("<img src=\"step_005.png\""), std::string::npos);
-  EXPECT_NE(index.find("step 5: lift filters (right), left secures container"), std::string::npos);
+  EXPECT_NE(index.find("<img src=\"" + std::string(safe_png) + "\""), std::string::npos);
+  EXPECT_NE(
+      index.find("step " + std::to_string(safe) + ": lift filters (right), left secures container"),
+      std::string::npos);
   EXPECT_NE(index.find("safe bimanual step — the right hand acts, the left hand secures "
                        "container, which filters may support"),
             std::string::npos);
   EXPECT_NE(index.find("bimanual IK feasible"), std::string::npos);
   // The safe step's page: both hands and the doubted edge; a plain lift's: the acting hand only.
-  const pileplan::test::Picture safe(pileplan::test::read_bytes(dir + "/step_005.png"));
-  EXPECT_GT(near_colour(safe, hand_colour(HandRole::kSecuring), 20), 100);
-  EXPECT_GT(near_colour(safe, hand_colour(HandRole::kActing), 20), 100);
-  EXPECT_GT(edge_red_pixels(safe), 80);
-  const pileplan::test::Picture plain(pileplan::test::read_bytes(dir + "/step_001.png"));
+  const pileplan::test::Picture page(pileplan::test::read_bytes(dir + "/" + safe_png));
+  EXPECT_GT(near_colour(page, hand_colour(HandRole::kSecuring), 20), 100);
+  EXPECT_GT(near_colour(page, hand_colour(HandRole::kActing), 20), 100);
+  EXPECT_GT(edge_red_pixels(page), 80);
+  const pileplan::test::Picture plain(pileplan::test::read_bytes(dir + "/" + lift_png));
   EXPECT_GT(near_colour(plain, hand_colour(HandRole::kActing), 20), 100);
   EXPECT_LT(near_colour(plain, hand_colour(HandRole::kSecuring), 20), 10);
 }

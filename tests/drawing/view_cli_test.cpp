@@ -39,19 +39,11 @@ void spit(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-// The fig. 1 plan of `pileplan plan --clear` (11 steps, the fifth safe), made once.
-const std::string& fig1_plan() {
-  static const std::string path = [] {
-    const std::string p = tmp("view_fig1_plan.json");
-    const auto r =
-        run_cli("plan --domain " + source_path("domains/pile.pddl") + " --scene " + fig1() +
-                    " --robot " + source_path("examples/robots/armar3_upper_body.urdf") +
-                    " --clear --format json --plan-file " + p,
-                "view_plan");
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return p;
-  }();
-  return path;
+// A fig. 1 clearing plan of `pileplan plan --clear` (11 steps, the fifth safe, the sugar and
+// the cup put away before it), kept fixed so that these tests do not follow the planner's
+// heuristics.
+std::string fig1_plan() {
+  return source_path("tests/data/plans/fig1_clear.json");
 }
 
 // The index of the plan's first safe step, 1-based as the slider counts.

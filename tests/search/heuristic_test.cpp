@@ -75,7 +75,7 @@ TEST(Heuristics, FFPreferredOperatorsAreApplicableRelaxedPlanSteps) {
   EXPECT_EQ(pref[0], 1u);  // step1; step2 is not applicable yet, useless is not in the plan
 }
 
-TEST(Heuristics, FFDoesNotPreferOperatorsBlockedByNegativePreconditions) {
+TEST(Heuristics, NegativePreconditionsAreComplementAtomsInTheRelaxation) {
   TaskBuilder b;
   b.init({"s", "x"}).goal({"g"});
   b.op("blocked", {"s", "!x"}, {"g"}, {});
@@ -83,9 +83,38 @@ TEST(Heuristics, FFDoesNotPreferOperatorsBlockedByNegativePreconditions) {
   const search::SearchTask st(b.task());
   search::FFHeuristic ff(st, CostType::kNormal);
   std::vector<search::OpId> pref;
-  // The relaxation ignores "not x": the relaxed plan is {blocked}, which is not applicable.
-  EXPECT_EQ(ff.evaluate(st.initial_state().data(), &pref), 1);
-  EXPECT_TRUE(pref.empty());
+  // "not x" is reached by deleting x: the relaxed plan is {unblock, blocked}, and only unblock
+  // applies now. (Dropping "not x" would say 1 and prefer nothing.)
+  EXPECT_EQ(ff.evaluate(st.initial_state().data(), &pref), 2);
+  ASSERT_EQ(pref.size(), 1u);
+  EXPECT_EQ(b.task().operators[pref[0]].name, "unblock");
+  EXPECT_EQ(h_init(b.task(), "add"), 2);
+  EXPECT_EQ(h_init(b.task(), "max"), 2);
+}
+
+// Three objects in a ring, each resting on the next (s-X-Y: Y rests on X): lifting X needs
+// nothing on it, and lifting takes X off what it rests on. Nothing can ever be lifted, and the
+// delete relaxation sees it at once through the complements of the s-facts (with negative
+// preconditions dropped every h said 3). Break the ring and there is a plan.
+TEST(Heuristics, ARingOfNegativePreconditionsIsADeadEndAtTheStart) {
+  auto ring = [](std::initializer_list<const char*> init) {
+    TaskBuilder r;
+    r.init(init).goal({"away-a", "away-b", "away-c"});
+    r.op("lift-a", {"!s-a-b"}, {"away-a"}, {"s-c-a"});
+    r.op("lift-b", {"!s-b-c"}, {"away-b"}, {"s-a-b"});
+    r.op("lift-c", {"!s-c-a"}, {"away-c"}, {"s-b-c"});
+    return r.task();
+  };
+  const auto closed = ring({"s-a-b", "s-b-c", "s-c-a"});
+  for (const char* name : {"max", "add", "ff"})
+    EXPECT_EQ(h_init(closed, name), kInfinity) << name;
+  const PlanResult p = plan(closed, SearchOptions{});
+  EXPECT_EQ(p.status, PlanStatus::kUnsolvable);
+  EXPECT_EQ(p.stats.expanded, 0u);
+  EXPECT_EQ(p.stats.initial_h, -1);
+  const PlanResult open = plan(ring({"s-a-b", "s-b-c"}), SearchOptions{});
+  EXPECT_EQ(open.status, PlanStatus::kSolved);
+  EXPECT_EQ(open.plan.size(), 3u);
 }
 
 TEST(Heuristics, GoalStateIsZeroAndUnreachableGoalIsInfinite) {
