@@ -46,7 +46,7 @@ $pp plan --domain domains/pile.pddl --scene "$scene" --robot "$robot" --clear --
   --plan-file "$out/fig1_clear.json" --storyboard "$out/fig1_storyboard" 2>/dev/null
 $pp view "$scene" --plan "$out/fig1_clear.json" -o "$out/fig1_view.html" >/dev/null
 echo "(picture: $out/fig1.png; storyboard: $out/fig1_storyboard/index.html;"
-echo " viewer: $out/fig1_view.html, step slider through the plan, $out/fig1_view.html#step=5 the safe step)"
+echo " viewer: $out/fig1_view.html, a step slider through the plan; #step=K in the address opens step K)"
 
 echo
 echo "== Clearing examples/scenes/pile_of_ten.json (13 objects)"
