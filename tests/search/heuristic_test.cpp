@@ -106,8 +106,7 @@ TEST(Heuristics, ARingOfNegativePreconditionsIsADeadEndAtTheStart) {
     return r.task();
   };
   const auto closed = ring({"s-a-b", "s-b-c", "s-c-a"});
-  for (const char* name : {"max", "add", "ff"})
-    EXPECT_EQ(h_init(closed, name), kInfinity) << name;
+  for (const char* name : {"max", "add", "ff"}) EXPECT_EQ(h_init(closed, name), kInfinity) << name;
   const PlanResult p = plan(closed, SearchOptions{});
   EXPECT_EQ(p.status, PlanStatus::kUnsolvable);
   EXPECT_EQ(p.stats.expanded, 0u);
