@@ -91,16 +91,17 @@ RelaxationHeuristic::RelaxationHeuristic(const SearchTask& task, CostType costs)
   }
   prop_cost_.assign(n, kInfinity);
   supporter_.assign(n, -1);
-  unsatisfied_.resize(relaxed_.size());
-  op_cost_.resize(relaxed_.size());
+  op_start_.resize(relaxed_.size());
+  for (std::size_t u = 0; u < relaxed_.size(); ++u)
+    op_start_[u].unsatisfied =
+        static_cast<std::int32_t>(relaxed_[u].pre_end - relaxed_[u].pre_begin);
+  op_state_ = op_start_;
 }
 
 std::int64_t RelaxationHeuristic::explore(const Word* s, Aggregation agg) {
   std::fill(prop_cost_.begin(), prop_cost_.end(), kInfinity);
   std::fill(supporter_.begin(), supporter_.end(), -1);
-  std::fill(op_cost_.begin(), op_cost_.end(), 0);
-  for (std::size_t u = 0; u < relaxed_.size(); ++u)
-    unsatisfied_[u] = static_cast<std::int32_t>(relaxed_[u].pre_end - relaxed_[u].pre_begin);
+  std::copy(op_start_.begin(), op_start_.end(), op_state_.begin());
   queue_.clear();
 
   const std::size_t n = task_->num_facts();
@@ -140,11 +141,12 @@ std::int64_t RelaxationHeuristic::explore(const Word* s, Aggregation agg) {
     if (is_goal_[f] && --goals_left == 0) break;
     for (std::uint32_t k = pre_of_begin_[f]; k < pre_of_begin_[f + 1]; ++k) {
       const std::uint32_t u = pre_of_[k];
+      OpState& o = op_state_[u];
       if (agg == Aggregation::kSum)
-        op_cost_[u] += c;
+        o.cost += c;
       else
-        op_cost_[u] = std::max(op_cost_[u], c);
-      if (--unsatisfied_[u] == 0) reach(u, op_cost_[u] + relaxed_[u].base_cost);
+        o.cost = std::max(o.cost, c);
+      if (--o.unsatisfied == 0) reach(u, o.cost + relaxed_[u].base_cost);
     }
   }
   std::int64_t total = 0;

@@ -56,8 +56,13 @@ class RelaxationHeuristic : public Heuristic {
   std::vector<std::uint32_t> pre_of_;
   std::vector<std::uint32_t> no_pre_;  // relaxed operators without preconditions
   std::vector<std::uint8_t> is_goal_;
-  std::vector<std::int32_t> unsatisfied_;
-  std::vector<std::int64_t> op_cost_;
+  // Per relaxed operator, side by side so that a visit touches one cache line: the cost so far
+  // and the preconditions still unreached. Reset from op_start_ by one copy per evaluation.
+  struct OpState {
+    std::int64_t cost = 0;
+    std::int32_t unsatisfied = 0;
+  };
+  std::vector<OpState> op_state_, op_start_;
   BucketQueue<FactId> queue_;
 };
 

@@ -25,43 +25,59 @@ SuccessorGenerator::SuccessorGenerator(const SearchTask& task) {
 }
 
 // Builds the tree for `items` iteratively (a don't-care chain can be as long as the number of
-// precondition facts, too deep for recursion). Node numbering is a pure function of the task.
+// precondition facts, too deep for recursion). The operators are sorted once by their
+// precondition sequences, so that every node's operators form one range of that order with one
+// cursor: the ones whose preconditions end there come first, then those whose next fact is the
+// node's (the smallest; false before true), then the rest, its don't-care child. Splitting a
+// node is then two binary searches, not a copy of everything below it (which made building
+// quadratic in the number of facts: 14 s for satellite's million operators). Node numbering and
+// the operators' order at each node are those of splitting copies in operator order.
 void SuccessorGenerator::build(std::vector<Item> items) {
-  std::vector<std::pair<std::int32_t, std::vector<Item>>> work;
+  std::vector<OpId> order;
+  order.reserve(items.size());
+  for (const Item& it : items) order.push_back(it.op);
+  auto less = [](const Literal& a, const Literal& b) {
+    return a.fact != b.fact ? a.fact < b.fact : a.value < b.value;
+  };
+  std::stable_sort(order.begin(), order.end(), [&](OpId a, OpId b) {
+    return std::lexicographical_compare(pre_[a].begin(), pre_[a].end(), pre_[b].begin(),
+                                        pre_[b].end(), less);
+  });
+  struct Work {
+    std::int32_t node;
+    std::uint32_t begin, end, cursor;
+  };
+  std::vector<Work> work;
   nodes_.emplace_back();
-  work.emplace_back(0, std::move(items));
+  work.push_back({0, 0, static_cast<std::uint32_t>(order.size()), 0});
   while (!work.empty()) {
-    auto [index, its] = std::move(work.back());
+    const Work w = work.back();
     work.pop_back();
     Node node;
     node.ops_begin = static_cast<std::uint32_t>(ops_.size());
-    FactId split = static_cast<FactId>(-1);
-    for (const Item& it : its) {
-      if (it.cursor == pre_[it.op].size())
-        ops_.push_back(it.op);
-      else
-        split = std::min(split, pre_[it.op][it.cursor].fact);
-    }
+    std::uint32_t i = w.begin;
+    while (i < w.end && pre_[order[i]].size() == w.cursor) ops_.push_back(order[i++]);
     node.ops_end = static_cast<std::uint32_t>(ops_.size());
-    if (split != static_cast<FactId>(-1)) {
+    if (i < w.end) {
+      const FactId split = pre_[order[i]][w.cursor].fact;
+      const auto first = order.begin() + i, last = order.begin() + w.end;
+      const auto split_end = std::partition_point(
+          first, last, [&](OpId op) { return pre_[op][w.cursor].fact == split; });
+      const auto true_begin = std::partition_point(
+          first, split_end, [&](OpId op) { return !pre_[op][w.cursor].value; });
+      const std::uint32_t j = static_cast<std::uint32_t>(split_end - order.begin());
+      const std::uint32_t k = static_cast<std::uint32_t>(true_begin - order.begin());
       node.fact = split;
-      std::vector<Item> parts[3];
-      for (const Item& it : its) {
-        if (it.cursor == pre_[it.op].size()) continue;
-        const Literal& l = pre_[it.op][it.cursor];
-        if (l.fact == split)
-          parts[l.value ? 1 : 0].push_back({it.op, it.cursor + 1});
-        else
-          parts[2].push_back(it);
-      }
+      const Work parts[3] = {
+          {0, i, k, w.cursor + 1}, {0, k, j, w.cursor + 1}, {0, j, w.end, w.cursor}};
       for (int c = 0; c < 3; ++c) {
-        if (parts[c].empty()) continue;
+        if (parts[c].begin == parts[c].end) continue;
         node.child[c] = static_cast<std::int32_t>(nodes_.size());
         nodes_.emplace_back();
-        work.emplace_back(node.child[c], std::move(parts[c]));
+        work.push_back({node.child[c], parts[c].begin, parts[c].end, parts[c].cursor});
       }
     }
-    nodes_[index] = node;
+    nodes_[w.node] = node;
   }
 }
 

@@ -24,3 +24,13 @@ add_executable(simulation_bench simulation_bench.cpp)
 target_link_libraries(simulation_bench PRIVATE pileplan::simulation benchmark::benchmark)
 target_compile_definitions(simulation_bench PRIVATE PILEPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pileplan_target_options(simulation_bench)
+
+# The planner's per-state costs on large IPC tasks (h_FF, the successor generator); it reads
+# the planner's private search headers.
+add_executable(heuristic_bench heuristic_bench.cpp)
+target_include_directories(heuristic_bench PRIVATE ${PROJECT_SOURCE_DIR}/planner)
+target_link_libraries(heuristic_bench PRIVATE pileplan::planner benchmark::benchmark)
+target_compile_definitions(heuristic_bench PRIVATE
+  PILEPLAN_IPC_ALL_DIR="${PROJECT_BINARY_DIR}/tests/data/ipc-all/ipc"
+  PILEPLAN_IPC_DIR="${PROJECT_SOURCE_DIR}/tests/data/pddl/ipc")
+pileplan_target_options(heuristic_bench)

@@ -1,0 +1,100 @@
+// The planner's per-state costs on large tasks: one h_FF evaluation of the initial state, and
+// building the successor generator, on the largest shared IPC tasks (satellite's million
+// operators, visitall, depot). Tasks come from the IPC archive the test build unpacks
+// (build/tests/data/ipc-all), falling back to tests/data/pddl/ipc.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "pileplan/planner/instantiate.h"
+#include "pileplan/planner/pddl.h"
+#include "search/ff_heuristic.h"
+#include "search/search_task.h"
+#include "search/state_registry.h"
+#include "search/successor_generator.h"
+
+namespace pp = pileplan::planner;
+
+namespace {
+
+struct Loaded {
+  pp::GroundTask task;
+  std::unique_ptr<pp::search::SearchTask> search;
+};
+
+std::string problem_path(const std::string& domain, const std::string& problem) {
+  for (const std::string& dir :
+       {std::string(PILEPLAN_IPC_ALL_DIR), std::string(PILEPLAN_IPC_DIR)}) {
+    const std::string p = dir + "/" + domain + "/" + problem;
+    if (std::filesystem::exists(p)) return p;
+  }
+  return "";
+}
+
+const Loaded* load(const std::string& domain, const std::string& problem) {
+  static std::map<std::string, std::unique_ptr<Loaded>> cache;
+  const std::string key = domain + "/" + problem;
+  auto& slot = cache[key];
+  if (!slot) {
+    const std::string path = problem_path(domain, problem);
+    if (path.empty()) return nullptr;
+    const std::string dir = std::filesystem::path(path).parent_path().string();
+    const pp::Domain d = pp::load_domain(dir + "/domain.pddl");
+    const pp::Problem p = pp::load_problem(path, d);
+    slot = std::make_unique<Loaded>();
+    slot->task = pp::instantiate(d, p);
+    slot->search = std::make_unique<pp::search::SearchTask>(slot->task);
+  }
+  return slot.get();
+}
+
+void ff_initial(benchmark::State& state, const std::string& domain, const std::string& problem) {
+  const Loaded* l = load(domain, problem);
+  if (!l) {
+    state.SkipWithError(("no " + domain + "/" + problem + " (build the tests first)").c_str());
+    return;
+  }
+  pp::search::FFHeuristic ff(*l->search, pp::search::CostType::kOne);
+  const auto init = l->search->initial_state();
+  std::vector<pp::search::OpId> preferred;
+  std::int64_t h = 0;
+  for (auto _ : state) {
+    preferred.clear();
+    h = ff.evaluate(init.data(), &preferred);
+    benchmark::DoNotOptimize(h);
+  }
+  state.counters["operators"] = static_cast<double>(l->task.operators.size());
+  state.counters["h"] = static_cast<double>(h);
+}
+
+void successor_generator(benchmark::State& state, const std::string& domain,
+                         const std::string& problem) {
+  const Loaded* l = load(domain, problem);
+  if (!l) {
+    state.SkipWithError(("no " + domain + "/" + problem + " (build the tests first)").c_str());
+    return;
+  }
+  for (auto _ : state) {
+    pp::search::SuccessorGenerator g(*l->search);
+    benchmark::DoNotOptimize(g.num_nodes());
+  }
+  state.counters["operators"] = static_cast<double>(l->task.operators.size());
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(ff_initial, satellite_p33, "satellite", "p33-HC-pfile13.pddl")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ff_initial, satellite_p10, "satellite", "p10-pfile10.pddl")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(ff_initial, visitall_problem30, "visitall-sat11-strips", "problem30.pddl")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(ff_initial, depot_p10, "depot", "p10.pddl")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(successor_generator, satellite_p33, "satellite", "p33-HC-pfile13.pddl")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
+BENCHMARK_MAIN();
