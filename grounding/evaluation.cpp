@@ -77,8 +77,14 @@ Evaluation evaluate(const SupportGraph& hypothesis, const SupportGraph& truth) {
   const auto gt = reduced.edges();
   e.hypothesis_edges = static_cast<int>(hyp.size());
   e.truth_edges = static_cast<int>(gt.size());
-  for (const auto& h : hyp)
-    if (reduced.has_edge(h.from, h.to)) ++e.true_positives;
+  for (const auto& h : hyp) {
+    if (reduced.has_edge(h.from, h.to))
+      ++e.true_positives;
+    else
+      e.false_positives.emplace_back(h.from, h.to);
+  }
+  for (const auto& t : gt)
+    if (!hypothesis.has_edge(t.from, t.to)) e.missed.emplace_back(t.from, t.to);
   if (e.hypothesis_edges > 0) e.precision = double(e.true_positives) / e.hypothesis_edges;
   if (e.truth_edges > 0) e.recall = double(e.true_positives) / e.truth_edges;
   return e;

@@ -2,11 +2,13 @@
 // shaded in its own colour and labelled with its id, the support edges as arrows in the paper's
 // colours, optionally the truth beside it and the perceived cloud under the shapes
 // (docs/drawing.md).
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "cli_util.h"
@@ -17,6 +19,7 @@
 #include "pileplan/grounding/safe_manipulation.h"
 #include "pileplan/grounding/scene.h"
 #include "pileplan/grounding/scene_drawing.h"
+#include "pileplan/grounding/scene_viewer.h"
 #include "pileplan/grounding/support_analysis.h"
 #include "pileplan/grounding/support_graph_io.h"
 
@@ -164,20 +167,21 @@ void register_draw(CLI::App& app, CommandTable& table, const CloudLoader& load_c
       panels[0].edges = drawn_edges(scene, hyp, analysis.contacts, o->graph);
       if (!o->truth.empty()) {
         const SupportGraph truth = truth_graph(load_ground_truth(o->truth), scene);
-        const SupportGraph reduced = reduced_truth(truth);
-        // Both graphs over the scene's objects: compare by name, the hands of a corrected
-        // graph left out.
+        // The hypothesis over the scene's objects (a corrected graph's hands left out).
         SupportGraph hyp_over_scene(std::vector<std::string>{});
         for (const auto& obj : scene.objects) hyp_over_scene.add_vertex(obj.id);
         for (const DrawnEdge& e : panels[0].edges)
           hyp_over_scene.add_edge({e.from, e.to, SupportLabel::kCertain, std::nullopt});
         const Evaluation ev = evaluate(hyp_over_scene, truth);
+        auto in = [](const std::vector<std::pair<int, int>>& sorted, const DrawnEdge& e) {
+          return std::binary_search(sorted.begin(), sorted.end(), std::pair{e.from, e.to});
+        };
         for (DrawnEdge& e : panels[0].edges)
-          if (!reduced.has_edge(e.from, e.to)) e.mark = EdgeMark::kFalse;
+          if (in(ev.false_positives, e)) e.mark = EdgeMark::kFalse;
         SceneDrawingOptions t = d;
-        t.edges = drawn_edges(scene, reduced, analysis.contacts, o->truth);
+        t.edges = drawn_edges(scene, reduced_truth(truth), analysis.contacts, o->truth);
         for (DrawnEdge& e : t.edges)
-          if (!hyp_over_scene.has_edge(e.from, e.to)) e.mark = EdgeMark::kMissed;
+          if (in(ev.missed, e)) e.mark = EdgeMark::kMissed;
         const std::string name =
             o->graph.empty() ? strategy_name(o->support) : std::string("the given graph");
         panels[0].title = (o->title.empty() ? "" : o->title + ": ") + "hypothesis (" + name +
@@ -191,16 +195,12 @@ void register_draw(CLI::App& app, CommandTable& table, const CloudLoader& load_c
     }
     if (!o->cloud.empty()) {
       if (!load_cloud) throw Error(SourceLocation{o->cloud, 0, 0, ""}, "cannot read clouds here");
-      auto [points, colours] = load_cloud(o->cloud);
-      if (scene.camera_pose) {
-        Eigen::Isometry3f t = Eigen::Isometry3f::Identity();
-        t.translation() = scene.camera_pose->position.cast<float>();
-        t.linear() = scene.camera_pose->orientation.cast<float>().toRotationMatrix();
-        for (auto& p : points) p = t * p;
-      }
+      PointCloud cloud;
+      std::tie(cloud.points, cloud.colours) = load_cloud(o->cloud);
+      const ViewerCloud world = cloud_in_world(cloud, scene.camera_pose);
       for (auto& p : panels) {
-        p.cloud = points;
-        p.cloud_colours = colours;
+        p.cloud = world.points;
+        p.cloud_colours = world.colours;
       }
     }
     try {

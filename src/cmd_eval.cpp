@@ -49,12 +49,9 @@ int eval_one(const std::string& scene_path, const std::string& truth_path,
   const SupportGraph truth = truth_graph(load_ground_truth(truth_path), scene);
   const SupportGraph hyp = analyse_support(scene, params).graph;
   const Evaluation e = evaluate(hyp, truth);
-  const SupportGraph reduced = reduced_truth(truth);
   std::vector<std::pair<std::string, std::string>> missed, wrong;
-  for (const auto& t : reduced.edges())
-    if (!hyp.has_edge(t.from, t.to)) missed.emplace_back(hyp.name(t.from), hyp.name(t.to));
-  for (const auto& h : hyp.edges())
-    if (!reduced.has_edge(h.from, h.to)) wrong.emplace_back(hyp.name(h.from), hyp.name(h.to));
+  for (const auto& [a, b] : e.missed) missed.emplace_back(hyp.name(a), hyp.name(b));
+  for (const auto& [a, b] : e.false_positives) wrong.emplace_back(hyp.name(a), hyp.name(b));
   std::ostringstream out;
   if (format == "json") {
     nlohmann::ordered_json j = {{"scene", scene_path},

@@ -1,7 +1,6 @@
 // pileplan view: an interactive 3D page (one self-contained HTML file, three.js inlined) of a
 // scene, its support graph, a plan's steps and a point cloud (docs/drawing.md).
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -21,15 +20,6 @@
 #include "pileplan/grounding/support_graph_io.h"
 
 namespace pileplan::cli {
-
-bool view_reads_cloud(int argc, char** argv) {
-  for (int i = 2; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--") == 0) return false;
-    if (std::strcmp(argv[i], "--cloud") == 0 || std::strncmp(argv[i], "--cloud=", 8) == 0)
-      return true;
-  }
-  return false;
-}
 
 void register_view(CLI::App& app, CommandTable& table, const CloudLoader& load_cloud) {
   struct Options {

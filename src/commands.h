@@ -39,8 +39,7 @@ using CloudLoader =
         const std::string& path)>;
 void register_draw(CLI::App& app, CommandTable& table, const CloudLoader& load_cloud = {});
 void register_perceive(CLI::App& app, CommandTable& table);
-// cmd_view.cpp; `view --cloud` runs in pileplan-perceive too (view_reads_cloud tells main()).
+// cmd_view.cpp; `view --cloud` runs in pileplan-perceive too.
 void register_view(CLI::App& app, CommandTable& table, const CloudLoader& load_cloud = {});
-bool view_reads_cloud(int argc, char** argv);
 
 }  // namespace pileplan::cli

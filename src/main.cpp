@@ -17,12 +17,16 @@
 
 namespace {
 
-// `draw --cloud` reads a cloud, which only pileplan-perceive can: it runs there.
-bool draws_a_cloud(int argc, char** argv) {
-  if (argc < 2 || std::strcmp(argv[1], "draw") != 0) return false;
-  for (int i = 2; i < argc; ++i)
+// `draw --cloud` and `view --cloud` read a cloud, which only pileplan-perceive can: they run
+// there. Options after "--" are positionals, not a --cloud.
+bool reads_a_cloud(int argc, char** argv) {
+  if (argc < 2 || (std::strcmp(argv[1], "draw") != 0 && std::strcmp(argv[1], "view") != 0))
+    return false;
+  for (int i = 2; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--") == 0) return false;
     if (std::strcmp(argv[i], "--cloud") == 0 || std::strncmp(argv[i], "--cloud=", 8) == 0)
       return true;
+  }
   return false;
 }
 
@@ -47,9 +51,7 @@ int run_perceive(int argc, char** argv) {
 int main(int argc, char** argv) {
   using namespace pileplan;
   if (argc >= 2 && std::strcmp(argv[1], "perceive") == 0) return run_perceive(argc, argv);
-  if (draws_a_cloud(argc, argv)) return run_perceive(argc, argv);
-  if (argc >= 2 && std::strcmp(argv[1], "view") == 0 && cli::view_reads_cloud(argc, argv))
-    return run_perceive(argc, argv);
+  if (reads_a_cloud(argc, argv)) return run_perceive(argc, argv);
 
   CLI::App app{"pileplan: support relations and safe bimanual manipulation planning for piles"};
   app.require_subcommand(1);

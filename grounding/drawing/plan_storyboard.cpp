@@ -9,6 +9,7 @@
 #include "file_output.h"
 #include "pileplan/error.h"
 #include "pileplan/grounding/safe_manipulation.h"
+#include "pileplan/grounding/scene_viewer.h"
 #include "pileplan/grounding/storyboard.h"
 
 namespace pileplan::grounding {
@@ -19,29 +20,6 @@ std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
-}
-
-// The scene object a plan name refers to (plan names are lower-case ids), or -1.
-int find_object(const Scene& scene, const std::string& plan_name) {
-  for (std::size_t i = 0; i < scene.objects.size(); ++i)
-    if (lower(scene.objects[i].id) == plan_name) return static_cast<int>(i);
-  return -1;
-}
-
-std::optional<Hand> hand_named(const std::string& s) {
-  if (s == "left") return Hand::kLeft;
-  if (s == "right") return Hand::kRight;
-  return std::nullopt;
-}
-
-HandTarget target_from_json(const nlohmann::json& j) {
-  HandTarget t;
-  const auto& p = j.at("position");
-  const auto& a = j.at("approach");
-  t.position = Eigen::Vector3d(p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>());
-  t.approach = Eigen::Vector3d(a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>())
-                   .normalized();
-  return t;
 }
 
 std::string index_page(const std::vector<PlanStoryboardPage>& pages) {
@@ -77,6 +55,9 @@ std::vector<PlanStoryboardPage> write_plan_storyboard(const Scene& scene,
                                                       const Eigen::Isometry3d& base_in_world,
                                                       const std::string& directory,
                                                       const SceneDrawingOptions& options) {
+  // The viewer's reading of the plan: objects and hands by name, the safe steps' poses, each
+  // checked and named by its field.
+  const std::vector<ViewerStep> read = viewer_steps(scene, steps);
   SceneDrawingOptions o = options;
   o.labels = true;
   Storyboard board(scene, directory, o);
@@ -84,58 +65,38 @@ std::vector<PlanStoryboardPage> write_plan_storyboard(const Scene& scene,
   std::vector<PlanStoryboardPage> pages;
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const ScenePlanStep& step = steps[k];
+    const ViewerStep& v = read[k + 1];
     StoryboardStep page;
-    page.summary.step = static_cast<int>(k + 1);
-    page.summary.action = step.action;
-    std::string object;
-    for (const auto& a : step.arguments) {
-      if (hand_named(a)) {
-        if (!page.summary.acting) page.summary.acting = hand_named(a);
-        continue;
-      }
-      if (object.empty()) object = a;
-    }
-    int index = object.empty() ? -1 : find_object(scene, object);
-    if (!object.empty() && index < 0)
-      throw Error(SourceLocation{"", 0, 0, "steps[" + std::to_string(k) + "]"},
-                  "step " + step.ipc() + " names \"" + object + "\", which the scene lacks");
-    if (index >= 0) {
-      page.object = scene.objects[static_cast<std::size_t>(index)].id;
-      page.summary.object = page.object;
-    }
+    page.summary = v.summary;
+    page.object = v.summary.object;
+    for (const ViewerHand& h : v.hands)
+      (h.role == HandRole::kActing ? page.acting_target : page.securing_target) = h.target;
     std::string text = step.ipc();
     if (step.safe) {
-      const auto d = nlohmann::json::parse(step.details);
-      page.summary.acting = hand_named(step.acting_hand);
-      page.summary.securing = hand_named(step.securing_hand);
-      const int secured = find_object(scene, step.secured);
-      const int supporter = find_object(scene, step.supporter);
-      page.summary.secured =
-          secured >= 0 ? scene.objects[static_cast<std::size_t>(secured)].id : step.secured;
-      page.acting_target = target_from_json(d.at("acting_pre_pose"));
-      page.securing_target = target_from_json(d.at("secure_pose"));
-      if (secured >= 0 && supporter >= 0)
-        page.doubted_edge = {scene.objects[static_cast<std::size_t>(supporter)].id,
-                             page.summary.secured};
+      std::string supporter = step.supporter;
+      for (const Object& obj : scene.objects)
+        if (lower(obj.id) == lower(step.supporter)) supporter = obj.id;
+      if (scene.find(supporter) >= 0) page.doubted_edge = {supporter, v.summary.secured};
       text += ": safe bimanual step — the " + step.acting_hand + " hand acts, the " +
-              step.securing_hand + " hand secures " + page.summary.secured + ", which " +
-              (supporter >= 0 ? scene.objects[static_cast<std::size_t>(supporter)].id
-                              : step.supporter) +
+              step.securing_hand + " hand secures " + v.summary.secured + ", which " + supporter +
               " may support (uncertain edge, red dashed)";
-      if (d.contains("ik") && d["ik"].contains("feasible"))
+      const auto d = nlohmann::json::parse(step.details, nullptr, false);
+      if (d.is_object() && d.contains("ik") && d["ik"].contains("feasible") &&
+          d["ik"]["feasible"].is_boolean())
         text += std::string("; bimanual IK ") +
                 (d["ik"]["feasible"].get<bool>() ? "feasible" : "infeasible");
-    } else if (index >= 0 && page.summary.acting &&
+    } else if (v.acted >= 0 && v.summary.acting &&
                (step.action == "lift" || step.action == "push")) {
-      const Object& obj = scene.objects[static_cast<std::size_t>(index)];
+      // Plain steps carry no poses: the acting hand's pre-pose as the plugin would place it.
+      const Object& obj = scene.objects[static_cast<std::size_t>(v.acted)];
       const Approach a = step.action == "lift" ? Approach::kFromAbove : Approach::kFromFront;
       page.acting_target = pre_pose(target_pose(obj, a, base_in_world));
-      text += ": the " + std::string(to_string(*page.summary.acting)) + " hand " +
+      text += ": the " + std::string(to_string(*v.summary.acting)) + " hand " +
               (step.action == "lift" ? "lifts " : "pushes ") + obj.id;
     }
     // A lifted object leaves the pile: a ghost on this page, gone after it.
-    if (step.action == "lift" && index >= 0) {
-      const int at = pile.find(scene.objects[static_cast<std::size_t>(index)].id);
+    if (step.action == "lift" && v.acted >= 0) {
+      const int at = pile.find(v.summary.object);
       if (at >= 0) pile.objects.erase(pile.objects.begin() + at);
     }
     page.scene_after = pile;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -358,26 +359,6 @@ void check_indices(const Scene& scene, const std::vector<int>& v, const char* wh
                   std::to_string(scene.objects.size()) + ")");
 }
 
-// Where an edge's arrow starts and ends: from inside the supporter, through the contact
-// region's centre, into the supported object, at most kEdgeReach into each. A static supporter
-// (a table, its centre far to the side) is entered straight against the supported object.
-constexpr double kEdgeReach = 0.05;  // [m]
-
-std::pair<Eigen::Vector3d, Eigen::Vector3d> edge_ends(const Scene& scene, const DrawnEdge& e) {
-  const Object& a = scene.objects[static_cast<std::size_t>(e.from)];
-  const Object& b = scene.objects[static_cast<std::size_t>(e.to)];
-  const Eigen::Vector3d c = e.contact ? *e.contact : 0.5 * (a.position + b.position);
-  auto into = [&](const Eigen::Vector3d& centre) {
-    const Eigen::Vector3d d = centre - c;
-    const double len = d.norm();
-    return len > 1e-9 ? Eigen::Vector3d(c + d / len * std::min(0.7 * len, kEdgeReach)) : c;
-  };
-  Eigen::Vector3d start = into(a.position), end = into(b.position);
-  if (a.is_static) start = c - (end - c);
-  if (b.is_static) end = c - (start - c);
-  return {start, end};
-}
-
 std::string edge_title(const Scene& scene, const DrawnEdge& e) {
   std::ostringstream t;
   t << scene.objects[static_cast<std::size_t>(e.from)].id << " supports "
@@ -399,16 +380,15 @@ void paint_edges(const Canvas& c, const Scene& scene, const SceneDrawingOptions&
   cairo_t* cr = c.cr;
   const double width = 2.2 * c.unit, head = 10 * c.unit;
   std::vector<std::pair<Eigen::Vector2d, const DrawnEdge*>> ratio_tags;
+  std::set<std::pair<int, int>> drawn;  // (from, to) of every edge, to find reversed pairs
+  for (const DrawnEdge& e : o.edges) drawn.insert({e.from, e.to});
   for (const DrawnEdge& e : o.edges) {
     if (contains_index(o.hidden, e.from) || contains_index(o.hidden, e.to)) continue;
-    const auto [s3, t3] = edge_ends(scene, e);
+    const auto [s3, t3] = edge_arrow(scene, e);
     const auto seg = project_segment(c.camera, c.camera.to_camera(s3), c.camera.to_camera(t3));
     if (!seg) continue;
     Eigen::Vector2d from = seg->first, to = seg->second;
-    const bool reverse_drawn = std::any_of(o.edges.begin(), o.edges.end(), [&](const DrawnEdge& r) {
-      return r.from == e.to && r.to == e.from;
-    });
-    if (reverse_drawn && (to - from).norm() > 1e-6) {
+    if (drawn.count({e.to, e.from}) && (to - from).norm() > 1e-6) {
       // Aside along the normal of the pair's canonical direction: the two go opposite ways.
       Eigen::Vector2d d = (to - from).normalized();
       if (e.from > e.to) d = -d;

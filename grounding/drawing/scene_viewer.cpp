@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string_view>
+#include <tuple>
 
 #include "file_output.h"
 #include "pileplan/error.h"
@@ -96,18 +97,6 @@ std::string script_safe_json(const Json& j) {
       out += c;
   }
   return out;
-}
-
-double smallest_size(const Object& o) {
-  switch (o.shape) {
-    case ShapeType::kBox:
-      return o.extents.minCoeff();
-    case ShapeType::kCylinder:
-      return std::min(2 * o.radius, o.height);
-    case ShapeType::kSphere:
-      break;
-  }
-  return 2 * o.radius;
 }
 
 Json object_json(const Scene& scene, int index) {
@@ -205,61 +194,25 @@ const char* viewer_three_version() {
 std::vector<ViewerEdge> viewer_edges(const Scene& scene, const SupportGraph& graph,
                                      const std::vector<ContactPair>& contacts,
                                      const std::string& graph_source) {
-  std::vector<int> index_of(static_cast<std::size_t>(graph.num_vertices()));
-  for (int v = 0; v < graph.num_vertices(); ++v) {
-    const int i = scene.find(graph.name(v));
-    if (i < 0)
-      throw Error(SourceLocation{graph_source, 0, 0, "objects[" + std::to_string(v) + "]"},
-                  "\"" + graph.name(v) + "\" is not an object of the scene");
-    index_of[static_cast<std::size_t>(v)] = i;
-  }
-  std::map<std::pair<int, int>, const ContactPair*> contact_of;
-  for (const auto& c : contacts) contact_of[{std::min(c.a, c.b), std::max(c.a, c.b)}] = &c;
-
-  const std::vector<SupportEdge> all = graph.edges();
+  // The pictures' edges and arrows (drawn_edges, edge_arrow).
+  const std::vector<DrawnEdge> drawn = drawn_edges(scene, graph, contacts, graph_source);
   std::set<std::pair<int, int>> present;
-  for (const auto& e : all)
-    present.insert(
-        {index_of[static_cast<std::size_t>(e.from)], index_of[static_cast<std::size_t>(e.to)]});
+  for (const DrawnEdge& e : drawn) present.insert({e.from, e.to});
   std::vector<ViewerEdge> out;
-  for (const auto& e : all) {
-    ViewerEdge v;
-    v.from = index_of[static_cast<std::size_t>(e.from)];
-    v.to = index_of[static_cast<std::size_t>(e.to)];
-    v.label = e.label;
-    v.support_ratio = e.support_ratio;
-    const Object& a = scene.objects[static_cast<std::size_t>(v.from)];
-    const Object& b = scene.objects[static_cast<std::size_t>(v.to)];
-    const auto it = contact_of.find({std::min(v.from, v.to), std::max(v.from, v.to)});
-    if (it == contact_of.end() || v.from == v.to) {
-      v.start = a.position;
-      v.end = b.position;
-      out.push_back(v);
-      continue;
-    }
-    const ContactPair& c = *it->second;
-    Eigen::Vector3d centre = c.plane_point;
-    if (!c.points.empty()) {
-      centre.setZero();
-      for (const auto& p : c.points) centre += p;
-      centre /= static_cast<double>(c.points.size());
-    }
-    // Along the contact normal, from the supporter's side into the supported object's.
-    Eigen::Vector3d n = c.plane_normal.normalized();
-    const Eigen::Vector3d between = b.position - a.position;
-    Eigen::Vector3d dir = n.dot(between) >= 0 ? n : Eigen::Vector3d(-n);
-    if (!dir.allFinite()) dir = between.normalized();
-    const double half = std::clamp(0.3 * std::min(smallest_size(a), smallest_size(b)), 0.02, 0.06);
+  for (const DrawnEdge& e : drawn) {
+    ViewerEdge v{e.from, e.to, e.label, e.support_ratio, {}, {}};
+    std::tie(v.start, v.end) = edge_arrow(scene, e);
     // An edge and its reverse (UD's top-down edge, α10S's pairs) side by side, not on top of
-    // each other; the side depends on the pair only.
-    if (present.count({v.to, v.from})) {
-      Eigen::Vector3d side = n.cross(Eigen::Vector3d::UnitZ());
-      if (side.norm() < 1e-6) side = n.cross(Eigen::Vector3d::UnitX());
-      side.normalize();
-      centre += (v.from < v.to ? 0.012 : -0.012) * side;
+    // each other: aside along the normal of the pair's direction taken from the lower index,
+    // the two to opposite sides. (The pictures do this in the picture; here the view turns.)
+    if (present.count({e.to, e.from}) && (v.end - v.start).norm() > 1e-9) {
+      const Eigen::Vector3d d = (e.from < e.to ? 1.0 : -1.0) * (v.end - v.start).normalized();
+      Eigen::Vector3d side = d.cross(Eigen::Vector3d::UnitZ());
+      if (side.norm() < 1e-6) side = d.cross(Eigen::Vector3d::UnitX());
+      const Eigen::Vector3d shift = (e.from < e.to ? 0.012 : -0.012) * side.normalized();
+      v.start += shift;
+      v.end += shift;
     }
-    v.start = centre - half * dir;
-    v.end = centre + half * dir;
     out.push_back(v);
   }
   return out;
@@ -352,6 +305,7 @@ std::vector<ViewerStep> viewer_steps(const Scene& scene, const std::vector<Scene
       }
     }
     v.title = step_title(summary);
+    v.summary = std::move(summary);
     out.push_back(std::move(v));
     // What the step leaves behind for the next one.
     if (s.action == "put-away") {

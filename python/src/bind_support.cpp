@@ -98,7 +98,7 @@ std::vector<std::string> names_of(const SupportGraph& g, const std::vector<int>&
 
 PySupportGraph analyse(const grounding::Scene& scene, const SupportParams& params) {
   const grounding::SupportResult r = grounding::analyse_support(scene, params);
-  PySupportGraph g{r.graph, params, {}, params.strategy == SupportStrategy::kEquilibrium};
+  PySupportGraph g{r.graph, params, {}};
   for (int i : r.unstable) g.unstable.push_back(scene.objects[static_cast<std::size_t>(i)].id);
   return g;
 }
@@ -134,13 +134,9 @@ PyEvaluation evaluate(const PySupportGraph& hyp, const GroundTruth& truth) {
   PyEvaluation r;
   const SupportGraph t = truth_over(hyp.graph, truth);
   r.e = grounding::evaluate(hyp.graph, t);
-  const SupportGraph reduced = grounding::reduced_truth(t);
-  for (const auto& e : reduced.edges())
-    if (!hyp.graph.has_edge(e.from, e.to))
-      r.missed.emplace_back(hyp.graph.name(e.from), hyp.graph.name(e.to));
-  for (const auto& e : hyp.graph.edges())
-    if (!reduced.has_edge(e.from, e.to))
-      r.false_positives.emplace_back(hyp.graph.name(e.from), hyp.graph.name(e.to));
+  for (const auto& [a, b] : r.e.missed) r.missed.emplace_back(hyp.graph.name(a), hyp.graph.name(b));
+  for (const auto& [a, b] : r.e.false_positives)
+    r.false_positives.emplace_back(hyp.graph.name(a), hyp.graph.name(b));
   return r;
 }
 
@@ -233,7 +229,7 @@ void init_support(py::module_& m) {
           "to_json",
           [](const PySupportGraph& g) {
             return grounding::support_graph_to_json(g.graph, g.params ? &*g.params : nullptr,
-                                                    g.equilibrium ? &g.unstable : nullptr);
+                                                    g.equilibrium() ? &g.unstable : nullptr);
           },
           "the text of `pileplan support --format json`")
       .def(
@@ -244,13 +240,13 @@ void init_support(py::module_& m) {
            [](const PySupportGraph& g) { return grounding::support_graph_to_text(g.graph); })
       .def("transitive_reduction",
            [](const PySupportGraph& g) {
-             return PySupportGraph{g.graph.transitive_reduction(), std::nullopt, {}, false};
+             return PySupportGraph{g.graph.transitive_reduction(), std::nullopt, {}};
            })
       .def_static(
           "from_json",
           [](const std::string& text, const std::string& source) {
             return PySupportGraph{
-                grounding::parse_support_graph_json(text, source), std::nullopt, {}, false};
+                grounding::parse_support_graph_json(text, source), std::nullopt, {}};
           },
           py::arg("text"), py::arg("source") = "<string>")
       .def("__repr__", [](const PySupportGraph& g) {
@@ -261,7 +257,7 @@ void init_support(py::module_& m) {
   m.def(
       "load_support_graph",
       [](const std::string& path) {
-        return PySupportGraph{grounding::load_support_graph(path), std::nullopt, {}, false};
+        return PySupportGraph{grounding::load_support_graph(path), std::nullopt, {}};
       },
       py::arg("path"), "Reads a support graph file (JSON of `pileplan support`).");
 

@@ -36,7 +36,11 @@ struct PySupportGraph {
   grounding::SupportGraph graph;
   std::optional<grounding::SupportParams> params;
   std::vector<std::string> unstable;
-  bool equilibrium = false;
+
+  // Made by the eq strategy: its JSON names the objects that cannot be at rest.
+  bool equilibrium() const {
+    return params && params->strategy == grounding::SupportStrategy::kEquilibrium;
+  }
 };
 
 // A robot model with its bimanual config, read once and used by ik(), fk() and plan_scene().

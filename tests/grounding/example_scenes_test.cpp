@@ -79,5 +79,15 @@ TEST(Evaluation, MutualSupportKeepsEveryEdgeIntoTheCluster) {
     SupportGraph hyp = r;
     EXPECT_DOUBLE_EQ(evaluate(hyp, truth).precision, 1.0);
     EXPECT_DOUBLE_EQ(evaluate(hyp, truth).recall, 1.0);
+    EXPECT_TRUE(evaluate(hyp, truth).missed.empty());
+    EXPECT_TRUE(evaluate(hyp, truth).false_positives.empty());
+    // One board's table edge lost, the implied table -> c claimed: named, in order.
+    hyp.remove_edge(0, 2);
+    hyp.add_edge({0, 3, SupportLabel::kCertain, {}});
+    const Evaluation e = evaluate(hyp, truth);
+    EXPECT_EQ(e.missed, (std::vector<std::pair<int, int>>{{0, 2}}));
+    EXPECT_EQ(e.false_positives, (std::vector<std::pair<int, int>>{{0, 3}}));
+    EXPECT_DOUBLE_EQ(e.precision, 4.0 / 5.0);
+    EXPECT_DOUBLE_EQ(e.recall, 4.0 / 5.0);
   }
 }

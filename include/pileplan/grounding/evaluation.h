@@ -34,6 +34,9 @@ struct Evaluation {
   double precision = 1;
   // |E_GT ∩ E_Hyp| / |E_GT| (1 when the truth is empty)
   double recall = 1;
+  // The edges that differ, as (from, to) vertex indices sorted: of the reduced truth that the
+  // hypothesis lacks, and of the hypothesis that the reduced truth lacks.
+  std::vector<std::pair<int, int>> missed, false_positives;
 };
 
 // The truth transitively reduced as the paper compares with it, over clusters of mutual

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pileplan/grounding/drawing_camera.h"
@@ -56,10 +57,16 @@ struct DrawnEdge {
 
 // The edges of `graph` (vertices named by object ids) over `scene`, with the centres of the
 // contact regions in `contacts` (analyse_support's). Throws pileplan::Error naming `source`
-// and the vertex when the graph names an object that the scene lacks.
+// and the vertex (objects[i]) when the graph names an object that the scene lacks; a hand
+// ("left", "right": a corrected graph's holder) is left out.
 std::vector<DrawnEdge> drawn_edges(const Scene& scene, const SupportGraph& graph,
                                    const std::vector<ContactPair>& contacts,
                                    const std::string& source = "");
+// Where the edge's arrow starts and ends (world): from inside the supporter, through the contact
+// centre, into the supported object, at most 5 cm into each; a static supporter (a table, its
+// centre far to the side) is entered straight against the supported object. The pictures and
+// the viewer draw the same arrows.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> edge_arrow(const Scene& scene, const DrawnEdge& edge);
 
 // A hand's target as an arrow that ends at the target position, coming along the approach
 // direction, labelled with the hand ("left", "right") and its role.

@@ -24,9 +24,8 @@
 
 namespace pileplan::grounding {
 
-// A support edge as the viewer draws it: an arrow from `start` (inside the supporter) to `end`
-// (inside the supported object) through the centre of their contact region, or from centre to
-// centre when the two have no contact.
+// A support edge as the viewer draws it: the pictures' arrow (edge_arrow in scene_drawing.h),
+// moved a little aside when the reverse edge is drawn too.
 struct ViewerEdge {
   int from = 0, to = 0;  // object indices: `from` supports `to`
   SupportLabel label = SupportLabel::kCertain;
@@ -35,8 +34,8 @@ struct ViewerEdge {
 };
 
 // The edges of `graph` (vertices named by object ids) over `scene`, in the graph's (from, to)
-// order; `contacts` as analyse_support gives them (may be empty). Throws pileplan::Error naming
-// `graph_source` and the field (objects[i]) when the graph names an object the scene lacks.
+// order; `contacts` as analyse_support gives them (may be empty). Throws pileplan::Error as
+// drawn_edges() does.
 std::vector<ViewerEdge> viewer_edges(const Scene& scene, const SupportGraph& graph,
                                      const std::vector<ContactPair>& contacts,
                                      const std::string& graph_source = "");
@@ -52,7 +51,8 @@ struct ViewerHand {
   HandTarget target;
 };
 struct ViewerStep {
-  std::string title;      // step_title()'s wording; position 0: "initial scene, N steps"
+  StepSummary summary;    // the step (hands, object, secured); position 0: empty
+  std::string title;      // step_title(summary); position 0: "initial scene, N steps"
   std::vector<int> gone;  // object indices, sorted
   std::vector<int> held;  // object indices, sorted
   int acted = -1;         // object index or -1
