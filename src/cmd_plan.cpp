@@ -106,11 +106,8 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
     const auto dead = grounding::find_support_deadlocks(scene, graph);
     if (!dead.empty()) {
       std::string what;
-      for (const auto& d : dead) {
-        std::string ids;
-        for (const auto& id : d.objects) ids += (ids.empty() ? "" : ", ") + id;
-        what += "pileplan plan: cannot clear the pile: " + ids + ": " + d.reason + "\n";
-      }
+      std::istringstream lines(grounding::describe_deadlocks(dead));
+      for (std::string line; std::getline(lines, line);) what += "pileplan plan: " + line + "\n";
       throw planner::LimitReached(planner::PlanStatus::kUnsolvable, what);
     }
   }

@@ -70,4 +70,14 @@ std::vector<SupportDeadlock> find_support_deadlocks(const Scene& scene, const Su
   return out;
 }
 
+std::string describe_deadlocks(const std::vector<SupportDeadlock>& deadlocks) {
+  std::string text;
+  for (const auto& d : deadlocks) {
+    std::string ids;
+    for (const auto& id : d.objects) ids += (ids.empty() ? "" : ", ") + id;
+    text += "cannot clear the pile: " + ids + ": " + d.reason + "\n";
+  }
+  return text;
+}
+
 }  // namespace pileplan::grounding

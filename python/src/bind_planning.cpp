@@ -104,8 +104,10 @@ PyPlan plan_pddl(const std::string& domain_in, const std::string& problem_in,
       r.status != planner::PlanStatus::kTimeLimit) {
     planner::SearchOptions s = so;
     s.time_limit_seconds = so.time_limit_seconds - since(start);
-    r = s.time_limit_seconds > 0 ? planner::plan(task, s) : r;
-    if (!(s.time_limit_seconds > 0)) r.status = planner::PlanStatus::kTimeLimit;
+    if (s.time_limit_seconds > 0)
+      r = planner::plan(task, s);
+    else
+      r.status = planner::PlanStatus::kTimeLimit;  // the front end used up the time
   }
   out.status = planner::to_string(r.status);
   out.search = r.config;
@@ -162,11 +164,7 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
     // As `plan --clear`: a pile that no plan can clear is named at once, without a search.
     const auto dead = grounding::find_support_deadlocks(scene, graph);
     if (!dead.empty()) {
-      for (const auto& d : dead) {
-        std::string ids;
-        for (const auto& id : d.objects) ids += (ids.empty() ? "" : ", ") + id;
-        out.message += "cannot clear the pile: " + ids + ": " + d.reason + "\n";
-      }
+      out.message = grounding::describe_deadlocks(dead);
       out.status = planner::to_string(planner::PlanStatus::kUnsolvable);
       out.stats = stats.dump();
       return out;

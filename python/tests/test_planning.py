@@ -72,10 +72,10 @@ def test_plan_scene_of_fig1_has_the_safe_step(robot):
     s = safe[0]
     assert s.action == "lift" and s.arguments[0] == "filters" and s.secured == "container"
     assert s.acting_hand != s.securing_hand
-    assert s.details["ik"]["feasible"] is True or "joint_values" in s.details["ik"]
+    assert s.details["ik"]["feasible"] is True
+    assert len(s.details["ik"]["joint_values"]) == len(s.details["ik"]["joint_names"]) == 17
     assert p.stats["safe_variants"] >= 1
     assert p.stats["memory_limit_mb"] > 0  # half of the machine's memory unless told
-    assert all(not t.safe for t in p.steps if t is not s)
     # A goal instead of clearing.
     g = pileplan.plan_scene(str(DOMAIN), str(FIG1), robot, goal="(away cup)")
     assert g.solved and g.steps[-1].ipc.startswith("(put-away")

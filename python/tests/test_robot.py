@@ -9,13 +9,14 @@ def test_robot_reads_the_urdf_and_config(robot):
     assert robot.base_frame in robot.links
     assert len(robot.ik_variables("yaw")) == 15
     assert len(robot.ik_variables("full")) == 17
-    assert "armar" in repr(robot).lower() or "Robot" in repr(robot)
+    assert repr(robot) == f"<Robot {robot.name} from {robot.urdf}>"
+    assert robot.config_path.endswith("armar3_upper_body.json")
 
 
 def test_fk_then_ik_reaches_the_poses(robot):
     names = robot.ik_variables("yaw")
     q = np.zeros(len(names))
-    q[names.index(names[3])] = 0.3
+    q[3] = 0.3  # the left shoulder away from rest
     poses = robot.fk(q)
     assert poses["left"].shape == (4, 4) and poses["right"].shape == (4, 4)
     r = robot.ik(poses["left"], poses["right"])

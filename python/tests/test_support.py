@@ -14,8 +14,7 @@ def test_support_graph_of_fig1_has_the_uncertain_edge():
     assert e.support_ratio == pytest.approx(0.4, abs=1e-3)
     assert tuple(pileplan.Edge.__iter__(e)) == ("filters", "container", "uncertain")
     assert g.edge("container", "filters").label == "certain"
-    assert g.supporters("filters") == ["container", "box_2"] or \
-        sorted(g.supporters("filters")) == ["box_2", "container"]
+    assert g.supporters("filters") == ["container", "box_2"]  # in scene order
     assert "filters" in g.supported("container")
     assert g.predecessors("filters") == g.supporters("filters")
     assert g.successors("table") == g.supported("table")

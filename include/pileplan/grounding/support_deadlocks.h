@@ -22,4 +22,7 @@ struct SupportDeadlock {
 // the first object's scene order.
 std::vector<SupportDeadlock> find_support_deadlocks(const Scene& scene, const SupportGraph& graph);
 
+// One line a deadlock for people: "cannot clear the pile: a, b: REASON\n" (empty for none).
+std::string describe_deadlocks(const std::vector<SupportDeadlock>& deadlocks);
+
 }  // namespace pileplan::grounding
