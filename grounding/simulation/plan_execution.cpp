@@ -246,11 +246,21 @@ SupportGraph PlanExecutor::support_graph() const {
     g.remove_edge(a, b);
     if (fell) g.add_edge({a, b, SupportLabel::kCertain, std::nullopt});
   }
-  // An object that could not be taken out holds up, for the planner, what was in its way.
+  // An object that could not be taken out holds up, for the planner, what was in its way. If
+  // what was in the way may hold it up in turn, that stays, as uncertain: the object in the way
+  // is then lifted with the other secured, not plainly (it would fall).
   for (const auto& [below, above] : w.blocked) {
     const int a = g.find(w.obj(below).id), b = g.find(w.obj(above).id);
     if (a < 0 || b < 0) continue;
-    if (g.has_edge(b, a)) g.remove_edge(b, a);
+    if (g.has_edge(b, a)) {
+      SupportEdge back = *g.edge(b, a);
+      g.remove_edge(b, a);
+      if (back.label == SupportLabel::kCertain)
+        back.reason = w.obj(above).id + " may hold up " + w.obj(below).id +
+                      ", which could not be taken out past it";
+      back.label = SupportLabel::kUncertain;
+      g.add_edge(back);
+    }
     if (g.has_edge(a, b)) g.remove_edge(a, b);
     g.add_edge({a, b, SupportLabel::kCertain, std::nullopt});
   }

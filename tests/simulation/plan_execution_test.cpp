@@ -252,3 +252,27 @@ TEST(PlanExecution, AnObjectUnderAStaticShelfCannotBeTakenOut) {
 
 }  // namespace
 }  // namespace pileplan::grounding
+
+namespace pileplan::grounding {
+namespace {
+
+// Fig. 3b: B lies across A's end and holds it down. A cannot be taken out from under B, so B
+// goes first; but B may hold A up (UD's top-down edge), and that stays: B is then lifted with A
+// secured, not plainly, which would let A fall.
+TEST(PlanExecution, WhatBlocksAnObjectAndMayHoldItUpStaysItsUncertainSupporter) {
+  PlanExecutor x(example("fig3b_top_down"), Eigen::Isometry3d::Identity());
+  ASSERT_TRUE(has_edge(x.support_graph(), "B", "A", SupportLabel::kUncertain));
+  try {
+    x.execute(lift("A", "C", "left"), "step 1");
+    FAIL() << "took A out from under B";
+  } catch (const StepFailure& f) {
+    ASSERT_EQ(f.kind(), StepFailure::Kind::kBlocked) << f.what();
+    EXPECT_EQ(f.blockers(), std::vector<std::string>{"B"});
+  }
+  const SupportGraph g = x.support_graph();
+  EXPECT_TRUE(has_edge(g, "A", "B", SupportLabel::kCertain));
+  EXPECT_TRUE(has_edge(g, "B", "A", SupportLabel::kUncertain));
+}
+
+}  // namespace
+}  // namespace pileplan::grounding
