@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -299,6 +300,58 @@ std::vector<CaseResult> removal_test(const Pile& pile, EquilibriumLp& lp,
   return out;
 }
 
+// What falls, per mass case, when x is gone while a hand holds `held` in place: what a safe
+// lift of x that secures `held` would still drop. A simple cascade over the part of the pile
+// that can change (a neighbourhood in large piles); `unstable[m]` as in the removal test.
+std::vector<std::vector<int>> falls_while_held(const Pile& pile, EquilibriumLp& lp,
+                                               const EquilibriumSupportParams& params, int x,
+                                               int held,
+                                               const std::vector<std::vector<char>>& unstable) {
+  const std::size_t n = pile.scene.objects.size();
+  std::vector<char> skip(n, 0);
+  skip[static_cast<std::size_t>(x)] = skip[static_cast<std::size_t>(held)] = 1;
+  const std::vector<char> component = pile.around({x}, static_cast<int>(n), skip);
+  const auto size = static_cast<int>(std::count(component.begin(), component.end(), 1));
+  const std::vector<char> region =
+      size > params.local_threshold ? pile.around({x}, params.local_hops, skip) : component;
+  auto roles_for = [&](const std::vector<char>& gone) {
+    std::vector<Role> roles(n, Role::kFixed);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (gone[i])
+        roles[i] = Role::kGone;
+      else if (!pile.scene.objects[i].is_static && region[i] && static_cast<int>(i) != held)
+        roles[i] = Role::kSolved;
+    }
+    return roles;
+  };
+  auto falls_of = [&](std::size_t m, const EquilibriumResult& r) {
+    std::vector<int> falls;
+    for (int y : r.cannot_rest)
+      if (!unstable[m][static_cast<std::size_t>(y)]) falls.push_back(y);
+    return falls;
+  };
+  std::vector<char> first(n, 0);
+  first[static_cast<std::size_t>(x)] = 1;
+  // Mostly nothing falls: one solve for all cases says so.
+  std::vector<int> cases(unstable.size());
+  for (std::size_t m = 0; m < cases.size(); ++m) cases[m] = static_cast<int>(m);
+  const auto firsts = lp.solve(roles_for(first), cases);
+  std::vector<std::vector<int>> out(unstable.size());
+  for (std::size_t m = 0; m < unstable.size(); ++m) {
+    std::vector<int> falls = falls_of(m, firsts[m]);
+    std::vector<char> gone = first;
+    while (!falls.empty()) {
+      for (int y : falls) {
+        gone[static_cast<std::size_t>(y)] = 1;
+        out[m].push_back(y);
+      }
+      falls = falls_of(m, lp.solve(roles_for(gone), static_cast<int>(m)));
+    }
+    std::sort(out[m].begin(), out[m].end());
+  }
+  return out;
+}
+
 std::string case_name(const EquilibriumCase& c) {
   std::ostringstream s;
   s << "friction " << c.friction << ", " << c.masses << " masses";
@@ -359,11 +412,14 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
   // needs testing only where a lower one found falls.
   std::vector<std::vector<CaseResult>> by_friction;  // [friction][mass case]
   std::vector<int> candidates = pile.removable;
+  std::unique_ptr<EquilibriumLp> low_lp;  // kept for the safe lifts' check below
   for (double mu : frictions) {
     EquilibriumParams eq = params.equilibrium;
     eq.friction = mu;
-    EquilibriumLp lp(scene, out.patches, masses, eq);
+    auto lp_here = std::make_unique<EquilibriumLp>(scene, out.patches, masses, eq);
+    EquilibriumLp& lp = *lp_here;
     by_friction.push_back(removal_test(pile, lp, params, candidates));
+    if (!low_lp) low_lp = std::move(lp_here);
     // Objects that could not rest here may rest at the higher friction, and then fall
     // without something: test everything again.
     bool any_unstable = false;
@@ -434,6 +490,38 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
       out.reasons.push_back({e, edge.reason});
     }
     out.graph.add_edge(edge);
+  }
+  // A safe lift of x secures y; what rests on x as well as on y may still fall then, though the
+  // reduction dropped x -> z for the path through y. Such z keep their edge from x (uncertain),
+  // so that the planner takes z away first instead of lifting x with only y secured.
+  {
+    std::vector<std::vector<char>> unstable_low(mass_cases.size(), std::vector<char>(n, 0));
+    for (std::size_t m = 0; m < mass_cases.size(); ++m)
+      for (int u : results[m * frictions.size()].unstable)
+        unstable_low[m][static_cast<std::size_t>(u)] = 1;
+    std::vector<SupportEdge> uncertain;
+    for (const SupportEdge& e : out.graph.edges())
+      if (e.label == SupportLabel::kUncertain &&
+          !scene.objects[static_cast<std::size_t>(e.from)].is_static &&
+          !scene.objects[static_cast<std::size_t>(e.to)].is_static)
+        uncertain.push_back(e);
+    for (const SupportEdge& e : uncertain) {
+      const auto falls = falls_while_held(pile, *low_lp, params, e.from, e.to, unstable_low);
+      std::set<int> any;
+      for (const auto& f : falls) any.insert(f.begin(), f.end());
+      for (int z : any) {
+        if (z == e.to || out.graph.has_edge(e.from, z)) continue;
+        SupportEdge edge{e.from, z, SupportLabel::kUncertain, {}};
+        std::ostringstream why;
+        why << names[static_cast<std::size_t>(z)] << " falls without "
+            << names[static_cast<std::size_t>(e.from)] << " even while "
+            << names[static_cast<std::size_t>(e.to)] << " is held (friction " << frictions.front()
+            << ")";
+        edge.reason = why.str();
+        out.reasons.push_back({{e.from, z}, edge.reason});
+        out.graph.add_edge(edge);
+      }
+    }
   }
   // An object that cannot be at rest in the analysis (it may be moving, or rest on what the
   // shapes do not show) still lies on what is below it: uncertain support from each, so that a

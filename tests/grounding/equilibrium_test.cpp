@@ -519,3 +519,22 @@ TEST(EquilibriumSupport, AnObjectThatCannotRestLiesUncertainlyOnWhatIsBelowIt) {
   EXPECT_NE(r.graph.edge(1, 2)->reason.find("cannot be at rest"), std::string::npos);
   EXPECT_TRUE(r.graph.supporters(3).empty());
 }
+
+// box_8 lies on cyl_2 and leans on box_6; box_6 may hold up cyl_2 (uncertain). The reduction
+// would drop box_6 -> box_8 for the path through cyl_2, and a safe lift of box_6 securing cyl_2
+// would then drop box_8 (PlanExecution.SecuringOneSupporterDoesNotHoldWhatLeansOnTheLifted...).
+TEST(EquilibriumSupport, WhatRestsOnTheLiftedObjectAndTheSecuredOneKeepsItsEdge) {
+  const Scene s =
+      load_scene(pileplan::test::source_path("tests/data/scenes/held_and_lifted.json"));
+  const EquilibriumSupport r = equilibrium_support(s);
+  const int b6 = r.graph.find("box_6"), c2 = r.graph.find("cyl_2"), b8 = r.graph.find("box_8");
+  ASSERT_TRUE(r.graph.edge(b6, c2));
+  EXPECT_EQ(r.graph.edge(b6, c2)->label, SupportLabel::kUncertain);
+  ASSERT_TRUE(r.graph.edge(b6, b8));
+  EXPECT_EQ(r.graph.edge(b6, b8)->label, SupportLabel::kUncertain);
+  EXPECT_NE(r.graph.edge(b6, b8)->reason.find("falls without box_6 even while cyl_2 is held"),
+            std::string::npos)
+      << r.graph.edge(b6, b8)->reason;
+  // Nothing else is added: what falls only with cyl_2 is cyl_2's to hold.
+  EXPECT_EQ(r.graph.edges().size(), 4u);
+}

@@ -276,3 +276,18 @@ TEST(PlanExecution, WhatBlocksAnObjectAndMayHoldItUpStaysItsUncertainSupporter) 
 
 }  // namespace
 }  // namespace pileplan::grounding
+
+namespace pileplan::grounding {
+namespace {
+
+// The premise of EquilibriumSupport.WhatRestsOnTheLiftedObjectAndTheSecuredOneKeepsItsEdge in
+// physics: securing cyl_2 while box_6 is lifted does not keep box_8, which leans on box_6.
+TEST(PlanExecution, SecuringOneSupporterDoesNotHoldWhatLeansOnTheLiftedObject) {
+  PlanExecutor x(load_scene(test::source_path("tests/data/scenes/held_and_lifted.json")),
+                 Eigen::Isometry3d::Identity());
+  const StepRecord r = x.execute(safe_lift("box_6", "table", "right", "left", "cyl_2"), "step 1");
+  EXPECT_EQ(r.unintended_falls, std::vector<std::string>{"box_8"});
+}
+
+}  // namespace
+}  // namespace pileplan::grounding
