@@ -16,7 +16,8 @@
 namespace pileplan::grounding {
 
 std::string support_graph_to_json(const SupportGraph& g, const SupportParams* params,
-                                  const std::vector<std::string>* unstable) {
+                                  const std::vector<std::string>* unstable,
+                                  const std::vector<SupportEdge>* held_falls) {
   nlohmann::ordered_json doc;
   doc["objects"] = nlohmann::ordered_json::array();
   for (int v = 0; v < g.num_vertices(); ++v) doc["objects"].push_back(g.name(v));
@@ -28,15 +29,20 @@ std::string support_graph_to_json(const SupportGraph& g, const SupportParams* pa
                          {"min_support_ratio", params->min_support_ratio},
                          {"polygon_sides", params->polygon_sides}};
   }
-  doc["edges"] = nlohmann::ordered_json::array();
-  for (const auto& e : g.edges()) {
+  auto edge_json = [&](const SupportEdge& e) {
     nlohmann::ordered_json j = {
         {"from", g.name(e.from)}, {"to", g.name(e.to)}, {"label", to_string(e.label)}};
     if (e.support_ratio) j["support_ratio"] = *e.support_ratio;
     if (!e.reason.empty()) j["reason"] = e.reason;
-    doc["edges"].push_back(std::move(j));
-  }
+    return j;
+  };
+  doc["edges"] = nlohmann::ordered_json::array();
+  for (const auto& e : g.edges()) doc["edges"].push_back(edge_json(e));
   if (unstable) doc["unstable"] = *unstable;
+  if (held_falls) {
+    doc["held_falls"] = nlohmann::ordered_json::array();
+    for (const auto& e : *held_falls) doc["held_falls"].push_back(edge_json(e));
+  }
   return doc.dump(2) + "\n";
 }
 
@@ -44,7 +50,7 @@ SupportGraph parse_support_graph_json(const std::string& json_text, const std::s
   JsonReader r{source};
   const auto doc = r.parse(json_text);
   r.require_object(doc, "(document)");
-  r.allow_keys(doc, "(document)", {"objects", "parameters", "edges", "unstable"});
+  r.allow_keys(doc, "(document)", {"objects", "parameters", "edges", "unstable", "held_falls"});
   SupportGraph g;
   const auto& objs = r.at(doc, "objects", "(document)");
   if (!objs.is_array()) r.fail("objects", "must be an array of ids");

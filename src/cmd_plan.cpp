@@ -96,9 +96,9 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
   const planner::Domain domain = planner::load_domain(o.domain);
   const grounding::Scene scene = grounding::load_scene(o.scene);
   // The support graph: from the analysis, or given (e.g. corrected by pileplan correct).
-  const grounding::SupportGraph graph = o.graph.empty()
-                                            ? grounding::analyse_support(scene, o.support).graph
-                                            : grounding::load_support_graph(o.graph);
+  const grounding::SupportGraph graph =
+      o.graph.empty() ? grounding::planning_graph(grounding::analyse_support(scene, o.support))
+                      : grounding::load_support_graph(o.graph);
   const double analysis = seconds_since(t0);
   if (o.clear) {
     // Some piles cannot be cleared whatever the search does; say which objects and why at

@@ -32,11 +32,15 @@ void register_support(CLI::App& app, CommandTable& table) {
     for (int i : r.unstable) unstable.push_back(scene.objects[static_cast<std::size_t>(i)].id);
     const bool eq = o->params.strategy == SupportStrategy::kEquilibrium;
     if (o->format == "json") {
-      text = support_graph_to_json(r.graph, &o->params, eq ? &unstable : nullptr);
+      text = support_graph_to_json(r.graph, &o->params, eq ? &unstable : nullptr,
+                                   eq ? &r.held_falls : nullptr);
     } else if (o->format == "dot") {
       text = support_graph_to_dot(r.graph);
     } else if (o->format == "text") {
       text = support_graph_to_text(r.graph);
+      for (const SupportEdge& e : r.held_falls)
+        text += "a safe lift would still drop: " + r.graph.name(e.from) + " -> " +
+                r.graph.name(e.to) + "  (" + e.reason + ")\n";
       if (!unstable.empty()) {
         text += "cannot be at rest in the analysis:";
         for (const auto& id : unstable) text += " " + id;

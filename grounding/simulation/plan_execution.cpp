@@ -239,7 +239,7 @@ Scene PlanExecutor::planning_scene() const {
 
 SupportGraph PlanExecutor::support_graph() const {
   const Impl& w = *impl_;
-  SupportGraph g = analyse_support(w.world.current_scene(), w.params.support).graph;
+  SupportGraph g = planning_graph(analyse_support(w.world.current_scene(), w.params.support));
   for (const auto& [edge, fell] : w.learnt) {
     const int a = g.find(w.obj(edge.first).id), b = g.find(w.obj(edge.second).id);
     if (a < 0 || b < 0 || !g.has_edge(a, b)) continue;

@@ -492,8 +492,8 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
     out.graph.add_edge(edge);
   }
   // A safe lift of x secures y; what rests on x as well as on y may still fall then, though the
-  // reduction dropped x -> z for the path through y. Such z keep their edge from x (uncertain),
-  // so that the planner takes z away first instead of lifting x with only y secured.
+  // reduction dropped x -> z for the path through y. Planning keeps x -> z (uncertain), so that
+  // the planner takes z away first instead of lifting x with only y secured.
   {
     std::vector<std::vector<char>> unstable_low(mass_cases.size(), std::vector<char>(n, 0));
     for (std::size_t m = 0; m < mass_cases.size(); ++m)
@@ -511,6 +511,9 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
       for (const auto& f : falls) any.insert(f.begin(), f.end());
       for (int z : any) {
         if (z == e.to || out.graph.has_edge(e.from, z)) continue;
+        if (std::any_of(out.held_falls.begin(), out.held_falls.end(),
+                        [&](const SupportEdge& h) { return h.from == e.from && h.to == z; }))
+          continue;
         SupportEdge edge{e.from, z, SupportLabel::kUncertain, {}};
         std::ostringstream why;
         why << names[static_cast<std::size_t>(z)] << " falls without "
@@ -518,8 +521,7 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
             << names[static_cast<std::size_t>(e.to)] << " is held (friction " << frictions.front()
             << ")";
         edge.reason = why.str();
-        out.reasons.push_back({{e.from, z}, edge.reason});
-        out.graph.add_edge(edge);
+        out.held_falls.push_back(edge);
       }
     }
   }

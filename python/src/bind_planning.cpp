@@ -155,7 +155,7 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
   const auto [dtext, dsource] = pddl_text(q.domain, "<domain>");
   const planner::Domain domain = planner::parse_domain(dtext, dsource);
   const grounding::SupportGraph graph =
-      q.graph ? *q.graph : grounding::analyse_support(scene, q.support).graph;
+      q.graph ? *q.graph : grounding::planning_graph(grounding::analyse_support(scene, q.support));
   const double analysis = since(start);
   Json stats;
   stats["support_analysis_seconds"] = analysis;

@@ -98,7 +98,7 @@ std::vector<std::string> names_of(const SupportGraph& g, const std::vector<int>&
 
 PySupportGraph analyse(const grounding::Scene& scene, const SupportParams& params) {
   const grounding::SupportResult r = grounding::analyse_support(scene, params);
-  PySupportGraph g{r.graph, params, {}};
+  PySupportGraph g{r.graph, params, {}, r.held_falls};
   for (int i : r.unstable) g.unstable.push_back(scene.objects[static_cast<std::size_t>(i)].id);
   return g;
 }
@@ -229,7 +229,8 @@ void init_support(py::module_& m) {
           "to_json",
           [](const PySupportGraph& g) {
             return grounding::support_graph_to_json(g.graph, g.params ? &*g.params : nullptr,
-                                                    g.equilibrium() ? &g.unstable : nullptr);
+                                                    g.equilibrium() ? &g.unstable : nullptr,
+                                                    g.equilibrium() ? &g.held_falls : nullptr);
           },
           "the text of `pileplan support --format json`")
       .def(
@@ -240,13 +241,13 @@ void init_support(py::module_& m) {
            [](const PySupportGraph& g) { return grounding::support_graph_to_text(g.graph); })
       .def("transitive_reduction",
            [](const PySupportGraph& g) {
-             return PySupportGraph{g.graph.transitive_reduction(), std::nullopt, {}};
+             return PySupportGraph{g.graph.transitive_reduction(), std::nullopt, {}, {}};
            })
       .def_static(
           "from_json",
           [](const std::string& text, const std::string& source) {
             return PySupportGraph{
-                grounding::parse_support_graph_json(text, source), std::nullopt, {}};
+                grounding::parse_support_graph_json(text, source), std::nullopt, {}, {}};
           },
           py::arg("text"), py::arg("source") = "<string>")
       .def("__repr__", [](const PySupportGraph& g) {
@@ -257,7 +258,7 @@ void init_support(py::module_& m) {
   m.def(
       "load_support_graph",
       [](const std::string& path) {
-        return PySupportGraph{grounding::load_support_graph(path), std::nullopt, {}};
+        return PySupportGraph{grounding::load_support_graph(path), std::nullopt, {}, {}};
       },
       py::arg("path"), "Reads a support graph file (JSON of `pileplan support`).");
 

@@ -36,6 +36,7 @@ struct PySupportGraph {
   grounding::SupportGraph graph;
   std::optional<grounding::SupportParams> params;
   std::vector<std::string> unstable;
+  std::vector<grounding::SupportEdge> held_falls;  // eq: what a safe lift would still drop
 
   // Made by the eq strategy: its JSON names the objects that cannot be at rest.
   bool equilibrium() const {

@@ -11,6 +11,7 @@
 #include "pileplan/error.h"
 #include "pileplan/grounding/equilibrium_support.h"
 #include "pileplan/grounding/static_equilibrium.h"
+#include "pileplan/grounding/support_analysis.h"
 #include "pileplan/grounding/support_deadlocks.h"
 
 using namespace pileplan::grounding;
@@ -521,20 +522,31 @@ TEST(EquilibriumSupport, AnObjectThatCannotRestLiesUncertainlyOnWhatIsBelowIt) {
 }
 
 // box_8 lies on cyl_2 and leans on box_6; box_6 may hold up cyl_2 (uncertain). The reduction
-// would drop box_6 -> box_8 for the path through cyl_2, and a safe lift of box_6 securing cyl_2
-// would then drop box_8 (PlanExecution.SecuringOneSupporterDoesNotHoldWhatLeansOnTheLifted...).
-TEST(EquilibriumSupport, WhatRestsOnTheLiftedObjectAndTheSecuredOneKeepsItsEdge) {
-  const Scene s =
-      load_scene(pileplan::test::source_path("tests/data/scenes/held_and_lifted.json"));
+// drops box_6 -> box_8 for the path through cyl_2, but a safe lift of box_6 securing cyl_2
+// would drop box_8 (PlanExecution.SecuringOneSupporterDoesNotHoldWhatLeansOnTheLifted...):
+// planning keeps that edge, the support graph does not.
+TEST(EquilibriumSupport, WhatASafeLiftWouldStillDropIsPlannedWith) {
+  const Scene s = load_scene(pileplan::test::source_path("tests/data/scenes/held_and_lifted.json"));
   const EquilibriumSupport r = equilibrium_support(s);
   const int b6 = r.graph.find("box_6"), c2 = r.graph.find("cyl_2"), b8 = r.graph.find("box_8");
   ASSERT_TRUE(r.graph.edge(b6, c2));
   EXPECT_EQ(r.graph.edge(b6, c2)->label, SupportLabel::kUncertain);
-  ASSERT_TRUE(r.graph.edge(b6, b8));
-  EXPECT_EQ(r.graph.edge(b6, b8)->label, SupportLabel::kUncertain);
-  EXPECT_NE(r.graph.edge(b6, b8)->reason.find("falls without box_6 even while cyl_2 is held"),
+  EXPECT_FALSE(r.graph.edge(b6, b8));  // reduced away, as in the removal truth
+  EXPECT_EQ(r.graph.edges().size(), 3u);
+  ASSERT_EQ(r.held_falls.size(), 1u);
+  EXPECT_EQ(r.held_falls[0].from, b6);
+  EXPECT_EQ(r.held_falls[0].to, b8);
+  EXPECT_EQ(r.held_falls[0].label, SupportLabel::kUncertain);
+  EXPECT_NE(r.held_falls[0].reason.find("falls without box_6 even while cyl_2 is held"),
             std::string::npos)
-      << r.graph.edge(b6, b8)->reason;
-  // Nothing else is added: what falls only with cyl_2 is cyl_2's to hold.
-  EXPECT_EQ(r.graph.edges().size(), 4u);
+      << r.held_falls[0].reason;
+
+  SupportParams p;
+  p.strategy = SupportStrategy::kEquilibrium;
+  const SupportResult a = analyse_support(s, p);
+  EXPECT_FALSE(a.graph.has_edge(b6, b8));
+  const SupportGraph g = planning_graph(a);
+  ASSERT_TRUE(g.edge(b6, b8));
+  EXPECT_EQ(g.edge(b6, b8)->label, SupportLabel::kUncertain);
+  EXPECT_EQ(g.edges().size(), 4u);
 }

@@ -252,3 +252,29 @@ TEST(EvalCli, EquilibriumFindsTopDownSupport) {
   EXPECT_NE(r.out.find("precision 1.00 (6/6)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("recall    1.00 (6/6)"), std::string::npos) << r.out;
 }
+
+// eq says what a safe lift would still drop, apart from the graph; reading the graph back
+// accepts it.
+TEST(SupportCli, EquilibriumSaysWhatASafeLiftWouldStillDrop) {
+  const std::string scene = pileplan::test::source_path("tests/data/scenes/held_and_lifted.json");
+  const auto j = run_cli("support " + scene + " --strategy eq --format json", "support_held");
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  const auto doc = nlohmann::json::parse(j.out);
+  ASSERT_EQ(doc["held_falls"].size(), 1u) << j.out;
+  EXPECT_EQ(doc["held_falls"][0]["from"], "box_6");
+  EXPECT_EQ(doc["held_falls"][0]["to"], "box_8");
+  EXPECT_EQ(doc["held_falls"][0]["label"], "uncertain");
+  EXPECT_EQ(doc["edges"].size(), 3u);
+  const auto graph = write_temp("held_graph.json", j.out);
+  EXPECT_EQ(run_cli("correct " + graph + " --target box_6 --secured cyl_2 --hand left --no-fall",
+                    "support_held_read")
+                .exit_code,
+            0);
+  const auto t = run_cli("support " + scene + " --strategy eq", "support_held_text");
+  EXPECT_NE(t.out.find("a safe lift would still drop: box_6 -> box_8  (box_8 falls without box_6 "
+                       "even while cyl_2 is held"),
+            std::string::npos)
+      << t.out;
+  const auto rules = run_cli("support " + scene + " --format json", "support_held_rules");
+  EXPECT_FALSE(nlohmann::json::parse(rules.out).contains("held_falls"));
+}

@@ -280,7 +280,7 @@ TEST(PlanExecution, WhatBlocksAnObjectAndMayHoldItUpStaysItsUncertainSupporter) 
 namespace pileplan::grounding {
 namespace {
 
-// The premise of EquilibriumSupport.WhatRestsOnTheLiftedObjectAndTheSecuredOneKeepsItsEdge in
+// The premise of EquilibriumSupport.WhatASafeLiftWouldStillDropIsPlannedWith in
 // physics: securing cyl_2 while box_6 is lifted does not keep box_8, which leans on box_6.
 TEST(PlanExecution, SecuringOneSupporterDoesNotHoldWhatLeansOnTheLiftedObject) {
   PlanExecutor x(load_scene(test::source_path("tests/data/scenes/held_and_lifted.json")),

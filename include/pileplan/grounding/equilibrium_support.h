@@ -44,6 +44,11 @@ struct EquilibriumSupport {
   // Why an uncertain edge is uncertain, per edge (from, to): the cases in which it holds.
   std::vector<std::pair<std::pair<int, int>, std::string>> reasons;
   std::vector<ContactPatch> patches;
+  // What a safe lift would still drop: x -> z (uncertain, with its reason) where z falls
+  // without x even while a hand holds y, for an uncertain edge x -> y (a safe lift of x secures
+  // y). Not support in the removal test's sense (the reduction drops it for the path through
+  // y), so not in `graph`; planning adds it (planning_graph in support_analysis.h).
+  std::vector<SupportEdge> held_falls;
 };
 
 EquilibriumSupport equilibrium_support(const Scene& scene,

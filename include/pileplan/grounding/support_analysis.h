@@ -56,8 +56,14 @@ struct SupportResult {
   // eq only: objects that cannot be at rest even with the whole pile there (nominal case),
   // sorted scene indices; a badly perceived scene, or an object that is moving.
   std::vector<int> unstable;
+  // eq only: what a safe lift would still drop (EquilibriumSupport::held_falls), sorted.
+  std::vector<SupportEdge> held_falls;
 };
 
 SupportResult analyse_support(const Scene& scene, const SupportParams& params = {});
+
+// The graph to plan with: the support graph and, for eq, the edges of what a safe lift would
+// still drop, so that such a lift is not planned while that object is there.
+SupportGraph planning_graph(const SupportResult& result);
 
 }  // namespace pileplan::grounding

@@ -11,9 +11,11 @@ namespace pileplan::grounding {
 
 // {"objects": [ids], "parameters": {...}, "edges": [{"from", "to", "label", "support_ratio"?}]}
 // where `from` supports `to`. `params` may be null (then no "parameters").
-// With `unstable` (eq's objects that cannot be at rest, as ids), an "unstable" array too.
+// With `unstable` (eq's objects that cannot be at rest, as ids), an "unstable" array too; with
+// `held_falls` (eq's edges of what a safe lift would still drop), a "held_falls" array of edges.
 std::string support_graph_to_json(const SupportGraph& graph, const SupportParams* params = nullptr,
-                                  const std::vector<std::string>* unstable = nullptr);
+                                  const std::vector<std::string>* unstable = nullptr,
+                                  const std::vector<SupportEdge>* held_falls = nullptr);
 
 // Reads the JSON written by support_graph_to_json ("parameters" is ignored). Throws
 // pileplan::Error naming the file and field.
