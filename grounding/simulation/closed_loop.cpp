@@ -7,6 +7,7 @@
 #include <chrono>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "pileplan/grounding/reach_check.h"
@@ -131,6 +132,18 @@ std::vector<std::string> lift_deadlock(const Scene& scene, const SupportGraph& g
   return cycle;
 }
 
+// The same plain lift or push with the other hand; nothing for safe steps (their hands and
+// secure pose were chosen together) and put-away (the object is in that hand).
+std::optional<ScenePlanStep> with_other_hand(const ScenePlanStep& s) {
+  if (s.safe || (s.action != "lift" && s.action != "push") || s.arguments.size() != 3)
+    return std::nullopt;
+  ScenePlanStep o = s;
+  std::string& h = o.arguments[2];
+  if (h != "left" && h != "right") return std::nullopt;
+  h = h == "left" ? "right" : "left";
+  return o;
+}
+
 int movable_objects(const Scene& s) {
   return static_cast<int>(std::count_if(s.objects.begin(), s.objects.end(),
                                         [](const Object& o) { return !o.is_static; }));
@@ -250,7 +263,21 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
     ls.plan = plan_index;
     bool blocked = false;
     try {
-      ls.record = x.execute(step, step_name(executed, step));
+      try {
+        ls.record = x.execute(step, step_name(executed, step));
+      } catch (const StepFailure& f) {
+        // The planner does not know reach, and the hands are alike in the domain: what the
+        // planned hand cannot reach the other may. The rest of the plan then no longer fits
+        // the world, and the loop replans.
+        const auto other =
+            f.kind() == StepFailure::Kind::kUnreachable ? with_other_hand(step) : std::nullopt;
+        if (!other) throw;
+        try {
+          ls.record = x.execute(*other, step_name(executed, *other));
+        } catch (const StepFailure&) {
+          throw f;
+        }
+      }
     } catch (const StepFailure& f) {
       if (f.kind() != StepFailure::Kind::kBlocked || f.blockers().empty()) {
         r.outcome = f.kind() == StepFailure::Kind::kUnreachable ? LoopOutcome::kUnreachable

@@ -126,3 +126,25 @@ TEST(ClosedLoop, SameSceneSameReport) {
 
 }  // namespace
 }  // namespace pileplan::grounding
+
+namespace pileplan::grounding {
+namespace {
+
+// A box far to the robot's right: the plan lifts it with the left hand, which cannot reach it;
+// the right hand can, and the loop takes it with that one instead of giving up.
+TEST(ClosedLoop, WhatThePlannedHandCannotReachTheOtherHandLifts) {
+  const Scene s = parse_scene(R"({"objects": [
+    {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
+    {"id": "box", "shape": "box", "extents": [0.06, 0.06, 0.08], "position": [0.55, -0.55, 0.84]}
+  ]})",
+                              "far_right");
+  const ClosedLoopResult r = run(s, clear_options());
+  ASSERT_FALSE(r.steps.empty()) << r.message;
+  EXPECT_EQ(r.outcome, LoopOutcome::kGoalReached) << r.message;
+  EXPECT_TRUE(r.cleared);
+  EXPECT_EQ(r.steps.front().record.step.ipc(), "(lift box table right)");
+  EXPECT_EQ(r.plans, 2);  // the plan said left; the rest of it was made again
+}
+
+}  // namespace
+}  // namespace pileplan::grounding
