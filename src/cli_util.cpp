@@ -79,6 +79,11 @@ void add_support_options(CLI::App* sub, grounding::SupportParams& p, bool with_s
                   "(0: nominal masses only)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.99));
+  sub->add_option("--tilt", eq.tilt_deg,
+                  "eq: gravity also tilted by this much towards ±x and ±y [deg]; what falls "
+                  "only then rests only just, and its edge is uncertain (0: upright only)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 20.0));
   sub->add_option("--density", eq.equilibrium.default_density,
                   "eq: density of objects without mass or density [kg/m³]")
       ->capture_default_str()

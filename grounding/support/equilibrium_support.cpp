@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -29,6 +30,8 @@ void EquilibriumSupportParams::validate() const {
     bad("friction_high", "must be at least friction_low and at most 10");
   if (!std::isfinite(mass_perturbation) || mass_perturbation < 0 || mass_perturbation >= 1)
     bad("mass_perturbation", "must be in [0, 1)");
+  if (!std::isfinite(tilt_deg) || tilt_deg < 0 || tilt_deg > 20)
+    bad("tilt_deg", "must be in [0, 20] degrees");
   if (local_threshold < 1) bad("local_threshold", "must be positive");
   if (local_hops < 1) bad("local_hops", "must be positive");
 }
@@ -355,6 +358,7 @@ std::vector<std::vector<int>> falls_while_held(const Pile& pile, EquilibriumLp& 
 std::string case_name(const EquilibriumCase& c) {
   std::ostringstream s;
   s << "friction " << c.friction << ", " << c.masses << " masses";
+  if (!c.tilt.empty()) s << ", " << c.tilt;
   return s.str();
 }
 
@@ -433,9 +437,29 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
   std::vector<CaseResult> results;
   for (std::size_t m = 0; m < mass_cases.size(); ++m)
     for (std::size_t f = 0; f < frictions.size(); ++f) {
-      out.cases.push_back({frictions[f], mass_cases[m].name});
+      out.cases.push_back({frictions[f], mass_cases[m].name, {}});
       results.push_back(std::move(by_friction[f][m]));
     }
+  const std::size_t upright_cases = results.size();
+  if (params.tilt_deg > 0) {
+    const double t = std::sin(params.tilt_deg * std::numbers::pi / 180);
+    const std::pair<Eigen::Vector2d, const char*> directions[] = {
+        {{-t, 0}, "+x"}, {{t, 0}, "-x"}, {{0, -t}, "+y"}, {{0, t}, "-y"}};
+    std::ostringstream deg;
+    deg << params.tilt_deg;
+    std::vector<Eigen::Vector2d> tilts;
+    for (const auto& [tilt, name] : directions) {
+      tilts.push_back(tilt);
+      out.cases.push_back(
+          {frictions.front(), "nominal", "gravity tilted " + deg.str() + " deg towards " + name});
+    }
+    EquilibriumParams eq = params.equilibrium;
+    eq.friction = frictions.front();
+    EquilibriumLp lp(scene, out.patches, std::vector<std::vector<double>>(tilts.size(), nominal),
+                     eq, tilts);
+    for (CaseResult& r : removal_test(pile, lp, params, pile.removable))
+      results.push_back(std::move(r));
+  }
   const std::size_t num_cases = results.size();
   out.unstable = results.front().unstable;
   enum class Verdict : unsigned char { kStays, kFalls, kUninformative };
@@ -447,6 +471,7 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
       const auto& u = results[k].unstable;
       v.push_back(std::binary_search(u.begin(), u.end(), e.second) ? Verdict::kUninformative
                   : results[k].relation.count(e)                   ? Verdict::kFalls
+                  : k >= upright_cases                             ? Verdict::kUninformative
                                                                    : Verdict::kStays);
     }
 

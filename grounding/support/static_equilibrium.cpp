@@ -53,6 +53,8 @@ struct EquilibriumLp::Impl {
   };
   const Scene& scene;
   double tolerance;
+  std::vector<Eigen::Vector2d> tilts;  // per case
+  bool tilted = false;
   // Per case, per object: the weight to hold in units of the first case's weight.
   std::vector<std::vector<double>> load;
   std::vector<Patch> patches;
@@ -68,10 +70,20 @@ struct EquilibriumLp::Impl {
   static constexpr std::size_t kMemoLimit = 1 << 16;
 
   Impl(const Scene& s, const std::vector<ContactPatch>& contact,
-       const std::vector<std::vector<double>>& mass_cases, const EquilibriumParams& params)
-      : scene(s), tolerance(params.tolerance) {
+       const std::vector<std::vector<double>>& mass_cases, const EquilibriumParams& params,
+       const std::vector<Eigen::Vector2d>& case_tilts)
+      : scene(s), tolerance(params.tolerance), tilts(case_tilts) {
     const std::size_t n = s.objects.size();
     if (mass_cases.empty()) throw Error(SourceLocation{"", 0, 0, "masses"}, "no mass case given");
+    if (tilts.empty()) tilts.assign(mass_cases.size(), Eigen::Vector2d::Zero());
+    if (tilts.size() != mass_cases.size())
+      throw Error(SourceLocation{"", 0, 0, "tilts"}, "one tilt per mass case");
+    for (const auto& t : tilts) {
+      if (!t.allFinite() || t.norm() > 0.5)
+        throw Error(SourceLocation{"", 0, 0, "tilts"},
+                    "a tilt is a horizontal share of at most 0.5");
+      tilted = tilted || !t.isZero();
+    }
     for (const auto& m : mass_cases)
       if (m.size() != n) throw Error(SourceLocation{"", 0, 0, "masses"}, "one mass per object");
     const std::vector<double>& masses = mass_cases.front();
@@ -198,9 +210,15 @@ struct EquilibriumLp::Impl {
     // Contact forces hold each object's weight: force z = its load in weight units, the rest 0.
     std::vector<double> rhs(static_cast<std::size_t>(rows), 0.0);
     auto set_loads = [&](int mass_case) {
-      for (std::size_t k = 0; k < objects.size(); ++k)
-        rhs[6 * k + 2] =
+      const Eigen::Vector2d& tilt = tilts[static_cast<std::size_t>(mass_case)];
+      const double up = std::sqrt(std::max(0.0, 1 - tilt.squaredNorm()));
+      for (std::size_t k = 0; k < objects.size(); ++k) {
+        const double w =
             load[static_cast<std::size_t>(mass_case)][static_cast<std::size_t>(objects[k])];
+        rhs[6 * k + 0] = w * tilt.x();
+        rhs[6 * k + 1] = w * tilt.y();
+        rhs[6 * k + 2] = w * up;
+      }
     };
     set_loads(cases[todo.front()]);
     lp.loadProblem(cols, rows, starts.data(), index.data(), value.data(), col_lo.data(),
@@ -213,11 +231,12 @@ struct EquilibriumLp::Impl {
       if (c != todo.front()) {
         // Only the loads change: the last basis stays dual feasible, so dual simplex resumes.
         set_loads(cases[c]);
-        for (std::size_t k = 0; k < objects.size(); ++k) {
-          const int row = static_cast<int>(6 * k + 2);
-          lp.setRowLower(row, rhs[static_cast<std::size_t>(row)]);
-          lp.setRowUpper(row, rhs[static_cast<std::size_t>(row)]);
-        }
+        for (std::size_t k = 0; k < objects.size(); ++k)
+          for (int r = tilted ? 0 : 2; r < 3; ++r) {
+            const int row = static_cast<int>(6 * k) + r;
+            lp.setRowLower(row, rhs[static_cast<std::size_t>(row)]);
+            lp.setRowUpper(row, rhs[static_cast<std::size_t>(row)]);
+          }
       }
       for (std::size_t u = 0, col = 0; u < used.size(); ++u) {
         const auto edges =
@@ -314,12 +333,13 @@ struct EquilibriumLp::Impl {
 
 EquilibriumLp::EquilibriumLp(const Scene& scene, const std::vector<ContactPatch>& patches,
                              const std::vector<double>& masses, const EquilibriumParams& params)
-    : impl_(std::make_unique<Impl>(scene, patches, std::vector<std::vector<double>>{masses},
-                                   params)) {}
+    : impl_(std::make_unique<Impl>(scene, patches, std::vector<std::vector<double>>{masses}, params,
+                                   std::vector<Eigen::Vector2d>{})) {}
 EquilibriumLp::EquilibriumLp(const Scene& scene, const std::vector<ContactPatch>& patches,
                              const std::vector<std::vector<double>>& mass_cases,
-                             const EquilibriumParams& params)
-    : impl_(std::make_unique<Impl>(scene, patches, mass_cases, params)) {}
+                             const EquilibriumParams& params,
+                             const std::vector<Eigen::Vector2d>& tilts)
+    : impl_(std::make_unique<Impl>(scene, patches, mass_cases, params, tilts)) {}
 EquilibriumLp::~EquilibriumLp() = default;
 
 EquilibriumResult EquilibriumLp::solve(const std::vector<EquilibriumProblem::Role>& roles,

@@ -23,8 +23,9 @@ using grounding::SupportStrategy;
 
 const std::vector<std::string>& support_param_names() {
   static const std::vector<std::string> names{
-      "alpha_max",    "margin",        "min_support_ratio", "polygon_sides",
-      "friction_low", "friction_high", "mass_perturbation", "density"};
+      "alpha_max",         "margin",       "min_support_ratio",
+      "polygon_sides",     "friction_low", "friction_high",
+      "mass_perturbation", "tilt",         "density"};
   return names;
 }
 
@@ -47,9 +48,10 @@ SupportParams support_params(const std::string& strategy, bool ud, const py::kwa
     const std::string k = py::str(key);
     const auto& known = support_param_names();
     if (std::find(known.begin(), known.end(), k) == known.end())
-      argument_error(k,
-                     "unknown support parameter (known: alpha_max, margin, min_support_ratio, "
-                     "polygon_sides, friction_low, friction_high, mass_perturbation, density)");
+      argument_error(
+          k,
+          "unknown support parameter (known: alpha_max, margin, min_support_ratio, "
+          "polygon_sides, friction_low, friction_high, mass_perturbation, tilt, density)");
     try {
       if (k == "alpha_max") p.alpha_max_deg = value.cast<double>();
       if (k == "margin") p.contact_margin = value.cast<double>();
@@ -58,6 +60,7 @@ SupportParams support_params(const std::string& strategy, bool ud, const py::kwa
       if (k == "friction_low") p.equilibrium.friction_low = value.cast<double>();
       if (k == "friction_high") p.equilibrium.friction_high = value.cast<double>();
       if (k == "mass_perturbation") p.equilibrium.mass_perturbation = value.cast<double>();
+      if (k == "tilt") p.equilibrium.tilt_deg = value.cast<double>();
       if (k == "density") p.equilibrium.equilibrium.default_density = value.cast<double>();
     } catch (const py::cast_error&) {
       argument_error(k, "expected a number");

@@ -550,3 +550,62 @@ TEST(EquilibriumSupport, WhatASafeLiftWouldStillDropIsPlannedWith) {
   EXPECT_EQ(g.edge(b6, b8)->label, SupportLabel::kUncertain);
   EXPECT_EQ(g.edges().size(), 4u);
 }
+
+namespace {
+
+Object ball(const std::string& id, double r, Eigen::Vector3d pos) {
+  Object o;
+  o.id = id;
+  o.shape = ShapeType::kSphere;
+  o.radius = r;
+  o.position = pos;
+  return o;
+}
+
+}  // namespace
+
+// A big ball rests on a level table (rolling resistance holds it), but not when gravity leans
+// 2°: its weight then acts 3.5 mm beside the contact, more than the 2 mm rolling resistance. A
+// box on its face rests either way.
+TEST(EquilibriumLp, TiltedGravityFindsWhatRestsOnlyJust) {
+  Scene s;
+  s.objects = {table(), ball("ball", 0.1, {0, 0, kTop + 0.1}),
+               box("box", {0.1, 0.1, 0.1}, {0.4, 0, kTop + 0.05})};
+  const auto patches = find_contact_patches(s);
+  const double t = std::sin(2 * std::numbers::pi / 180);
+  EquilibriumParams p;
+  p.friction = 0.3;
+  std::vector<double> m;
+  for (const auto& o : s.objects) m.push_back(o.mass_or(500));
+  EquilibriumLp lp(s, patches, std::vector<std::vector<double>>(3, m), p,
+                   {Eigen::Vector2d::Zero(), Eigen::Vector2d(t, 0), Eigen::Vector2d(0, -t)});
+  const std::vector<EquilibriumProblem::Role> roles{EquilibriumProblem::Role::kFixed,
+                                                    EquilibriumProblem::Role::kSolved,
+                                                    EquilibriumProblem::Role::kSolved};
+  const auto r = lp.solve(roles, std::vector<int>{0, 1, 2});
+  EXPECT_TRUE(r[0].cannot_rest.empty());
+  EXPECT_EQ(r[1].cannot_rest, std::vector<int>{1});
+  EXPECT_EQ(r[2].cannot_rest, std::vector<int>{1});
+  EXPECT_THROW(EquilibriumLp(s, patches, std::vector<std::vector<double>>(2, m), p,
+                             {Eigen::Vector2d::Zero()}),
+               pileplan::Error);
+}
+
+// The ball leans on the box's side: level, it rests alone too, so the box does not support
+// it; gravity leaning 2° towards the box rolls it away once the box is gone. The box's edge is
+// uncertain, and says why.
+TEST(EquilibriumSupport, WhatRestsOnlyJustWithoutXIsUncertainlySupportedByX) {
+  Scene s;
+  s.objects = {table(), box("box", {0.1, 0.1, 0.1}, {0, 0, kTop + 0.05}),
+               ball("ball", 0.1, {0.15, 0, kTop + 0.1})};
+  EquilibriumSupportParams level;
+  level.tilt_deg = 0;
+  EXPECT_FALSE(has(equilibrium_support(s, level).graph, "box", "ball"));
+  const EquilibriumSupport r = equilibrium_support(s);  // 2° by default
+  ASSERT_TRUE(has(r.graph, "box", "ball"));
+  EXPECT_EQ(label(r.graph, "box", "ball"), SupportLabel::kUncertain);
+  const auto e = r.graph.edge(r.graph.find("box"), r.graph.find("ball"));
+  EXPECT_NE(e->reason.find("gravity tilted 2 deg towards -x"), std::string::npos) << e->reason;
+  EXPECT_EQ(e->reason.find("towards +x"), std::string::npos) << e->reason;  // away from the box
+  EXPECT_TRUE(r.unstable.empty());
+}

@@ -22,6 +22,11 @@ struct EquilibriumSupportParams {
   // Masses scaled by 1 ± this, heavier towards the top in one case and towards the bottom in
   // the other (a pile's ratios, not its scale, decide equilibrium); 0: nominal masses only.
   double mass_perturbation = 0.25;
+  // Gravity tilted by this much [deg] towards ±x and ±y (lowest friction, nominal masses): a
+  // neighbour of x that cannot rest without x only then rests only just, and its edge is
+  // uncertain. A tilted case never makes an edge uncertain by holding y (leaning gravity can
+  // press y onto what is left). 0: upright only.
+  double tilt_deg = 2;
   // Piles whose movable part that touches X has more objects than this solve a neighbourhood of
   // X (grown as things fall) instead of all of it; objects outside are held as if fixed.
   int local_threshold = 48;
@@ -34,6 +39,7 @@ struct EquilibriumSupportParams {
 struct EquilibriumCase {
   double friction = 0;
   std::string masses;  // "nominal", "top-heavy", "bottom-heavy"
+  std::string tilt;    // empty: upright gravity; else e.g. "gravity tilted 3 deg towards +x"
 };
 
 struct EquilibriumSupport {

@@ -86,9 +86,13 @@ class EquilibriumLp {
   // Several sets of masses (cases) of the same pile: the LP's rows are scaled to the first, and
   // a case changes only the weights to hold, so one LP per component serves them all, each
   // solve after the first starting from the last basis.
+  // `tilts`, when given, one per case: gravity tilted, as the horizontal share (x, y) of the
+  // force that holds each weight up ((0, 0) upright; (s, 0): gravity leans towards -x). A pile that
+  // rests only just (a board balanced on an edge) cannot rest when gravity leans a few degrees; one
+  // that rests firmly can.
   EquilibriumLp(const Scene& scene, const std::vector<ContactPatch>& patches,
-                const std::vector<std::vector<double>>& mass_cases,
-                const EquilibriumParams& params);
+                const std::vector<std::vector<double>>& mass_cases, const EquilibriumParams& params,
+                const std::vector<Eigen::Vector2d>& tilts = {});
   ~EquilibriumLp();
   EquilibriumLp(const EquilibriumLp&) = delete;
   EquilibriumLp& operator=(const EquilibriumLp&) = delete;
