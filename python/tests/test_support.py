@@ -4,7 +4,7 @@ import subprocess
 import pytest
 
 import pileplan
-from conftest import FIG1, SCENES
+from conftest import FIG1, ROOT, SCENES
 
 
 def test_support_graph_of_fig1_has_the_uncertain_edge():
@@ -98,6 +98,28 @@ def test_eq_names_what_cannot_rest():
     assert g.unstable == ["floating"]
     assert json.loads(g.to_json())["unstable"] == ["floating"]
     assert pileplan.support_graph(scene).unstable == []
+
+
+def test_eq_tilt_and_what_a_safe_lift_would_still_drop():
+    # A big ball leaning on a box's side rests only just: with gravity tilted (the default
+    # 2 degrees) the box holds it up, level it does not.
+    scene = pileplan.Scene.from_dict({"objects": [
+        {"id": "table", "shape": "box", "extents": [1.2, 0.8, 0.04], "position": [0, 0, 0.7],
+         "static": True},
+        {"id": "box", "shape": "box", "extents": [0.1, 0.1, 0.1], "position": [0, 0, 0.77]},
+        {"id": "ball", "shape": "sphere", "radius": 0.1, "position": [0.15, 0, 0.82]}]})
+    tilted = pileplan.support_graph(scene, strategy="eq")
+    assert tilted.edge("box", "ball").label == "uncertain"
+    assert "gravity tilted 2 deg" in tilted.edge("box", "ball").reason
+    assert pileplan.support_graph(scene, strategy="eq", tilt=0).edge("box", "ball") is None
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.support_graph(scene, strategy="eq", tilt=30)
+    assert e.value.field == "tilt_deg"
+    held = pileplan.support_graph(str(ROOT / "tests" / "data" / "scenes" / "held_and_lifted.json"),
+                                  strategy="eq")
+    doc = json.loads(held.to_json())
+    assert [(h["from"], h["to"]) for h in doc["held_falls"]] == [("box_6", "box_8")]
+    assert held.edge("box_6", "box_8") is None
 
 
 def test_load_support_graph(tmp_path):
