@@ -154,8 +154,9 @@ TEST(EvalCli, TableCoversEveryStrategyAndScene) {
   EXPECT_DOUBLE_EQ(j["strategies"]["a10N+UD"]["mean_recall"], 1.0);
   // This A cannot rest at all (its centre 15 cm beyond C, B pressing its far end down): eq
   // finds no support that holds it, only the uncertain one of what it lies on (C -> A), where
-  // the rules read more from the geometry.
-  EXPECT_DOUBLE_EQ(j["strategies"]["eq"]["mean_recall"], 4.0 / 6.0);
+  // the rules read more from the geometry. D -> B it finds only with gravity tilted (B rests
+  // on A, which cannot rest, and on D): uncertain.
+  EXPECT_DOUBLE_EQ(j["strategies"]["eq"]["mean_recall"], 5.0 / 6.0);
   EXPECT_DOUBLE_EQ(j["strategies"]["a10N"]["mean_recall"], 5.0 / 6.0);
   const auto text = run_cli("eval --table " + dir, "eval_table_text");
   EXPECT_NE(text.out.find("a10N+UD"), std::string::npos);
@@ -277,4 +278,20 @@ TEST(SupportCli, EquilibriumSaysWhatASafeLiftWouldStillDrop) {
       << t.out;
   const auto rules = run_cli("support " + scene + " --format json", "support_held_rules");
   EXPECT_FALSE(nlohmann::json::parse(rules.out).contains("held_falls"));
+}
+
+// B lies on A, which cannot rest at all, and on D: only with gravity tilted does B fall without
+// D (upright it stays, held by A), so the edge is uncertain and says in which case it holds.
+TEST(SupportCli, WhatOnlyTiltedGravityFindsIsUncertain) {
+  const auto scene = write_temp("fig3b_tilt.json", kFig3b);
+  const auto t = run_cli("support " + scene + " --strategy eq", "support_tilt");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("D -> B  uncertain  (falls without D at friction 0.3, nominal masses, "
+                       "gravity tilted 2 deg towards +x;"),
+            std::string::npos)
+      << t.out;
+  const auto level = run_cli("support " + scene + " --strategy eq --tilt 0", "support_level");
+  EXPECT_EQ(level.out.find("D -> B"), std::string::npos) << level.out;
+  EXPECT_EQ(run_cli("support " + scene + " --strategy eq --tilt 25", "support_tilt_bad").exit_code,
+            pileplan::kExitUsage);
 }
