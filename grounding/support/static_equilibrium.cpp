@@ -207,7 +207,8 @@ struct EquilibriumLp::Impl {
     std::vector<double> col_hi(static_cast<std::size_t>(cols), COIN_DBL_MAX);
     std::vector<double> cost(static_cast<std::size_t>(cols), 0.0);
     std::fill(cost.begin() + forces, cost.end(), 1.0);
-    // Contact forces hold each object's weight: force z = its load in weight units, the rest 0.
+    // Contact forces hold each object's weight: force = its load in weight units along the
+    // case's up (z unless tilted), torques 0.
     std::vector<double> rhs(static_cast<std::size_t>(rows), 0.0);
     auto set_loads = [&](int mass_case) {
       const Eigen::Vector2d& tilt = tilts[static_cast<std::size_t>(mass_case)];
