@@ -107,10 +107,6 @@ SupportResult analyse_support(const Scene& scene, const SupportParams& params) {
     result.graph = std::move(eq.graph);
     result.unstable = eq.unstable;
     result.held_falls = std::move(eq.held_falls);
-    std::sort(result.held_falls.begin(), result.held_falls.end(),
-              [](const SupportEdge& a, const SupportEdge& b) {
-                return std::pair(a.from, a.to) < std::pair(b.from, b.to);
-              });
     for (const ContactPatch& p : eq.patches) {
       ContactPair pair{p.a, p.b, p.points, Eigen::Vector3d::Zero(), p.normal, 90};
       for (const auto& q : p.points) pair.plane_point += q / static_cast<double>(p.points.size());

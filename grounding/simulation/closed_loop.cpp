@@ -144,6 +144,24 @@ std::optional<ScenePlanStep> with_other_hand(const ScenePlanStep& s) {
   return o;
 }
 
+// Executes the step. The planner does not know reach, and the hands are alike in the domain:
+// a plain step the planned hand cannot reach is tried with the other hand (the rest of the
+// plan then no longer fits the world, and the loop replans). Throws the first StepFailure.
+StepRecord execute_in_reach(PlanExecutor& x, const ScenePlanStep& step, std::size_t index) {
+  try {
+    return x.execute(step, step_name(index, step));
+  } catch (const StepFailure& f) {
+    const auto other =
+        f.kind() == StepFailure::Kind::kUnreachable ? with_other_hand(step) : std::nullopt;
+    if (!other) throw;
+    try {
+      return x.execute(*other, step_name(index, *other));
+    } catch (const StepFailure&) {
+      throw f;
+    }
+  }
+}
+
 int movable_objects(const Scene& s) {
   return static_cast<int>(std::count_if(s.objects.begin(), s.objects.end(),
                                         [](const Object& o) { return !o.is_static; }));
@@ -263,21 +281,7 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
     ls.plan = plan_index;
     bool blocked = false;
     try {
-      try {
-        ls.record = x.execute(step, step_name(executed, step));
-      } catch (const StepFailure& f) {
-        // The planner does not know reach, and the hands are alike in the domain: what the
-        // planned hand cannot reach the other may. The rest of the plan then no longer fits
-        // the world, and the loop replans.
-        const auto other =
-            f.kind() == StepFailure::Kind::kUnreachable ? with_other_hand(step) : std::nullopt;
-        if (!other) throw;
-        try {
-          ls.record = x.execute(*other, step_name(executed, *other));
-        } catch (const StepFailure&) {
-          throw f;
-        }
-      }
+      ls.record = execute_in_reach(x, step, executed);
     } catch (const StepFailure& f) {
       if (f.kind() != StepFailure::Kind::kBlocked || f.blockers().empty()) {
         r.outcome = f.kind() == StepFailure::Kind::kUnreachable ? LoopOutcome::kUnreachable

@@ -416,14 +416,13 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
   // needs testing only where a lower one found falls.
   std::vector<std::vector<CaseResult>> by_friction;  // [friction][mass case]
   std::vector<int> candidates = pile.removable;
-  std::unique_ptr<EquilibriumLp> low_lp;  // kept for the safe lifts' check below
+  std::vector<std::unique_ptr<EquilibriumLp>> lps;  // per friction; the safe lifts' check
+                                                    // below uses the lowest's again
   for (double mu : frictions) {
     EquilibriumParams eq = params.equilibrium;
     eq.friction = mu;
-    auto lp_here = std::make_unique<EquilibriumLp>(scene, out.patches, masses, eq);
-    EquilibriumLp& lp = *lp_here;
-    by_friction.push_back(removal_test(pile, lp, params, candidates));
-    if (!low_lp) low_lp = std::move(lp_here);
+    lps.push_back(std::make_unique<EquilibriumLp>(scene, out.patches, masses, eq));
+    by_friction.push_back(removal_test(pile, *lps.back(), params, candidates));
     // Objects that could not rest here may rest at the higher friction, and then fall
     // without something: test everything again.
     bool any_unstable = false;
@@ -530,14 +529,13 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
           !scene.objects[static_cast<std::size_t>(e.from)].is_static &&
           !scene.objects[static_cast<std::size_t>(e.to)].is_static)
         uncertain.push_back(e);
+    std::set<std::pair<int, int>> found;
     for (const SupportEdge& e : uncertain) {
-      const auto falls = falls_while_held(pile, *low_lp, params, e.from, e.to, unstable_low);
+      const auto falls = falls_while_held(pile, *lps.front(), params, e.from, e.to, unstable_low);
       std::set<int> any;
       for (const auto& f : falls) any.insert(f.begin(), f.end());
       for (int z : any) {
-        if (z == e.to || out.graph.has_edge(e.from, z)) continue;
-        if (std::any_of(out.held_falls.begin(), out.held_falls.end(),
-                        [&](const SupportEdge& h) { return h.from == e.from && h.to == z; }))
+        if (z == e.to || out.graph.has_edge(e.from, z) || !found.insert({e.from, z}).second)
           continue;
         SupportEdge edge{e.from, z, SupportLabel::kUncertain, {}};
         std::ostringstream why;
@@ -549,6 +547,10 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
         out.held_falls.push_back(edge);
       }
     }
+    std::sort(out.held_falls.begin(), out.held_falls.end(),
+              [](const SupportEdge& a, const SupportEdge& b) {
+                return std::pair(a.from, a.to) < std::pair(b.from, b.to);
+              });
   }
   // An object that cannot be at rest in the analysis (it may be moving, or rest on what the
   // shapes do not show) still lies on what is below it: uncertain support from each, so that a

@@ -22,10 +22,10 @@ struct EquilibriumSupportParams {
   // Masses scaled by 1 ± this, heavier towards the top in one case and towards the bottom in
   // the other (a pile's ratios, not its scale, decide equilibrium); 0: nominal masses only.
   double mass_perturbation = 0.25;
-  // Gravity tilted by this much [deg] towards ±x and ±y (lowest friction, nominal masses): a
-  // neighbour of x that cannot rest without x only then rests only just, and its edge is
-  // uncertain. A tilted case never makes an edge uncertain by holding y (leaning gravity can
-  // press y onto what is left). 0: upright only.
+  // Gravity tilted by this much [deg] towards ±x and ±y (four more cases of the removal test,
+  // lowest friction, nominal masses): what falls without x only then rests only just, and its
+  // edge is uncertain. A tilted case never makes an edge uncertain by holding y (leaning
+  // gravity can press y onto what is left). 0: upright only.
   double tilt_deg = 2;
   // Piles whose movable part that touches X has more objects than this solve a neighbourhood of
   // X (grown as things fall) instead of all of it; objects outside are held as if fixed.
@@ -53,7 +53,7 @@ struct EquilibriumSupport {
   // What a safe lift would still drop: x -> z (uncertain, with its reason) where z falls
   // without x even while a hand holds y, for an uncertain edge x -> y (a safe lift of x secures
   // y). Not support in the removal test's sense (the reduction drops it for the path through
-  // y), so not in `graph`; planning adds it (planning_graph in support_analysis.h).
+  // y), so not in `graph`; planning adds it (planning_graph in support_analysis.h). Sorted.
   std::vector<SupportEdge> held_falls;
 };
 
