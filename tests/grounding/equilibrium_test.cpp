@@ -29,6 +29,15 @@ Object box(const std::string& id, Eigen::Vector3d size, Eigen::Vector3d pos,
   return o;
 }
 
+Object ball(const std::string& id, double r, Eigen::Vector3d pos) {
+  Object o;
+  o.id = id;
+  o.shape = ShapeType::kSphere;
+  o.radius = r;
+  o.position = pos;
+  return o;
+}
+
 Object table() {
   Object t = box("table", {1.2, 0.8, 0.04}, {0, 0, 0.70});
   t.is_static = true;
@@ -116,17 +125,13 @@ TEST(ContactPatches, LyingCylinderTouchesAlongASegmentAndASphereInAPoint) {
   cyl.radius = 0.03;
   cyl.height = 0.14;
   cyl.position = {0, 0.2, kTop + 0.03};
-  Object ball;
-  ball.id = "ball";
-  ball.shape = ShapeType::kSphere;
-  ball.radius = 0.04;
-  ball.position = {0.3, 0, kTop + 0.04};
+  const Object sphere = ball("ball", 0.04, {0.3, 0, kTop + 0.04});
   for (double spin : {0.0, 7.0, 13.0}) {
     SCOPED_TRACE(spin);
     // axis along y, turned about it by `spin` degrees
     cyl.orientation = about_x(90) * Eigen::Quaterniond(Eigen::AngleAxisd(
                                         spin * std::numbers::pi / 180, Eigen::Vector3d::UnitZ()));
-    s.objects = {table(), cyl, ball};
+    s.objects = {table(), cyl, sphere};
     ContactPatchParams line;
     line.rolling_resistance = 0;
     const auto patches = find_contact_patches(s, line);
@@ -550,19 +555,6 @@ TEST(EquilibriumSupport, WhatASafeLiftWouldStillDropIsPlannedWith) {
   EXPECT_EQ(g.edge(b6, b8)->label, SupportLabel::kUncertain);
   EXPECT_EQ(g.edges().size(), 4u);
 }
-
-namespace {
-
-Object ball(const std::string& id, double r, Eigen::Vector3d pos) {
-  Object o;
-  o.id = id;
-  o.shape = ShapeType::kSphere;
-  o.radius = r;
-  o.position = pos;
-  return o;
-}
-
-}  // namespace
 
 // A big ball rests on a level table (rolling resistance holds it), but not when gravity leans
 // 2°: its weight then acts 3.5 mm beside the contact, more than the 2 mm rolling resistance. A

@@ -26,6 +26,16 @@ std::string write_temp(const std::string& name, const std::string& text) {
   return path;
 }
 
+// `support --format json` output reads back as a graph: `correct` takes it (exit code).
+int correct_reads(const std::string& json, const std::string& target, const std::string& secured,
+                  const std::string& tag) {
+  const auto graph = write_temp(tag + "_graph.json", json);
+  return run_cli("correct " + graph + " --target " + target + " --secured " + secured +
+                     " --hand left --no-fall",
+                 tag + "_read")
+      .exit_code;
+}
+
 }  // namespace
 
 TEST(SupportCli, JsonListsEdgesWithLabels) {
@@ -212,11 +222,7 @@ TEST(SupportCli, EquilibriumNamesObjectsThatCannotRest) {
   ASSERT_EQ(j.exit_code, 0) << j.err;
   const auto doc = nlohmann::json::parse(j.out);
   EXPECT_EQ(doc["unstable"], nlohmann::json::array({"A"}));
-  const auto graph = write_temp("fig3b_unstable_graph.json", j.out);
-  EXPECT_EQ(run_cli("correct " + graph + " --target C --secured A --hand left --no-fall",
-                    "support_unstable_read")
-                .exit_code,
-            0);
+  EXPECT_EQ(correct_reads(j.out, "C", "A", "support_unstable"), 0);
   const auto t = run_cli("support " + scene + " --strategy eq", "support_unstable_text");
   EXPECT_NE(t.out.find("cannot be at rest in the analysis: A\n"), std::string::npos) << t.out;
   const auto rules = run_cli("support " + scene + " --format json", "support_rules");
@@ -266,11 +272,7 @@ TEST(SupportCli, EquilibriumSaysWhatASafeLiftWouldStillDrop) {
   EXPECT_EQ(doc["held_falls"][0]["to"], "box_8");
   EXPECT_EQ(doc["held_falls"][0]["label"], "uncertain");
   EXPECT_EQ(doc["edges"].size(), 3u);
-  const auto graph = write_temp("held_graph.json", j.out);
-  EXPECT_EQ(run_cli("correct " + graph + " --target box_6 --secured cyl_2 --hand left --no-fall",
-                    "support_held_read")
-                .exit_code,
-            0);
+  EXPECT_EQ(correct_reads(j.out, "box_6", "cyl_2", "support_held"), 0);
   const auto t = run_cli("support " + scene + " --strategy eq", "support_held_text");
   EXPECT_NE(t.out.find("a safe lift would still drop: box_6 -> box_8  (box_8 falls without box_6 "
                        "even while cyl_2 is held"),
