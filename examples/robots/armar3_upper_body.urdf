@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
   ARMAR-III upper body for pileplan: holonomic platform (fixed here), hip (pitch, roll, yaw) and
-  both 7-DOF arms up to the tool centre points. Kinematics only: no meshes, no inertias.
+  both 7-DOF arms up to the tool centre points, with collision shapes; no meshes, no inertias.
 
   Source of the numbers: the ARMAR-III description of the Simox toolbox (files ArmarIII.xml,
   ArmarIII-LeftArm.xml, ArmarIII-RightArm.xml, ArmarIII-LeftHand.xml, ArmarIII-RightHand.xml
@@ -17,6 +17,11 @@
   - Simox gives no joint efforts: effort="0" is a placeholder (this model is kinematics only);
     velocity is Simox's MaxVelocity, 1 rad/s.
   - The platform's own yaw joint (Simox "Yaw_Platform") and the head are left out.
+  - Collision shapes (boxes, cylinders, spheres: urdfdom reads no capsules) cover the platform,
+    torso, upper arms, elbows, forearms and hands. Simox's own collision models are Inventor
+    meshes that are not part of the transcribed files; the lengths here follow the Simox
+    kinematics (each shape says which), the radii and widths are pileplan's estimates of
+    ARMAR-III's proportions, a little generous rather than tight. The head is left out.
   The zero pose has both arms reaching forward and down, hands pointing forward (+x); the
   left hand works at positive y, the right hand at negative y.
 -->
@@ -28,7 +33,13 @@
     <child link="platform"/>
     <origin xyz="0 0 0" rpy="0 0 -1.570796326794897"/>
   </joint>
-  <link name="platform"/>
+  <link name="platform">
+    <!-- holonomic platform: a round body up to 0.78 m, below the hip (Simox: hip pitch 890 mm above the platform origin, 158 mm ahead of it); radius 0.35 m estimated -->
+    <collision>
+      <origin xyz="0 0 0.39" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.35" length="0.78"/></geometry>
+    </collision>
+  </link>
   <!-- Simox "Hip Pitch": Translation(0, 158, 890) mm, axis x, limits -45..45 deg -->
   <joint name="hip_pitch" type="revolute">
     <parent link="platform"/>
@@ -55,7 +66,13 @@
     <axis xyz="0 0 1"/>
     <limit lower="-0.7853981633974483" upper="0.7853981633974483" effort="0" velocity="1"/>
   </joint>
-  <link name="torso"/>
+  <link name="torso">
+    <!-- torso from just above the hip to above the shoulders (Simox: Center of Arms 485 mm above the hip yaw joint, 35 mm behind it; shoulders 232 mm to each side); width 0.30 m and depth 0.26 m estimated, narrower than the shoulders so that the arms hang clear -->
+    <collision>
+      <origin xyz="0 -0.035 0.30" rpy="0 0 0"/>
+      <geometry><box size="0.30 0.26 0.50"/></geometry>
+    </collision>
+  </link>
   <!-- Simox "Center of Arms": Translation(0, -35, 485) mm -->
   <joint name="arms_center_joint" type="fixed">
     <parent link="torso"/>
@@ -96,7 +113,17 @@
     <axis xyz="0 0 1"/>
     <limit lower="-1.215621824014051" upper="1.889318915283862" effort="0" velocity="1"/>
   </joint>
-  <link name="upperarm_l_link"/>
+  <link name="upperarm_l_link">
+    <!-- upper arm: shoulder to elbow, 310 mm (Simox Elbow DH d), radius 0.055 m estimated; a sphere at the shoulder -->
+    <collision>
+      <origin xyz="0.01 0 -0.155" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.25"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.06"/></geometry>
+    </collision>
+  </link>
   <!-- Simox "Elbow L": DH(a 20, d -310, alpha 90) DH(theta 90), axis z, limits -122.96..55 deg -->
   <joint name="elbow_l" type="revolute">
     <parent link="upperarm_l_link"/>
@@ -105,7 +132,13 @@
     <axis xyz="0 0 1"/>
     <limit lower="-2.146056848252227" upper="0.9599310885968813" effort="0" velocity="1"/>
   </joint>
-  <link name="elbow_l_link"/>
+  <link name="elbow_l_link">
+    <!-- elbow joint: a sphere, radius 0.055 m estimated -->
+    <collision>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.055"/></geometry>
+    </collision>
+  </link>
   <!-- Simox "Underarm L": DH(d -7.5, alpha -90) DH(theta 90), axis z, limits -108.25..69.65 deg -->
   <joint name="underarm_l" type="revolute">
     <parent link="elbow_l_link"/>
@@ -114,7 +147,13 @@
     <axis xyz="0 0 1"/>
     <limit lower="-1.889318915283862" upper="1.215621824014051" effort="0" velocity="1"/>
   </joint>
-  <link name="underarm_l_link"/>
+  <link name="underarm_l_link">
+    <!-- forearm: elbow to wrist, 240 mm (Simox Wrist 1 DH d), radius 0.045 m estimated; it stops 40 mm short of the wrist so that the hand can bend to its limits -->
+    <collision>
+      <origin xyz="0 0 -0.11" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.18"/></geometry>
+    </collision>
+  </link>
   <!-- Simox "Wrist 1 L": DH(d -240, alpha -90) DH(theta -90), axis z, limits -29.36..24.11 deg -->
   <joint name="wrist_1_l" type="revolute">
     <parent link="underarm_l_link"/>
@@ -139,7 +178,13 @@
     <child link="hand_l_base"/>
     <origin xyz="0 0 0" rpy="1.570796326794897 0 0"/>
   </joint>
-  <link name="hand_l_base"/>
+  <link name="hand_l_base">
+    <!-- hand: wrist to the tool centre point, 130 mm (Simox TCP); palm 0.10 m wide and 0.05 m thick estimated, the palm's normal along -x (the approach axis of the IK config) -->
+    <collision>
+      <origin xyz="0 0 0.075" rpy="0 0 0"/>
+      <geometry><box size="0.05 0.10 0.11"/></geometry>
+    </collision>
+  </link>
   <!-- Simox "TCP L": Translation(0, 0, 130) mm along the hand base z axis -->
   <joint name="tcp_l_joint" type="fixed">
     <parent link="hand_l_base"/>
@@ -180,7 +225,17 @@
     <axis xyz="0 0 1"/>
     <limit lower="-1.88687545433107" upper="1.290496448924607" effort="0" velocity="1"/>
   </joint>
-  <link name="upperarm_r_link"/>
+  <link name="upperarm_r_link">
+    <!-- upper arm: shoulder to elbow, 310 mm (Simox Elbow DH d), radius 0.055 m estimated; a sphere at the shoulder -->
+    <collision>
+      <origin xyz="0.01 0 -0.155" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.25"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.06"/></geometry>
+    </collision>
+  </link>
   <!-- Simox "Elbow R": DH(a 20, d -310, alpha 90) DH(theta 90), axis z, limits -114.58..55 deg -->
   <joint name="elbow_r" type="revolute">
     <parent link="upperarm_r_link"/>
@@ -189,7 +244,13 @@
     <axis xyz="0 0 1"/>
     <limit lower="-1.999798256935103" upper="0.9599310885968813" effort="0" velocity="1"/>
   </joint>
-  <link name="elbow_r_link"/>
+  <link name="elbow_r_link">
+    <!-- elbow joint: a sphere, radius 0.055 m estimated -->
+    <collision>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.055"/></geometry>
+    </collision>
+  </link>
   <!-- Simox "Underarm R": DH(d 7.5, alpha -90) DH(theta 90), axis z, limits -69.65..108.25 deg -->
   <joint name="underarm_r" type="revolute">
     <parent link="elbow_r_link"/>
@@ -198,7 +259,13 @@
     <axis xyz="0 0 1"/>
     <limit lower="-1.215621824014051" upper="1.889318915283862" effort="0" velocity="1"/>
   </joint>
-  <link name="underarm_r_link"/>
+  <link name="underarm_r_link">
+    <!-- forearm: elbow to wrist, 240 mm (Simox Wrist 1 DH d), radius 0.045 m estimated; it stops 40 mm short of the wrist so that the hand can bend to its limits -->
+    <collision>
+      <origin xyz="0 0 -0.11" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.18"/></geometry>
+    </collision>
+  </link>
   <!-- Simox "Wrist 1 R": DH(d -240, alpha -90) DH(theta -90), axis z, limits -29.18..29.88 deg -->
   <joint name="wrist_1_r" type="revolute">
     <parent link="underarm_r_link"/>
@@ -223,7 +290,13 @@
     <child link="hand_r_base"/>
     <origin xyz="0 0 0" rpy="1.570796326794897 0 0"/>
   </joint>
-  <link name="hand_r_base"/>
+  <link name="hand_r_base">
+    <!-- hand: wrist to the tool centre point, 130 mm (Simox TCP); palm 0.10 m wide and 0.05 m thick estimated, the palm's normal along -x (the approach axis of the IK config) -->
+    <collision>
+      <origin xyz="0 0 0.075" rpy="0 0 0"/>
+      <geometry><box size="0.05 0.10 0.11"/></geometry>
+    </collision>
+  </link>
   <!-- Simox "TCP R": Translation(0, 0, 130) mm along the hand base z axis -->
   <joint name="tcp_r_joint" type="fixed">
     <parent link="hand_r_base"/>

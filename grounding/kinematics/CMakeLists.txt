@@ -6,6 +6,8 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)
 
 target_sources(pileplan_grounding PRIVATE
   robot_model.cpp
+  stl_mesh.cpp
+  robot_clearance.cpp
   bimanual_config.cpp
   bimanual_ik.cpp
 )

@@ -28,7 +28,7 @@ BimanualConfig BimanualConfig::from_json_string(const std::string& text,
   r.require_object(j, "");
   r.allow_keys(j, "",
                {"base_frame", "left_end_effector", "right_end_effector", "hip",
-                "left_approach_axis", "right_approach_axis", "rest_posture"});
+                "left_approach_axis", "right_approach_axis", "rest_posture", "collision_ignore"});
   BimanualConfig c;
   c.base_frame = r.string(r.at(j, "base_frame", ""), "base_frame");
   c.left_end_effector = r.string(r.at(j, "left_end_effector", ""), "left_end_effector");
@@ -56,6 +56,17 @@ BimanualConfig BimanualConfig::from_json_string(const std::string& text,
     r.require_object(rest, "rest_posture");
     for (const auto& [name, value] : rest.items())
       c.rest_posture[name] = r.number(value, "rest_posture." + name);
+  }
+  if (j.contains("collision_ignore")) {
+    const auto& list = j["collision_ignore"];
+    if (!list.is_array()) r.fail("collision_ignore", "must be an array of [link, link] pairs");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string field = "collision_ignore[" + std::to_string(k) + "]";
+      if (!list[k].is_array() || list[k].size() != 2)
+        r.fail(field, "must be a pair of link names [\"a\", \"b\"]");
+      c.collision_ignore.emplace_back(r.string(list[k][0], field + "[0]"),
+                                      r.string(list[k][1], field + "[1]"));
+    }
   }
   return c;
 }

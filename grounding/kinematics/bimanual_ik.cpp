@@ -11,6 +11,12 @@
 // Each start is seeded by projected Levenberg-Marquardt steps on the same objective (cheap);
 // Ipopt then solves the bound-constrained problem from seeds that came close, and its answer
 // is what is reported. docs/kinematics.md describes the whole procedure.
+//
+// Clearance: a solution counts only when its closest link pair (FCL, RobotClearance) keeps
+// min_clearance. Most targets' first solution does, so distances are not part of the problem
+// until a solution collides; from then on every pair closer than min_clearance + margin adds a
+// residual row (margin - d) / tol_p with the gradient of d from the witness points' Jacobians,
+// a one-sided penalty that pushes the links apart and is zero once they are clear.
 #include "pileplan/grounding/bimanual_ik.h"
 
 #include <coin/IpDenseVector.hpp>
@@ -199,13 +205,35 @@ class BimanualIkSolver::Impl {
     }
   }
 
-  // Residual vector (and Jacobian) of both hands for the current targets.
+  // Residual vector (and Jacobian) of both hands for the current targets, and the clearance
+  // rows once they are on.
   void residual(const Eigen::VectorXd& x, Eigen::VectorXd& r, Eigen::MatrixXd* jac) const {
     const int ml = residual_rows(*target_l_), m = ml + residual_rows(*target_r_);
-    r.resize(m);
-    if (jac) jac->resize(m, n_);
+    std::vector<RobotClearance::Near> near;
+    if (clearance_rows_) near = clearance_->near(x, clearance_goal());
+    const int rows = m + static_cast<int>(near.size());
+    r.resize(rows);
+    if (jac) jac->resize(rows, n_);
     hand_residual(left_, *target_l_, x, r, jac, 0);
     hand_residual(right_, *target_r_, x, r, jac, ml);
+    const double s = 1.0 / opt_.position_tolerance;
+    for (std::size_t k = 0; k < near.size(); ++k) {
+      const int row = m + static_cast<int>(k);
+      r[row] = s * (clearance_goal() - near[k].pair.distance);
+      if (jac) jac->row(row) = -s * near[k].gradient.transpose();
+    }
+  }
+
+  // The clearance the penalty rows aim at: a little more than what a solution must keep, so
+  // that the rows' minimum lies on the feasible side.
+  double clearance_goal() const { return opt_.min_clearance + 0.005; }
+  bool checks_clearance() const { return clearance_ != nullptr; }
+  // The closest pair at x (infinite when clearance is not checked).
+  ClearancePair closest(const Eigen::VectorXd& x) const {
+    return clearance_ ? clearance_->closest(x) : ClearancePair{};
+  }
+  bool clear(const Eigen::VectorXd& x) const {
+    return !clearance_ || closest(x).distance >= opt_.min_clearance;
   }
 
   double cost(const Eigen::VectorXd& x, const Eigen::VectorXd& r) const {
@@ -230,10 +258,11 @@ class BimanualIkSolver::Impl {
            h.orientation <= fraction * opt_.orientation_tolerance;
   }
 
-  // Both hands within stop_fraction of the tolerances at x (the early stop of Ipopt).
+  // Both hands within stop_fraction of the tolerances at x, and the clearance kept (the early
+  // stop of Ipopt).
   bool close_enough(const Eigen::VectorXd& x) const {
     return within(measure(left_, *target_l_, x), opt_.stop_fraction) &&
-           within(measure(right_, *target_r_, x), opt_.stop_fraction);
+           within(measure(right_, *target_r_, x), opt_.stop_fraction) && clear(x);
   }
 
   Eigen::VectorXd clamp(const Eigen::VectorXd& x) const { return x.cwiseMax(lo_).cwiseMin(hi_); }
@@ -252,6 +281,9 @@ class BimanualIkSolver::Impl {
   Eigen::VectorXd lo_, hi_, rest_;
   const IkTarget* target_l_ = nullptr;
   const IkTarget* target_r_ = nullptr;
+  std::unique_ptr<RobotClearance> clearance_;  // null: not checked
+  bool clearance_rows_ = false;                // the penalty rows are part of the problem
+  std::vector<std::string> hand_links_[2];     // left, right
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
   Ipopt::SmartPtr<Ipopt::TNLP> nlp_;  // an IkNlp, reused by every solve
   bool optimized_once_ = false;
@@ -487,6 +519,21 @@ BimanualIkSolver::Impl::Impl(const RobotModel& model, const BimanualConfig& conf
     }
   }
 
+  for (int side = 0; side < 2; ++side) {
+    const std::string& ee = side == 0 ? config.left_end_effector : config.right_end_effector;
+    for (const auto& link : model.link_names())
+      if (model.chain(ee, link).dof() == 0) hand_links_[side].push_back(link);
+  }
+  if (!(opt_.min_clearance >= 0) || !std::isfinite(opt_.min_clearance))
+    throw Error("IK: min_clearance must be a distance >= 0");
+  if (opt_.avoid_collisions && !model.link_shapes().empty()) {
+    std::map<std::string, double> held;
+    for (const auto& j : model.joints())
+      if (j.movable()) held[j.name] = rest_of(j);
+    clearance_ = std::make_unique<RobotClearance>(model, config.base_frame, names_, held, rest_,
+                                                  opt_.min_clearance, config.collision_ignore);
+  }
+
   app_ = IpoptApplicationFactory();
   auto& o = *app_->Options();
   o.SetIntegerValue("print_level", opt_.verbose ? 5 : 0);
@@ -619,12 +666,19 @@ IkResult BimanualIkSolver::Impl::solve(const IkTarget& l, const IkTarget& r,
   // Ipopt from a seed; keeps the answer in `best` if it is feasible or closer than the answers
   // so far, and tells whether it is feasible.
   double best_cost = std::numeric_limits<double>::infinity();
+  clearance_rows_ = false;
+  bool collided = false;  // the last Ipopt solve reached both targets, but not clear: at
+                          // collided_at
+  Eigen::VectorXd collided_at;
   auto run_ipopt = [&](const Eigen::VectorXd& seed) {
     std::string status;
     const Eigen::VectorXd x = ipopt(seed, best.iterations, status);
     const HandResidual hl = measure(left_, l, x), hr = measure(right_, r, x);
-    const bool ok = within(hl) && within(hr);
-    const double c = residual_cost(x);
+    const bool reached = within(hl) && within(hr);
+    const bool ok = reached && clear(x);
+    collided = reached && !ok;
+    if (collided) collided_at = x;
+    const double c = residual_cost(x) + (reached && !ok ? 1.0 : 0.0);  // clear ones first
     if (ok || c < best_cost) {
       best_cost = c;
       best.joint_values = x;
@@ -662,8 +716,23 @@ IkResult BimanualIkSolver::Impl::solve(const IkTarget& l, const IkTarget& r,
       best_seed_tried = promising;
     }
     if (promising && run_ipopt(seed)) break;
+    // A start that reached both targets but not clear goes on from there with the clearance
+    // rows: the nearest clear solution is often a small move of the elbow or the hip away.
+    // The rows are for this repair only; the next random start explores without them.
+    if (collided) {
+      collided = false;
+      clearance_rows_ = true;
+      const Eigen::VectorXd repaired = levenberg_marquardt(collided_at);
+      const bool ok = run_ipopt(repaired);
+      clearance_rows_ = false;
+      if (ok) break;
+    }
   }
   if (!best.feasible && !best_seed_tried) run_ipopt(best_seed);
+  best.clearance_checked = checks_clearance();
+  if (best.clearance_checked && best.joint_values.size() == n_)
+    best.clearance = closest(best.joint_values);
+  clearance_rows_ = false;
   target_l_ = target_r_ = nullptr;
   best.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return best;
@@ -704,6 +773,18 @@ const Eigen::VectorXd& BimanualIkSolver::rest_posture() const {
 }
 const IkOptions& BimanualIkSolver::options() const {
   return impl_->opt_;
+}
+void BimanualIkSolver::set_obstacles(std::vector<ClearanceObstacle> obstacles) {
+  if (impl_->clearance_) impl_->clearance_->set_obstacles(std::move(obstacles));
+}
+const RobotClearance* BimanualIkSolver::clearance() const {
+  return impl_->clearance_.get();
+}
+const std::vector<std::string>& BimanualIkSolver::left_hand_links() const {
+  return impl_->hand_links_[0];
+}
+const std::vector<std::string>& BimanualIkSolver::right_hand_links() const {
+  return impl_->hand_links_[1];
 }
 
 Eigen::Isometry3d BimanualIkSolver::left_pose(const Eigen::VectorXd& x) const {

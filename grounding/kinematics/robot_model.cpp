@@ -11,8 +11,23 @@
 
 #include "../json_util.h"
 #include "pileplan/error.h"
+#include "stl_mesh.h"
 
 namespace pileplan::grounding {
+
+const char* to_string(LinkShapeType t) {
+  switch (t) {
+    case LinkShapeType::kBox:
+      return "box";
+    case LinkShapeType::kCylinder:
+      return "cylinder";
+    case LinkShapeType::kSphere:
+      return "sphere";
+    case LinkShapeType::kMesh:
+      return "mesh";
+  }
+  return "?";
+}
 
 const char* to_string(JointType t) {
   switch (t) {
@@ -120,7 +135,9 @@ void KinematicChain::forward_and_jacobian(const Eigen::VectorXd& q, Eigen::Isome
 // RobotModel
 
 RobotModel RobotModel::from_urdf_file(const std::string& path) {
-  return from_urdf_string(read_text_file(path), path);
+  const auto slash = path.find_last_of('/');
+  return from_urdf_string(read_text_file(path), path,
+                          slash == std::string::npos ? "." : path.substr(0, slash));
 }
 
 namespace {
@@ -145,7 +162,73 @@ int deep_nesting_line(const std::string& xml, int limit) {
 }
 }  // namespace
 
-RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::string& source) {
+namespace {
+
+Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  return t;
+}
+
+LinkShape link_shape(const std::string& source, const std::string& mesh_directory,
+                     const std::string& link, const urdf::Collision& c) {
+  auto bad = [&](const std::string& m) { fail(source, "link '" + link + "': collision " + m); };
+  if (!c.geometry) bad("has no geometry");
+  LinkShape s;
+  s.link = link;
+  s.origin = to_isometry(c.origin);
+  if (!s.origin.matrix().allFinite()) bad("origin is not finite");
+  auto positive = [&](double v, const char* what) {
+    if (!(v > 0) || !std::isfinite(v)) bad(std::string(what) + " must be a positive number");
+    return v;
+  };
+  switch (c.geometry->type) {
+    case urdf::Geometry::BOX: {
+      const auto& d = static_cast<const urdf::Box&>(*c.geometry).dim;
+      s.type = LinkShapeType::kBox;
+      s.extents = Eigen::Vector3d(positive(d.x, "box size"), positive(d.y, "box size"),
+                                  positive(d.z, "box size"));
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& g = static_cast<const urdf::Cylinder&>(*c.geometry);
+      s.type = LinkShapeType::kCylinder;
+      s.radius = positive(g.radius, "cylinder radius");
+      s.length = positive(g.length, "cylinder length");
+      break;
+    }
+    case urdf::Geometry::SPHERE:
+      s.type = LinkShapeType::kSphere;
+      s.radius = positive(static_cast<const urdf::Sphere&>(*c.geometry).radius, "sphere radius");
+      break;
+    case urdf::Geometry::MESH: {
+      const auto& g = static_cast<const urdf::Mesh&>(*c.geometry);
+      std::string file = g.filename;
+      if (file.rfind("file://", 0) == 0) file = file.substr(7);
+      if (file.find("://") != std::string::npos)
+        bad("mesh '" + g.filename + "': only file paths (absolute, or relative to the URDF) " +
+            "are read, not package:// or other URIs");
+      if (file.empty() || file.front() != '/') file = mesh_directory + "/" + file;
+      const Eigen::Vector3d scale(positive(g.scale.x, "mesh scale"),
+                                  positive(g.scale.y, "mesh scale"),
+                                  positive(g.scale.z, "mesh scale"));
+      TriangleMesh m = read_stl_file(file);
+      s.type = LinkShapeType::kMesh;
+      for (const auto& v : m.vertices) s.vertices.push_back(v.cwiseProduct(scale));
+      s.triangles = std::move(m.triangles);
+      break;
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::string& source,
+                                        const std::string& mesh_directory) {
   if (const int line = deep_nesting_line(xml, 256))
     throw Error(SourceLocation{source, line, 0, ""},
                 "malformed URDF: elements nested deeper than 256 levels");
@@ -175,7 +258,12 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
   model.name_ = parsed->getName();
   model.source_ = source;
   model.root_link_ = parsed->getRoot() ? parsed->getRoot()->name : std::string();
-  for (const auto& [name, link] : parsed->links_) model.link_names_.push_back(name);
+  for (const auto& [name, link] : parsed->links_) {
+    model.link_names_.push_back(name);
+    // urdfdom's `collision_array` holds every element (`collision` is only the first).
+    for (const auto& c : link->collision_array)
+      if (c) model.shapes_.push_back(link_shape(source, mesh_directory, name, *c));
+  }
   for (const auto& [name, uj] : parsed->joints_) {
     RobotJoint j;
     j.name = name;

@@ -4,6 +4,12 @@
 // pileplan's solver (15 and 17 DOF) and for a baseline measured in the same run: KDL's
 // ChainIkSolverPos_NR_JL per 7-DOF arm, with the hip fixed at the sample's own values.
 // Success is judged the same way for both: each hand within 1 mm and 1 deg, by pileplan's FK.
+// With clearance (the default) a solution must also keep 1 cm between links that can meet and,
+// with `pile:1`, from a table and a 10-object pile in front of the robot
+// (tests/data/scenes/ik_pile_of_ten.json). Not every target pair has such a solution (random
+// joint values put hands into the pile or arms into each other): `has_one_pct` counts the pairs
+// whose own sample is clear, or for which a solve with 300 restarts (another seed) finds a clear
+// solution; `success_of_has_one_pct` is the success rate among those.
 //
 //   build-ik/tests/benchmarks/ik_benchmark [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
@@ -21,6 +27,7 @@
 #include <vector>
 
 #include "pileplan/grounding/bimanual_ik.h"
+#include "pileplan/grounding/scene.h"
 
 namespace {
 
@@ -103,16 +110,40 @@ void report(benchmark::State& state, std::vector<double> ms, std::vector<double>
   state.counters["mean_ipopt_iter"] = iterations / n;
 }
 
-// Args: DOF (15 or 17), Levenberg-Marquardt seed iterations (0: Ipopt alone).
+std::vector<ClearanceObstacle> pile_obstacles() {
+  std::vector<ClearanceObstacle> out;
+  // The robot's base is the scene's origin; the pile lies in front of it.
+  for (const Object& o :
+       load_scene(PILEPLAN_SOURCE_DIR "/tests/data/scenes/ik_pile_of_ten.json").objects)
+    out.push_back({o, {}});
+  return out;
+}
+
+// Args: DOF (15 or 17), Levenberg-Marquardt seed iterations (0: Ipopt alone), clearance (0:
+// off, the paper's reach-only check; 1: on), obstacles (0: none; 1: table and pile).
 void BM_PileplanBimanualIk(benchmark::State& state) {
   IkOptions o;
   o.hip = state.range(0) == 17 ? HipMode::kFull : HipMode::kYaw;
   if (state.range(1) >= 0) o.seed_iterations = static_cast<int>(state.range(1));
+  o.avoid_collisions = state.range(2) != 0;
   BimanualIkSolver solver(model(), config(), o);
+  // The judge of clearance, the same whether the solver checks it or not.
+  IkOptions judge_options = o;
+  judge_options.avoid_collisions = true;
+  judge_options.max_restarts = 300;
+  judge_options.seed = 7;
+  BimanualIkSolver judge(model(), config(), judge_options);
+  if (state.range(3)) {
+    solver.set_obstacles(pile_obstacles());
+    judge.set_obstacles(pile_obstacles());
+  }
+  auto clear = [&](const Eigen::VectorXd& x) {
+    return judge.clearance()->closest(x).distance >= judge_options.min_clearance;
+  };
   const std::vector<Sample> samples = make_samples(solver);
   for (auto _ : state) {
     std::vector<double> ms, cpu;
-    int ok = 0;
+    int ok = 0, has_one = 0, ok_of_has_one = 0;
     double restarts = 0, iterations = 0;
     for (const Sample& smp : samples) {
       const Stopwatch sw;
@@ -120,19 +151,32 @@ void BM_PileplanBimanualIk(benchmark::State& state) {
       ms.push_back(sw.wall_ms());
       cpu.push_back(sw.cpu_elapsed_ms());
       // Verified independently of the solver's own verdict.
-      ok += r.feasible && within(solver.left_pose(r.joint_values), smp.left) &&
-            within(solver.right_pose(r.joint_values), smp.right);
+      const bool reached = r.feasible && within(solver.left_pose(r.joint_values), smp.left) &&
+                           within(solver.right_pose(r.joint_values), smp.right);
+      const bool good = reached && clear(r.joint_values);
+      ok += good;
+      bool exists = good || clear(smp.x);
+      if (!exists) {
+        const IkResult j = judge.solve(IkTarget::pose(smp.left), IkTarget::pose(smp.right));
+        exists = j.feasible && clear(j.joint_values);
+      }
+      has_one += exists;
+      ok_of_has_one += good && exists;
       restarts += r.restarts;
       iterations += r.iterations;
     }
     report(state, ms, cpu, ok, restarts, iterations);
+    state.counters["has_one_pct"] = 100.0 * has_one / static_cast<double>(samples.size());
+    state.counters["success_of_has_one_pct"] = 100.0 * ok_of_has_one / std::max(1, has_one);
   }
 }
 BENCHMARK(BM_PileplanBimanualIk)
-    ->ArgNames({"dof", "seed_iter"})
-    ->Args({15, -1})  // the defaults
-    ->Args({17, -1})
-    ->Args({15, 0})  // Ipopt alone from every start, for comparison
+    ->ArgNames({"dof", "seed_iter", "clearance", "pile"})
+    ->Args({15, -1, 1, 0})  // the defaults, no obstacles
+    ->Args({15, -1, 1, 1})  // the defaults, table and pile
+    ->Args({15, -1, 0, 1})  // reach only (the paper's check), judged with the pile
+    ->Args({17, -1, 1, 1})
+    ->Args({15, 0, 1, 0})  // Ipopt alone from every start, for comparison
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

@@ -21,10 +21,14 @@ struct Fixture {
   BimanualConfig config = BimanualConfig::from_json_file(kConfig);
 };
 
+// Random joint values within the limits at which the links keep their clearance (so that the
+// targets they make have a collision-free solution).
 Eigen::VectorXd random_within(const BimanualIkSolver& s, std::mt19937& g) {
   Eigen::VectorXd x(s.dof());
-  for (int i = 0; i < s.dof(); ++i)
-    x[i] = std::uniform_real_distribution<double>(s.lower_bounds()[i], s.upper_bounds()[i])(g);
+  do {
+    for (int i = 0; i < s.dof(); ++i)
+      x[i] = std::uniform_real_distribution<double>(s.lower_bounds()[i], s.upper_bounds()[i])(g);
+  } while (s.clearance() && s.clearance()->closest(x).distance < s.options().min_clearance);
   return x;
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "pileplan/grounding/robot_clearance.h"
 #include "pileplan/grounding/robot_model.h"
 
 namespace pileplan::grounding {
@@ -37,6 +38,9 @@ struct BimanualConfig {
   // Rest posture (joint name -> value): the solver prefers it and holds the hip joints that
   // are not free at it. Joints not named rest at 0, clamped into their limits.
   std::map<std::string, double> rest_posture;
+  // Link pairs never checked for clearance (like an SRDF's disabled collisions): links that
+  // meet only where the real robot's shape is narrower than its collision shapes.
+  std::vector<std::pair<std::string, std::string>> collision_ignore;
 
   static BimanualConfig from_json_file(const std::string& path);
   static BimanualConfig from_json_string(const std::string& text, const std::string& source);
@@ -75,8 +79,13 @@ struct IkOptions {
   // Ipopt solves from a start's seed when both hands are within this many tolerances of
   // their targets; seeds further off count as local minima and the next start follows.
   double ipopt_gate = 2;
-  std::uint64_t seed = 1;  // of the random restarts; same seed, same result
-  bool verbose = false;    // let Ipopt print its banner and iteration log
+  // Clearance (docs/kinematics.md): when the URDF has collision shapes, a solution keeps at
+  // least min_clearance between links (pairs that can meet) and from the obstacles; off, the
+  // paper's reach-only check.
+  bool avoid_collisions = true;
+  double min_clearance = 0.01;  // m
+  std::uint64_t seed = 1;       // of the random restarts; same seed, same result
+  bool verbose = false;         // let Ipopt print its banner and iteration log
   // Ipopt options (name -> value as text, typed by Ipopt's own option registry), applied
   // after pileplan's settings and so overriding them; names as in Ipopt's documentation.
   std::map<std::string, std::string> ipopt_options;
@@ -89,7 +98,8 @@ struct HandResidual {
 };
 
 struct IkResult {
-  bool feasible = false;  // both hands within the tolerances, joints within their limits
+  bool feasible = false;  // both hands within the tolerances, joints within their limits,
+                          // and (when checked) the clearance kept
   std::vector<std::string> joint_names;  // the solver's variables, see BimanualIkSolver
   Eigen::VectorXd joint_values;          // best solution found (also when infeasible)
   HandResidual left, right;              // of joint_values, computed by forward kinematics
@@ -97,6 +107,10 @@ struct IkResult {
   int restarts = 0;                      // starts after the first one
   double seconds = 0;                    // wall-clock time of solve()
   std::string status;                    // Ipopt's status of the returned start
+  // The closest pair of joint_values (infinite distance when not checked: no link shapes, or
+  // avoid_collisions off).
+  bool clearance_checked = false;
+  ClearancePair clearance;
 };
 
 // Solves both hands at once. The variables are the free hip joints, then the left arm's
@@ -123,6 +137,14 @@ class BimanualIkSolver {
   const Eigen::VectorXd& upper_bounds() const;
   const Eigen::VectorXd& rest_posture() const;
   const IkOptions& options() const;
+  // What the links must keep clear of, in the base frame, until set again (none at first).
+  void set_obstacles(std::vector<ClearanceObstacle> obstacles);
+  // The links' clearance model; nullptr when it is off or the robot has no link shapes.
+  const RobotClearance* clearance() const;
+  // The links rigidly attached to each end effector, the hand (sorted): what may touch the
+  // object the hand grasps or secures.
+  const std::vector<std::string>& left_hand_links() const;
+  const std::vector<std::string>& right_hand_links() const;
   // End-effector poses (base frame) for variable values x.
   Eigen::Isometry3d left_pose(const Eigen::VectorXd& x) const;
   Eigen::Isometry3d right_pose(const Eigen::VectorXd& x) const;

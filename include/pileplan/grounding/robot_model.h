@@ -1,8 +1,9 @@
 // Robot model read from URDF: the joint tree, forward kinematics and geometric Jacobians of
-// serial chains. Kinematics only (no meshes, no dynamics). SI units: metres, radians.
+// serial chains, and the links' collision shapes. No dynamics. SI units: metres, radians.
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <limits>
 #include <string>
 #include <vector>
@@ -27,6 +28,21 @@ struct RobotJoint {
   bool movable() const { return type != JointType::kFixed; }
   // The child frame relative to the parent frame for joint value q.
   Eigen::Isometry3d transform(double q) const;
+};
+
+// One `<collision>` element of a link: a primitive, or a triangle mesh read from an STL file.
+enum class LinkShapeType { kBox, kCylinder, kSphere, kMesh };
+const char* to_string(LinkShapeType t);
+
+struct LinkShape {
+  std::string link;
+  LinkShapeType type = LinkShapeType::kBox;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // in the link frame
+  Eigen::Vector3d extents = Eigen::Vector3d::Zero();         // box: full sizes
+  double radius = 0;                                         // cylinder, sphere
+  double length = 0;                                         // cylinder, along its local z
+  std::vector<Eigen::Vector3d> vertices;                     // mesh (scaled, link frame units)
+  std::vector<std::array<int, 3>> triangles;                 // mesh, indices into vertices
 };
 
 // A serial chain of the model between two links, with fixed joints folded into constant
@@ -69,16 +85,24 @@ class KinematicChain {
 class RobotModel {
  public:
   // Reads a URDF file. Throws pileplan::Error naming the file, with urdfdom's message for a
-  // malformed file, or naming the joint for unsupported content (floating/planar joints).
+  // malformed file, or naming the joint for unsupported content (floating/planar joints), or
+  // the link for a collision shape that cannot be used (a size that is not positive, a mesh
+  // that is not a readable STL file).
   static RobotModel from_urdf_file(const std::string& path);
-  // `source` names the text in diagnostics.
-  static RobotModel from_urdf_string(const std::string& xml, const std::string& source);
+  // `source` names the text in diagnostics; mesh file names are relative to `mesh_directory`
+  // (from_urdf_file: the URDF's own directory).
+  static RobotModel from_urdf_string(const std::string& xml, const std::string& source,
+                                     const std::string& mesh_directory = ".");
 
   const std::string& name() const { return name_; }
   const std::string& source() const { return source_; }
   const std::string& root_link() const { return root_link_; }
   const std::vector<std::string>& link_names() const { return link_names_; }  // sorted
   const std::vector<RobotJoint>& joints() const { return joints_; }           // sorted by name
+  // Every link's collision shapes, by link name, each link's in file order.
+  const std::vector<LinkShape>& link_shapes() const { return shapes_; }
+  // The joint whose child is `link`, or nullptr for the root.
+  const RobotJoint* parent_joint(const std::string& link) const;
 
   bool has_link(const std::string& name) const;
   bool has_joint(const std::string& name) const;
@@ -90,11 +114,10 @@ class RobotModel {
   KinematicChain chain(const std::string& base_link, const std::string& tip_link) const;
 
  private:
-  const RobotJoint* parent_joint(const std::string& link) const;  // nullptr for the root
-
   std::string name_, source_, root_link_;
   std::vector<std::string> link_names_;
   std::vector<RobotJoint> joints_;
+  std::vector<LinkShape> shapes_;
 };
 
 }  // namespace pileplan::grounding
