@@ -1,6 +1,7 @@
 #include "pileplan/grounding/pile_plugin.h"
 
 #include <cctype>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -80,6 +81,112 @@ std::vector<planner::PluginFact> PilePlugin::initial_facts() const {
   return out;
 }
 
+std::vector<ClearanceObstacle> PilePlugin::obstacles(const Object* acted_on, Hand acting,
+                                                     const Object* secured) const {
+  const Eigen::Isometry3d to_base = base_.inverse();
+  const auto& acting_links =
+      acting == Hand::kLeft ? solver_->left_hand_links() : solver_->right_hand_links();
+  const auto& other_links =
+      acting == Hand::kLeft ? solver_->right_hand_links() : solver_->left_hand_links();
+  // What the acted-on object holds up (transitively, in the support graph) is gone before the
+  // step, or is the secured object, which stays where it is.
+  std::set<std::string> gone;
+  if (acted_on) {
+    std::vector<std::string> todo{lower(acted_on->id)};
+    const auto edges = graph_.edges();
+    while (!todo.empty()) {
+      const std::string v = todo.back();
+      todo.pop_back();
+      for (const auto& e : edges)
+        if (lower(graph_.name(e.from)) == v && gone.insert(lower(graph_.name(e.to))).second)
+          todo.push_back(lower(graph_.name(e.to)));
+    }
+  }
+  if (secured) gone.erase(lower(secured->id));
+  std::vector<ClearanceObstacle> out;
+  for (const auto& o : scene_.objects) {
+    if (gone.count(lower(o.id)) || (!o.is_static && !options_.pile_obstacles)) continue;
+    ClearanceObstacle c;
+    c.object = o;
+    c.object.position = to_base * o.position;
+    c.object.orientation = Eigen::Quaterniond(to_base.linear()) * o.orientation;
+    if (&o == acted_on) c.touching_links = acting_links;
+    if (&o == secured)
+      c.touching_links.insert(c.touching_links.end(), other_links.begin(), other_links.end());
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+namespace {
+
+// "hand_r_base and box_2, -3 mm apart": the closest pair of an IK result, for reasons.
+std::string closest_text(const IkResult& r) {
+  if (!r.clearance_checked) return "";
+  return r.clearance.a + " and " + r.clearance.b + ", " +
+         std::to_string(static_cast<long>(std::lround(r.clearance.distance * 1e3))) + " mm apart";
+}
+
+nlohmann::ordered_json clearance_json(const IkResult& r) {
+  if (!r.clearance_checked) return nullptr;
+  return {{"distance", r.clearance.distance}, {"between", {r.clearance.a, r.clearance.b}}};
+}
+
+}  // namespace
+
+const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach approach, Hand acting) {
+  const auto key = std::make_tuple(target.id, static_cast<int>(approach), static_cast<int>(acting));
+  if (auto it = step_cache_.find(key); it != step_cache_.end()) return it->second;
+  Reached s;
+  s.target_pose = target_pose(target, approach, base_, options_.manipulation);
+  s.pre_pose = pre_pose(s.target_pose, options_.manipulation);
+  solver_->set_obstacles(obstacles(&target, acting, nullptr));
+  // The other hand stays where the rest posture has it.
+  const Eigen::VectorXd& rest = solver_->rest_posture();
+  const IkTarget idle = IkTarget::position_only(
+      (acting == Hand::kLeft ? solver_->right_pose(rest) : solver_->left_pose(rest)).translation());
+  for (auto [pose, result] : {std::pair{&s.pre_pose, &s.pre}, std::pair{&s.target_pose, &s.at}}) {
+    const IkTarget a = to_ik_target(*pose, base_);
+    *result = acting == Hand::kLeft ? solver_->solve(a, idle) : solver_->solve(idle, a);
+  }
+  return step_cache_.emplace(key, std::move(s)).first->second;
+}
+
+planner::StepAnnotation PilePlugin::check_step(const planner::StepQuery& q) {
+  planner::StepAnnotation a;
+  a.applicable = true;
+  const auto it = options_.approach_by_action.find(q.action);
+  const Object* target = q.args.empty() ? nullptr : object(q.args[0]);
+  const bool hand_known =
+      q.acting_hand == options_.left_hand || q.acting_hand == options_.right_hand;
+  if (!options_.check_plain_steps || it == options_.approach_by_action.end() || !target ||
+      target->is_static || !hand_known)
+    return a;  // nothing the plugin knows how to reach
+  const Hand acting = q.acting_hand == options_.left_hand ? Hand::kLeft : Hand::kRight;
+  const Reached& s = reach(*target, it->second, acting);
+  for (const auto& [what, r] : {std::pair{"pre-pose", &s.pre}, std::pair{"target pose", &s.at}}) {
+    if (r->feasible) continue;
+    a.applicable = false;
+    const bool reached = r->left.position <= solver_->options().position_tolerance &&
+                         r->right.position <= solver_->options().position_tolerance &&
+                         r->left.orientation <= solver_->options().orientation_tolerance &&
+                         r->right.orientation <= solver_->options().orientation_tolerance;
+    a.reason = std::string(reached ? "no collision-free IK solution: " : "no IK solution: ") +
+               to_string(acting) + " hand at the " + what + " of " + q.action + " " + target->id +
+               (reached ? " (closest: " + closest_text(*r) + ")" : " (" + r->status + ")");
+    return a;
+  }
+  nlohmann::ordered_json d;
+  d["acting_hand"] = to_string(acting);
+  d["target"] = target->id;
+  d["approach"] = it->second == Approach::kFromAbove ? "from-above" : "from-front";
+  d["pre_pose"] = pose_json(s.pre_pose);
+  d["target_pose"] = pose_json(s.target_pose);
+  d["clearance"] = {{"pre_pose", clearance_json(s.pre)}, {"target_pose", clearance_json(s.at)}};
+  a.details = d.dump();
+  return a;
+}
+
 const PilePlugin::Solved& PilePlugin::solve(const Object& target, const Object& secured,
                                             Approach approach, Hand acting) {
   const auto key =
@@ -90,6 +197,7 @@ const PilePlugin::Solved& PilePlugin::solve(const Object& target, const Object& 
       pre_pose(target_pose(target, approach, base_, options_.manipulation), options_.manipulation);
   s.securing_pose = secure_pose(secured, base_, options_.manipulation);
   const IkTarget a = to_ik_target(s.acting_pose, base_), b = to_ik_target(s.securing_pose, base_);
+  solver_->set_obstacles(obstacles(&target, acting, &secured));
   s.ik = acting == Hand::kLeft ? solver_->solve(a, b) : solver_->solve(b, a);
   return ik_cache_.emplace(key, std::move(s)).first->second;
 }
@@ -124,9 +232,16 @@ planner::StepAnnotation PilePlugin::check_safe_step(const planner::SafeStepQuery
   const Solved& s = solve(*target, *secured, approach, acting);
   const HandAssignment chosen = choose_hands(base_, *target);
   if (!s.ik.feasible) {
-    a.reason = "no bimanual IK solution: " + std::string(to_string(acting)) +
-               " hand at the pre-pose of " + q.action + " " + target->id + ", " +
-               to_string(*securing) + " hand securing " + secured->id + " (" + s.ik.status + ")";
+    const auto& o = solver_->options();
+    const bool reached = s.ik.left.position <= o.position_tolerance &&
+                         s.ik.right.position <= o.position_tolerance &&
+                         s.ik.left.orientation <= o.orientation_tolerance &&
+                         s.ik.right.orientation <= o.orientation_tolerance;
+    a.reason = std::string(reached ? "no collision-free bimanual IK solution: "
+                                   : "no bimanual IK solution: ") +
+               to_string(acting) + " hand at the pre-pose of " + q.action + " " + target->id +
+               ", " + to_string(*securing) + " hand securing " + secured->id + " (" +
+               (reached ? "closest: " + closest_text(s.ik) : s.ik.status) + ")";
     return a;
   }
   if (options_.prefer_chosen_hands && acting != chosen.acting &&
@@ -154,6 +269,7 @@ planner::StepAnnotation PilePlugin::check_safe_step(const planner::SafeStepQuery
       {"right", {{"position", s.ik.right.position}, {"orientation", s.ik.right.orientation}}}};
   ik["iterations"] = s.ik.iterations;
   ik["restarts"] = s.ik.restarts;
+  ik["clearance"] = clearance_json(s.ik);
   d["ik"] = ik;
   a.details = d.dump();
   return a;

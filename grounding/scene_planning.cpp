@@ -33,11 +33,26 @@ class SceneCachingPlugin : public planner::GroundingPlugin {
     for (const auto& a : q.args) key += " " + a;
     key += "|" + q.acting_hand + "|" + q.securing_hand + "|" + pose_key(q.supporter) + "|" +
            pose_key(q.secured);
+    // The other objects are obstacles of the arms: their poses are part of the question.
+    for (const auto& o : scene_.objects) key += "|" + pose_key(lower(o.id));
     if (auto it = cache_.answers.find(key); it != cache_.answers.end()) {
       ++cache_.hits;
       return it->second;
     }
     return cache_.answers.emplace(key, inner_.check_safe_step(q)).first->second;
+  }
+  // A plain step's reach depends on its target's pose and on every object that may be in the
+  // way: keyed by the whole scene's poses.
+  planner::StepAnnotation check_step(const planner::StepQuery& q) override {
+    std::string key = "step|" + q.action;
+    for (const auto& a : q.args) key += " " + a;
+    key += "|" + q.acting_hand;
+    for (const auto& o : scene_.objects) key += "|" + pose_key(lower(o.id));
+    if (auto it = cache_.answers.find(key); it != cache_.answers.end()) {
+      ++cache_.hits;
+      return it->second;
+    }
+    return cache_.answers.emplace(key, inner_.check_step(q)).first->second;
   }
 
  private:

@@ -108,7 +108,11 @@ PluginTask build_plugin_task(const Domain& domain, GroundingPlugin& plugin, cons
   for (FactId f = 0; f < t.task.fact_names.size(); ++f) ids.emplace(t.task.fact_names[f], f);
   for (const auto& n : uncertain_names)
     if (auto it = ids.find(n); it != ids.end()) t.uncertain.push_back(it->second);
+  SafeExpansion plain;
+  check_plain_steps(t.task, domain, t.problem, plugin, plain);
   t.expansion = expand_safe_variants(t.task, domain, t.problem, t.uncertain, plugin);
+  t.expansion.unreachable = std::move(plain.unreachable);
+  t.expansion.step_details = std::move(plain.step_details);
   return t;
 }
 

@@ -34,6 +34,35 @@ std::string atom_name(const std::string& pred, const std::vector<std::string>& a
 
 }  // namespace
 
+void check_plain_steps(GroundTask& task, const Domain& domain, const Problem& problem,
+                       GroundingPlugin& plugin, SafeExpansion& out) {
+  if (!domain.uncertainty) return;
+  const auto& free_decl =
+      domain.predicates[static_cast<std::size_t>(domain.uncertainty->free_hand_predicate)];
+  std::set<std::string> hands;
+  for (const auto& o : problem.objects)
+    if (domain.is_subtype(o.type, free_decl.params[0].type)) hands.insert(o.name);
+  std::vector<Operator> kept;
+  kept.reserve(task.operators.size());
+  for (Operator& op : task.operators) {
+    auto hand = std::find_if(op.args.begin(), op.args.end(),
+                             [&](const std::string& a) { return hands.count(a) > 0; });
+    if (op.auxiliary || hand == op.args.end()) {
+      kept.push_back(std::move(op));
+      continue;
+    }
+    const StepQuery q{op.name, op.args, *hand};
+    const StepAnnotation a = plugin.check_step(q);
+    if (!a.applicable) {
+      out.unreachable.emplace_back(q, a.reason);
+      continue;
+    }
+    if (!a.details.empty()) out.step_details[op.ipc_string()] = a.details;
+    kept.push_back(std::move(op));
+  }
+  task.operators = std::move(kept);
+}
+
 SafeExpansion expand_safe_variants(GroundTask& task, const Domain& domain, const Problem& problem,
                                    const std::vector<FactId>& uncertain, GroundingPlugin& plugin) {
   SafeExpansion out;

@@ -126,6 +126,16 @@ void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot, CLI::Opt
   sub->add_option("--hip", o.hip, "hip joints free in safe-step IK: full (3) or yaw")
       ->check(CLI::IsMember({"full", "yaw"}))
       ->capture_default_str();
+  need(sub->add_flag("--no-collision", o.no_collision,
+                     "safe-step IK checks reach only, as in the paper (no clearance)"));
+  need(sub->add_option("--min-clearance", o.min_clearance,
+                       "metres the arms keep from each other and from the scene's objects")
+           ->check(CLI::NonNegativeNumber)
+           ->capture_default_str());
+  need(sub->add_flag("--pile-clearance", o.pile_clearance,
+                     "keep the clearance from the pile's objects too, not only from the table"));
+  need(sub->add_flag("--check-reach", o.check_reach,
+                     "check plain lifts and pushes by IK too (pre-pose and target pose)"));
 }
 
 LoadedRobot load_robot(const RobotOptions& o) {
@@ -136,6 +146,8 @@ LoadedRobot load_robot(const RobotOptions& o) {
       {},
       grounding::robot_pose(o.pose[0], o.pose[1], o.pose[2], o.pose[3])};
   r.ik.hip = grounding::hip_mode_from_string(o.hip);
+  r.ik.avoid_collisions = !o.no_collision;
+  r.ik.min_clearance = o.min_clearance;
   return r;
 }
 

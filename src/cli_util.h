@@ -25,6 +25,10 @@ void add_support_options(CLI::App* sub, grounding::SupportParams& params,
 struct RobotOptions {
   std::string robot, config, hip = "full";
   std::vector<double> pose{0, 0, 0, 0};  // x y z yaw
+  bool no_collision = false;             // reach only, the paper's check
+  double min_clearance = 0.01;           // m
+  bool pile_clearance = false;           // keep the clearance from the movable objects too
+  bool check_reach = false;              // check plain lifts and pushes by IK too
 };
 // Registers --robot (when `with_robot`), --config, --robot-pose and --hip; all but --hip need
 // `needs` when it is given.

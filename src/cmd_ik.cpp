@@ -13,6 +13,8 @@
 #include "pileplan/error.h"
 #include "pileplan/exit_codes.h"
 #include "pileplan/grounding/bimanual_ik.h"
+#include "pileplan/grounding/safe_manipulation.h"
+#include "pileplan/grounding/scene.h"
 
 namespace pileplan::cli {
 
@@ -87,7 +89,9 @@ nlohmann::ordered_json hand_json(const IkTarget& target, const grounding::HandRe
 void register_ik(CLI::App& app, CommandTable& table) {
   struct Options {
     std::string robot, config, left, right, hip = "yaw", format = "text";
-    std::string base, left_ee, right_ee, hip_joints;
+    std::string base, left_ee, right_ee, hip_joints, scene;
+    std::vector<double> robot_pose{0, 0, 0, 0};
+    bool no_collision = false;
     std::vector<std::string> ipopt;
     grounding::IkOptions ik;
   };
@@ -124,6 +128,16 @@ void register_ik(CLI::App& app, CommandTable& table) {
   sub->add_option("--seed", o->ik.seed, "seed of the random restarts")->capture_default_str();
   sub->add_option("--ipopt", o->ipopt, "Ipopt option NAME=VALUE (repeatable)");
   sub->add_flag("--verbose", o->ik.verbose, "let Ipopt print its banner and iterations");
+  sub->add_option("--scene", o->scene, "scene (JSON) whose objects the links keep clear of");
+  sub->add_option("--robot-pose", o->robot_pose, "the robot base in the scene: \"x y z yaw\"")
+      ->expected(4)
+      ->delimiter(' ');
+  sub->add_option("--min-clearance", o->ik.min_clearance,
+                  "metres kept between links, and from the scene's objects")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_flag("--no-collision", o->no_collision,
+                "reach only, as in the paper: no clearance between links or from the scene");
 
   table.add(sub, [o]() {
     using namespace grounding;
@@ -160,7 +174,22 @@ void register_ik(CLI::App& app, CommandTable& table) {
     const IkTarget left = parse_target(o->left, "--left");
     const IkTarget right = parse_target(o->right, "--right");
 
+    o->ik.avoid_collisions = !o->no_collision;
     BimanualIkSolver solver(model, config, o->ik);
+    if (!o->scene.empty()) {
+      for (double v : o->robot_pose)
+        if (!std::isfinite(v)) throw Error("--robot-pose: expected four finite numbers");
+      const Eigen::Isometry3d to_base =
+          robot_pose(o->robot_pose[0], o->robot_pose[1], o->robot_pose[2], o->robot_pose[3])
+              .inverse();
+      std::vector<ClearanceObstacle> obstacles;
+      for (Object ob : load_scene(o->scene).objects) {
+        ob.position = to_base * ob.position;
+        ob.orientation = Eigen::Quaterniond(to_base.linear()) * ob.orientation;
+        obstacles.push_back({ob, {}});
+      }
+      solver.set_obstacles(std::move(obstacles));
+    }
     const IkResult r = solver.solve(left, right);
     const Eigen::Isometry3d pl = solver.left_pose(r.joint_values);
     const Eigen::Isometry3d pr = solver.right_pose(r.joint_values);
@@ -179,6 +208,11 @@ void register_ik(CLI::App& app, CommandTable& table) {
       j["iterations"] = r.iterations;
       j["restarts"] = r.restarts;
       j["seconds"] = r.seconds;
+      if (r.clearance_checked)
+        j["clearance"] = {{"distance", r.clearance.distance},
+                          {"between", {r.clearance.a, r.clearance.b}}};
+      else
+        j["clearance"] = nullptr;
       std::cout << j.dump(2) << "\n";
     } else {
       std::ostringstream out;
@@ -193,6 +227,13 @@ void register_ik(CLI::App& app, CommandTable& table) {
       for (std::size_t i = 0; i < r.joint_names.size(); ++i)
         out << "  " << r.joint_names[i] << " " << r.joint_values[static_cast<Eigen::Index>(i)]
             << "\n";
+      if (r.clearance_checked)
+        out << "clearance " << r.clearance.distance * 1000 << " mm (" << r.clearance.a << " and "
+            << r.clearance.b << "), at least " << o->ik.min_clearance * 1000 << " mm kept\n";
+      else
+        out << "clearance not checked ("
+            << (o->no_collision ? "--no-collision" : "the robot model has no collision shapes")
+            << ")\n";
       out << r.iterations << " Ipopt iterations, " << r.restarts << " restarts, "
           << r.seconds * 1000 << " ms\n";
       std::cout << out.str();

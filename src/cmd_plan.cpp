@@ -115,6 +115,8 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
   grounding::ScenePlanningOptions so;
   so.ik = robot.ik;
   so.base_in_world = robot.base;
+  so.plugin.pile_obstacles = o.robot.pile_clearance;
+  so.plugin.check_plain_steps = o.robot.check_reach;
   so.goal = o.goal;
   so.clear = o.clear;
   const auto t1 = Clock::now();
@@ -140,6 +142,12 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
     for (const auto& a : q.args) step += " " + a;
     src.stats["rejected_safe_steps"].push_back(
         {{"step", step + ")"}, {"securing_hand", q.securing_hand}, {"reason", why}});
+  }
+  src.stats["unreachable_steps"] = nlohmann::ordered_json::array();
+  for (const auto& [q, why] : src.expansion->unreachable) {
+    std::string step = "(" + q.action;
+    for (const auto& a : q.args) step += " " + a;
+    src.stats["unreachable_steps"].push_back({{"step", step + ")"}, {"reason", why}});
   }
   return src;
 }
@@ -274,11 +282,17 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&, Clock:
                      "reaches no goal from the initial state)\n";
       else
         std::cerr << "pileplan plan: the task is unsolvable (search space exhausted)\n";
-      if (src.expansion)
+      if (src.expansion) {
+        for (const auto& [q, why] : src.expansion->unreachable) {
+          std::cerr << "pileplan plan: (" << q.action;
+          for (const auto& a : q.args) std::cerr << " " << a;
+          std::cerr << ") left out: " << why << "\n";
+        }
         for (const auto& [q, why] : src.expansion->rejected)
           std::cerr << "pileplan plan: safe variant of (" << q.action << " ...) with the "
                     << q.securing_hand << " hand securing " << q.secured << " rejected: " << why
                     << "\n";
+      }
       break;
     case PlanStatus::kSearchFailed:
       std::cerr << "pileplan plan: search failed without a plan\n";

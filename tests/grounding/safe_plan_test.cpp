@@ -130,6 +130,9 @@ TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {
       EXPECT_EQ(s["secured"], "container");
       EXPECT_EQ(s["securing_hand"], "left");
       EXPECT_TRUE(s["details"]["ik"]["feasible"]);
+      // The clearance the IK kept, and between which links or objects.
+      EXPECT_GE(s["details"]["ik"]["clearance"]["distance"].get<double>(), 0.01);
+      EXPECT_EQ(s["details"]["ik"]["clearance"]["between"].size(), 2u);
     }
   }
   EXPECT_EQ(safe, 1);
@@ -140,6 +143,37 @@ TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {
       "safe_cli_bad");
   EXPECT_EQ(bad.exit_code, 3);
   EXPECT_NE(bad.err.find("--goal:1:"), std::string::npos) << bad.err;
+}
+
+// Fig. 4: with the pile's objects as obstacles, the only secure pose of A (its face flush with
+// C's) brings the securing hand into C: the safe variants are rejected, with the reason.
+// Without --pile-clearance (the default) the table and the links alone are checked.
+TEST(SafePlanCli, ASecurePoseThroughANeighbourIsRejectedWithTheReason) {
+  const std::string base = "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
+                           source_path("examples/scenes/fig4_partial_supporters.json") +
+                           " --robot " + source_path("examples/robots/armar3_upper_body.urdf") +
+                           " --clear";
+  const auto strict = pileplan::test::run_cli(base + " --pile-clearance", "safe_cli_pile");
+  EXPECT_EQ(strict.exit_code, 10) << strict.err;
+  EXPECT_NE(strict.err.find("no collision-free bimanual IK solution"), std::string::npos)
+      << strict.err;
+  EXPECT_NE(strict.err.find("hand_r_base and C"), std::string::npos) << strict.err;
+  const auto plain = pileplan::test::run_cli(base, "safe_cli_table");
+  EXPECT_EQ(plain.exit_code, 0) << plain.err;
+}
+
+// --check-reach: plain lifts are checked too; a stack's lower boxes are reachable once what
+// they hold up is gone, so the stack is still cleared, and the steps carry their clearance.
+TEST(SafePlanCli, CheckReachKeepsTheStackClearable) {
+  const auto r =
+      pileplan::test::run_cli("plan --domain " + source_path("domains/pile.pddl") + " --scene " +
+                                  source_path("examples/scenes/fig3a_stack.json") + " --robot " +
+                                  source_path("examples/robots/armar3_upper_body.urdf") +
+                                  " --clear --check-reach --pile-clearance --format json",
+                              "safe_cli_reach");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["steps"].size(), 6u);
 }
 
 TEST(SafePlanCli, NoFallReplansFromTheCorrectedGraphWithOneHand) {

@@ -92,5 +92,31 @@ TEST(IkCli, BadInputIsAnInputError) {
   EXPECT_NE(r.err.find("bogus_option"), std::string::npos) << r.err;
 }
 
+// A crate around the left target: with the scene the target is unreachable without touching
+// it (exit 6, the crate named); with --no-collision the paper's reach-only check accepts it.
+TEST(IkCli, SceneObjectsAreObstaclesAndTheClearanceIsPrinted) {
+  const std::string scene = ::testing::TempDir() + "pileplan_ik_crate.json";
+  std::ofstream(scene)
+      << R"({"objects": [{"id": "crate", "shape": "box", "extents": [0.2, 0.2, 0.2],
+    "position": [0.45, 0.3, 1.0], "static": true}]})";
+  const std::string targets = " --left '0.45 0.3 1.0' " + kRight + " --max-restarts 3";
+  const CliResult clear = run_cli("ik " + kRobot + targets, "ik_clear");
+  EXPECT_EQ(clear.exit_code, 0) << clear.err;
+  EXPECT_NE(clear.out.find("clearance "), std::string::npos) << clear.out;
+  EXPECT_NE(clear.out.find("at least 10 mm kept"), std::string::npos) << clear.out;
+  const CliResult blocked =
+      run_cli("ik " + kRobot + targets + " --scene " + scene + " --format json", "ik_crate");
+  EXPECT_EQ(blocked.exit_code, 6) << blocked.err;
+  EXPECT_NE(blocked.out.find("\"crate\""), std::string::npos) << blocked.out;
+  const CliResult reach_only =
+      run_cli("ik " + kRobot + targets + " --scene " + scene + " --no-collision", "ik_nocoll");
+  EXPECT_EQ(reach_only.exit_code, 0) << reach_only.err;
+  EXPECT_NE(reach_only.out.find("clearance not checked (--no-collision)"), std::string::npos)
+      << reach_only.out;
+  const CliResult bad = run_cli("ik " + kRobot + targets + " --scene /nonexistent.json", "ik_ns");
+  EXPECT_EQ(bad.exit_code, 3) << bad.err;
+  EXPECT_NE(bad.err.find("/nonexistent.json"), std::string::npos) << bad.err;
+}
+
 }  // namespace
 }  // namespace pileplan::test

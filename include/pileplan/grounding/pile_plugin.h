@@ -31,6 +31,14 @@ struct PilePluginOptions {
   // ChooseHands: the hand on the target's side acts; the mirrored assignment is used only when
   // that one is infeasible.
   bool prefer_chosen_hands = true;
+  // Check plain lifts and pushes for reach and clearance too (check_step). Off by default:
+  // in piles whose objects touch side by side, the hand at a target's face comes closer than
+  // the clearance to its neighbours, and the check would leave most steps out (docs/kinematics.md).
+  bool check_plain_steps = false;
+  // The IK checks keep the clearance from the movable objects too, not only from the static
+  // ones (the table) and between the links. Off by default for the same reason: a hand that
+  // secures a thin board touches what the board lies on (docs/kinematics.md, "Clearance").
+  bool pile_obstacles = false;
 };
 
 class PilePlugin : public planner::GroundingPlugin {
@@ -47,10 +55,19 @@ class PilePlugin : public planner::GroundingPlugin {
   std::vector<planner::PluginObject> objects() const override;
   std::vector<planner::PluginFact> initial_facts() const override;
   // Feasible when the acting hand's pre-pose and the securing hand's secure pose have a
-  // bimanual IK solution; the details are JSON: hands, poses (world frame), IK result.
+  // bimanual IK solution that keeps the clearance (IkOptions) from the scene's objects, the
+  // hands excepted from the objects they act on and secure; the details are JSON: hands,
+  // poses (world frame), IK result and clearance.
   planner::StepAnnotation check_safe_step(const planner::SafeStepQuery& query) override;
+  // A plain lift or push (an action of approach_by_action): feasible when the acting hand
+  // reaches both its pre-pose and its target pose, the other hand at its rest position, with
+  // the clearance kept. The scene is the one given, but for what the target holds up (gone by
+  // the time it can be lifted): objects other steps remove first are still in the way, so the
+  // answer holds in every state where the step can run. Other actions (put-away: where the object
+  // goes is not modelled) are applicable without a check.
+  planner::StepAnnotation check_step(const planner::StepQuery& query) override;
 
-  std::size_t ik_solves() const { return ik_cache_.size(); }
+  std::size_t ik_solves() const { return ik_cache_.size() + 2 * step_cache_.size(); }
 
  private:
   struct Solved {
@@ -58,6 +75,16 @@ class PilePlugin : public planner::GroundingPlugin {
     IkResult ik;
   };
   const Solved& solve(const Object& target, const Object& secured, Approach approach, Hand acting);
+  struct Reached {
+    HandTarget pre_pose, target_pose;
+    IkResult pre, at;  // the acting hand at the pre-pose and at the target pose
+  };
+  const Reached& reach(const Object& target, Approach approach, Hand acting);
+  // The scene's objects in the base frame, but those `acted_on` holds up (they are gone before
+  // the step); the hands' links may touch `acted_on` (the acting hand) and `secured` (the other
+  // hand).
+  std::vector<ClearanceObstacle> obstacles(const Object* acted_on, Hand acting,
+                                           const Object* secured) const;
   const Object* object(const std::string& pddl_name) const;
   std::string pddl_name(const Object& o) const;
 
@@ -67,6 +94,7 @@ class PilePlugin : public planner::GroundingPlugin {
   PilePluginOptions options_;
   std::unique_ptr<BimanualIkSolver> solver_;
   std::map<std::tuple<std::string, std::string, int, int>, Solved> ik_cache_;
+  std::map<std::tuple<std::string, int, int>, Reached> step_cache_;
 };
 
 }  // namespace pileplan::grounding

@@ -44,6 +44,17 @@ struct SafeStepQuery {
   }
 };
 
+// A plain step (no hand secures anything): the ground action `action(args)` executed by
+// `acting_hand`, the action's hand argument.
+struct StepQuery {
+  std::string action;
+  std::vector<std::string> args;
+  std::string acting_hand;
+
+  auto key() const { return std::tie(action, args, acting_hand); }
+  friend bool operator<(const StepQuery& a, const StepQuery& b) { return a.key() < b.key(); }
+};
+
 struct StepAnnotation {
   bool applicable = false;
   std::string reason;   // why not (or a note why yes), for people
@@ -59,6 +70,14 @@ class GroundingPlugin {
   // with the symbolic state (objects keep their perceived poses), so the answer depends on the
   // query alone: the planner asks once per ground variant, when it builds the task.
   virtual StepAnnotation check_safe_step(const SafeStepQuery& query) = 0;
+  // Whether a plain step can be executed (the acting hand reaches it); asked once per ground
+  // action with a hand argument, when the planner builds the task. An inapplicable step is
+  // left out of the task. A plugin that does not check plain steps keeps them all.
+  virtual StepAnnotation check_step(const StepQuery&) {
+    StepAnnotation a;
+    a.applicable = true;
+    return a;
+  }
 };
 
 // Remembers every answer, so that no query (and no IK problem) is solved twice.
@@ -75,12 +94,21 @@ class CachingPlugin : public GroundingPlugin {
     }
     return cache_.emplace(q, inner_.check_safe_step(q)).first->second;
   }
+  StepAnnotation check_step(const StepQuery& q) override {
+    auto it = step_cache_.find(q);
+    if (it != step_cache_.end()) {
+      ++hits_;
+      return it->second;
+    }
+    return step_cache_.emplace(q, inner_.check_step(q)).first->second;
+  }
   std::size_t hits() const { return hits_; }
   std::size_t misses() const { return cache_.size(); }
 
  private:
   GroundingPlugin& inner_;
   std::map<SafeStepQuery, StepAnnotation> cache_;
+  std::map<StepQuery, StepAnnotation> step_cache_;
   std::size_t hits_ = 0;
 };
 

@@ -11,6 +11,7 @@
 // precondition of the variant, which then cannot run.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -33,9 +34,20 @@ struct SafeExpansion {
   // Candidates the plugin found infeasible, with its reason (for "why is there no plan").
   std::vector<std::pair<SafeStepQuery, std::string>> rejected;
   std::size_t candidates = 0;
+  // Plain steps the plugin found infeasible (left out of the task), with its reason; and the
+  // plugin's annotation of the plain steps it kept, by their IPC form "(lift a b right)".
+  std::vector<std::pair<StepQuery, std::string>> unreachable;
+  std::map<std::string, std::string> step_details;
 
   const SafeVariant* find(std::size_t op) const;
 };
+
+// Asks the plugin about every operator with a hand argument (a problem object of the
+// free-hand predicate's type) and removes those it finds infeasible; their queries and reasons
+// go to `out.unreachable`, the kept ones' annotations to `out.step_details`. Run before
+// expand_safe_variants (which adds to the operators). Does nothing without (:uncertain ...).
+void check_plain_steps(GroundTask& task, const Domain& domain, const Problem& problem,
+                       GroundingPlugin& plugin, SafeExpansion& out);
 
 // Adds the safe variants of `task`'s operators. `uncertain` are the facts the plugin labelled
 // uncertain (they must be in the initial state). Does nothing when the domain has no
