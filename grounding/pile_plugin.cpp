@@ -1,5 +1,6 @@
 #include "pileplan/grounding/pile_plugin.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -127,6 +128,12 @@ std::string closest_text(const IkResult& r) {
          std::to_string(static_cast<long>(std::lround(r.clearance.distance * 1e3))) + " mm apart";
 }
 
+std::string join_ids(const std::vector<std::string>& ids) {
+  std::string out;
+  for (const auto& id : ids) out += (out.empty() ? "" : ", ") + id;
+  return out;
+}
+
 nlohmann::ordered_json clearance_json(const IkResult& r) {
   if (!r.clearance_checked) return nullptr;
   return {{"distance", r.clearance.distance}, {"between", {r.clearance.a, r.clearance.b}}};
@@ -134,21 +141,59 @@ nlohmann::ordered_json clearance_json(const IkResult& r) {
 
 }  // namespace
 
+std::vector<IkResult> PilePlugin::solve_around(
+    const std::vector<std::pair<IkTarget, IkTarget>>& targets,
+    std::vector<ClearanceObstacle> obstacles, const std::string& keep,
+    std::vector<std::string>& blockers) {
+  std::vector<IkResult> results;
+  while (true) {
+    solver_->set_obstacles(obstacles);
+    results.clear();
+    const IkResult* failed = nullptr;
+    for (const auto& [l, r] : targets) {
+      results.push_back(solver_->solve(l, r));
+      if (!results.back().feasible) {
+        failed = &results.back();
+        break;
+      }
+    }
+    if (!failed || !failed->clearance_checked || !failed->clearance.b_is_obstacle) return results;
+    // Only a solution that reached both targets says which object is in the way.
+    const auto& o = solver_->options();
+    if (failed->left.position > o.position_tolerance ||
+        failed->right.position > o.position_tolerance ||
+        failed->left.orientation > o.orientation_tolerance ||
+        failed->right.orientation > o.orientation_tolerance)
+      return results;
+    auto in_way = std::find_if(obstacles.begin(), obstacles.end(),
+                               [&](const auto& c) { return c.object.id == failed->clearance.b; });
+    if (in_way == obstacles.end() || in_way->object.is_static || in_way->object.id == keep)
+      return results;
+    blockers.push_back(in_way->object.id);
+    obstacles.erase(in_way);
+  }
+}
+
 const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach approach, Hand acting) {
   const auto key = std::make_tuple(target.id, static_cast<int>(approach), static_cast<int>(acting));
   if (auto it = step_cache_.find(key); it != step_cache_.end()) return it->second;
   Reached s;
   s.target_pose = target_pose(target, approach, base_, options_.manipulation);
   s.pre_pose = pre_pose(s.target_pose, options_.manipulation);
-  solver_->set_obstacles(obstacles(&target, acting, nullptr));
   // The other hand stays where the rest posture has it.
   const Eigen::VectorXd& rest = solver_->rest_posture();
   const IkTarget idle = IkTarget::position_only(
       (acting == Hand::kLeft ? solver_->right_pose(rest) : solver_->left_pose(rest)).translation());
-  for (auto [pose, result] : {std::pair{&s.pre_pose, &s.pre}, std::pair{&s.target_pose, &s.at}}) {
+  std::vector<std::pair<IkTarget, IkTarget>> targets;
+  for (const HandTarget* pose : {&s.pre_pose, &s.target_pose}) {
     const IkTarget a = to_ik_target(*pose, base_);
-    *result = acting == Hand::kLeft ? solver_->solve(a, idle) : solver_->solve(idle, a);
+    targets.push_back(acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a});
   }
+  const auto results =
+      solve_around(targets, obstacles(&target, acting, nullptr), target.id, s.blockers);
+  s.pre = results[0];
+  // A failed pre-pose leaves the target pose unsolved: report the pre-pose's result for both.
+  s.at = results.size() > 1 ? results[1] : results[0];
   return step_cache_.emplace(key, std::move(s)).first->second;
 }
 
@@ -183,7 +228,10 @@ planner::StepAnnotation PilePlugin::check_step(const planner::StepQuery& q) {
   d["pre_pose"] = pose_json(s.pre_pose);
   d["target_pose"] = pose_json(s.target_pose);
   d["clearance"] = {{"pre_pose", clearance_json(s.pre)}, {"target_pose", clearance_json(s.at)}};
+  d["needs_away"] = s.blockers;
   a.details = d.dump();
+  for (const auto& b : s.blockers) a.needs.push_back({options_.away_predicate, {lower(b)}});
+  if (!s.blockers.empty()) a.reason = "the hand passes where " + join_ids(s.blockers) + " now is";
   return a;
 }
 
@@ -197,8 +245,9 @@ const PilePlugin::Solved& PilePlugin::solve(const Object& target, const Object& 
       pre_pose(target_pose(target, approach, base_, options_.manipulation), options_.manipulation);
   s.securing_pose = secure_pose(secured, base_, options_.manipulation);
   const IkTarget a = to_ik_target(s.acting_pose, base_), b = to_ik_target(s.securing_pose, base_);
-  solver_->set_obstacles(obstacles(&target, acting, &secured));
-  s.ik = acting == Hand::kLeft ? solver_->solve(a, b) : solver_->solve(b, a);
+  s.ik = solve_around({acting == Hand::kLeft ? std::pair{a, b} : std::pair{b, a}},
+                      obstacles(&target, acting, &secured), secured.id, s.blockers)
+             .front();
   return ik_cache_.emplace(key, std::move(s)).first->second;
 }
 
@@ -271,6 +320,8 @@ planner::StepAnnotation PilePlugin::check_safe_step(const planner::SafeStepQuery
   ik["restarts"] = s.ik.restarts;
   ik["clearance"] = clearance_json(s.ik);
   d["ik"] = ik;
+  d["needs_away"] = s.blockers;
+  for (const auto& b : s.blockers) a.needs.push_back({options_.away_predicate, {lower(b)}});
   a.details = d.dump();
   return a;
 }

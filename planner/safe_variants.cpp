@@ -34,6 +34,28 @@ std::string atom_name(const std::string& pred, const std::vector<std::string>& a
 
 }  // namespace
 
+namespace {
+
+// Adds a plugin's required facts to an operator's precondition; false when one of them is not
+// a fact of the task (it can never hold, so neither can the operator run).
+bool add_requirements(Operator& op, const StepAnnotation& a,
+                      const std::map<std::string, FactId>& fact_id) {
+  for (const auto& f : a.needs) {
+    auto it = fact_id.find(atom_name(f.predicate, f.args));
+    if (it == fact_id.end()) return false;
+    op.precondition.push_back({it->second, true});
+  }
+  return true;
+}
+
+std::map<std::string, FactId> fact_ids(const GroundTask& task) {
+  std::map<std::string, FactId> ids;
+  for (FactId f = 0; f < task.fact_names.size(); ++f) ids.emplace(task.fact_names[f], f);
+  return ids;
+}
+
+}  // namespace
+
 void check_plain_steps(GroundTask& task, const Domain& domain, const Problem& problem,
                        GroundingPlugin& plugin, SafeExpansion& out) {
   if (!domain.uncertainty) return;
@@ -42,6 +64,7 @@ void check_plain_steps(GroundTask& task, const Domain& domain, const Problem& pr
   std::set<std::string> hands;
   for (const auto& o : problem.objects)
     if (domain.is_subtype(o.type, free_decl.params[0].type)) hands.insert(o.name);
+  const std::map<std::string, FactId> ids = fact_ids(task);
   std::vector<Operator> kept;
   kept.reserve(task.operators.size());
   for (Operator& op : task.operators) {
@@ -55,6 +78,10 @@ void check_plain_steps(GroundTask& task, const Domain& domain, const Problem& pr
     const StepAnnotation a = plugin.check_step(q);
     if (!a.applicable) {
       out.unreachable.emplace_back(q, a.reason);
+      continue;
+    }
+    if (!add_requirements(op, a, ids)) {
+      out.unreachable.emplace_back(q, a.reason + " (and what it needs can never hold)");
       continue;
     }
     if (!a.details.empty()) out.step_details[op.ipc_string()] = a.details;
@@ -131,6 +158,10 @@ SafeExpansion expand_safe_variants(GroundTask& task, const Domain& domain, const
         const FactId free_h = fact(atom_name(free_decl.name, {h}));
         const FactId hand_supports = fact(atom_name(pred, held));
         Operator v = op;
+        if (!add_requirements(v, a, fact_id)) {
+          out.rejected.emplace_back(q, a.reason + " (and what it needs can never hold)");
+          continue;
+        }
         std::replace(v.precondition.begin(), v.precondition.end(), pre, Literal{pre.fact, true});
         v.precondition.push_back({free_h, true});
         v.effects.push_back({{}, {hand_supports, true}});

@@ -23,6 +23,7 @@ struct PilePluginOptions {
   std::string left_hand = "left", right_hand = "right";
   std::string support_predicate = "supp";  // (supp supporter supported)
   std::string free_predicate = "free";     // (free hand)
+  std::string away_predicate = "away";     // (away item): put away, off the pile
   // How the acting hand approaches its target, per action name; others: default_approach.
   std::map<std::string, Approach> approach_by_action = {{"lift", Approach::kFromAbove},
                                                         {"push", Approach::kFromFront}};
@@ -73,12 +74,20 @@ class PilePlugin : public planner::GroundingPlugin {
   struct Solved {
     HandTarget acting_pose, securing_pose;
     IkResult ik;
+    std::vector<std::string> blockers;  // movable objects in the way: put away first
   };
   const Solved& solve(const Object& target, const Object& secured, Approach approach, Hand acting);
   struct Reached {
     HandTarget pre_pose, target_pose;
-    IkResult pre, at;  // the acting hand at the pre-pose and at the target pose
+    IkResult pre, at;                   // the acting hand at the pre-pose and at the target pose
+    std::vector<std::string> blockers;  // movable objects in the way: put away first
   };
+  // IK for each target pair in `targets` (left, right) with `obstacles`; while a solution
+  // misses the clearance only to a movable obstacle (not `keep`), that obstacle is taken out
+  // and named a blocker, and the solves run again. The results are of the last round.
+  std::vector<IkResult> solve_around(const std::vector<std::pair<IkTarget, IkTarget>>& targets,
+                                     std::vector<ClearanceObstacle> obstacles,
+                                     const std::string& keep, std::vector<std::string>& blockers);
   const Reached& reach(const Object& target, Approach approach, Hand acting);
   // The scene's objects in the base frame, but those `acted_on` holds up (they are gone before
   // the step); the hands' links may touch `acted_on` (the acting hand) and `secured` (the other

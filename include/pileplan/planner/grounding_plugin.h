@@ -59,6 +59,9 @@ struct StepAnnotation {
   bool applicable = false;
   std::string reason;   // why not (or a note why yes), for people
   std::string details;  // attached to the plan step as is (pileplan's plugin writes JSON)
+  // Facts that must hold for the step to be feasible (e.g. an object in the way put away
+  // first), in the domain's vocabulary: the planner adds them to the step's precondition.
+  std::vector<PluginFact> needs;
 };
 
 class GroundingPlugin {
