@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "pileplan/error.h"
 
@@ -44,6 +45,29 @@ PilePlugin::PilePlugin(const Scene& scene, const SupportGraph& graph, const Robo
       if (lower(o.id) == h)
         throw Error(SourceLocation{"", 0, 0, "objects"},
                     "the scene object \"" + o.id + "\" has the name of a hand");
+  check_robot_placement();
+}
+
+void PilePlugin::check_robot_placement() {
+  if (!solver_->clearance()) return;
+  // The furniture (static objects) against the robot in its rest posture: a robot whose
+  // platform or torso is inside the table plans nothing a real robot could do.
+  std::vector<ClearanceObstacle> furniture;
+  for (auto& c : obstacles(nullptr, Hand::kLeft, nullptr))
+    if (c.object.is_static) furniture.push_back(std::move(c));
+  solver_->set_obstacles(std::move(furniture));
+  const ClearancePair p = solver_->clearance()->closest(solver_->rest_posture());
+  // Touching is standing on it (a floor-level slab): only an overlap deeper than 1 mm counts.
+  if (p.b_is_obstacle && p.distance < -1e-3) {
+    const Eigen::Vector3d t = base_.translation();
+    const double yaw = std::atan2(base_.linear()(1, 0), base_.linear()(0, 0));
+    std::ostringstream m;
+    m << "the robot, its base at (" << t.x() << ", " << t.y() << ", " << t.z() << ") yaw " << yaw
+      << " rad, overlaps the static object \"" << p.b << "\" (" << p.a << " is "
+      << std::lround(-p.distance * 1e3) << " mm inside it): give the robot's pose in the scene "
+      << "(--robot-pose, or the scene file's robot_pose)";
+    throw Error(SourceLocation{"", 0, 0, "robot_pose"}, m.str());
+  }
 }
 
 PilePlugin::~PilePlugin() = default;
@@ -323,6 +347,7 @@ planner::StepAnnotation PilePlugin::check_safe_step(const planner::SafeStepQuery
   d["needs_away"] = s.blockers;
   for (const auto& b : s.blockers) a.needs.push_back({options_.away_predicate, {lower(b)}});
   a.details = d.dump();
+  if (!s.blockers.empty()) a.reason = "the hands pass where " + join_ids(s.blockers) + " now is";
   return a;
 }
 

@@ -164,7 +164,7 @@ Scene parse_scene(const std::string& json_text, const std::string& source) {
   JsonReader r{source};
   const json doc = r.parse(json_text);
   r.require_object(doc, "(document)");
-  r.allow_keys(doc, "(document)", {"objects", "camera_pose", "description"});
+  r.allow_keys(doc, "(document)", {"objects", "camera_pose", "robot_pose", "description"});
   Scene scene;
   const json& objs = r.at(doc, "objects", "(document)");
   if (!objs.is_array()) r.fail("objects", "must be an array");
@@ -180,6 +180,8 @@ Scene parse_scene(const std::string& json_text, const std::string& source) {
   }
   if (doc.contains("camera_pose"))
     scene.camera_pose = read_pose(r, doc.at("camera_pose"), "camera_pose");
+  if (doc.contains("robot_pose"))
+    scene.robot_pose = read_pose(r, doc.at("robot_pose"), "robot_pose");
   if (doc.contains("description"))
     scene.description = r.string(doc.at("description"), "description");
   validate_scene(scene, source);
@@ -221,14 +223,16 @@ std::string scene_to_json(const Scene& scene) {
   json doc;
   if (!scene.description.empty()) doc["description"] = scene.description;
   doc["objects"] = std::move(objs);
-  if (scene.camera_pose) {
-    const auto& p = *scene.camera_pose;
-    doc["camera_pose"] = {{"position", {p.position.x(), p.position.y(), p.position.z()}},
-                          {"orientation",
-                           {{"w", p.orientation.w()},
-                            {"x", p.orientation.x()},
-                            {"y", p.orientation.y()},
-                            {"z", p.orientation.z()}}}};
+  for (const auto& [key, pose] :
+       {std::pair{"camera_pose", &scene.camera_pose}, std::pair{"robot_pose", &scene.robot_pose}}) {
+    if (!*pose) continue;
+    const auto& p = **pose;
+    doc[key] = {{"position", {p.position.x(), p.position.y(), p.position.z()}},
+                {"orientation",
+                 {{"w", p.orientation.w()},
+                  {"x", p.orientation.x()},
+                  {"y", p.orientation.y()},
+                  {"z", p.orientation.z()}}}};
   }
   return doc.dump(2) + "\n";
 }

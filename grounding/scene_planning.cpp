@@ -126,6 +126,9 @@ std::vector<ScenePlanStep> scene_plan_steps(const planner::GroundTask& task,
       s.supporter = v->supporter;
       s.secured = v->secured;
       s.details = v->details;
+    } else if (auto d = expansion.step_details.find(o.ipc_string());
+               d != expansion.step_details.end()) {
+      s.details = d->second;  // a plain step the plugin checked: its poses and clearance
     }
     steps.push_back(std::move(s));
   }
@@ -178,6 +181,8 @@ std::string scene_plan_to_json(const std::vector<ScenePlanStep>& steps, std::int
       s["acting_hand"] = nullptr;
       s["securing_hand"] = nullptr;
       s["secured"] = nullptr;
+      // A plain step the plugin checked (plan --check-reach): its poses and clearance.
+      if (!step.details.empty()) s["details"] = nlohmann::ordered_json::parse(step.details);
     }
     j["steps"].push_back(std::move(s));
   }

@@ -113,6 +113,8 @@ PluginTask build_plugin_task(const Domain& domain, GroundingPlugin& plugin, cons
   t.expansion = expand_safe_variants(t.task, domain, t.problem, t.uncertain, plugin);
   t.expansion.unreachable = std::move(plain.unreachable);
   t.expansion.step_details = std::move(plain.step_details);
+  t.expansion.conditions.insert(t.expansion.conditions.begin(), plain.conditions.begin(),
+                                plain.conditions.end());
   return t;
 }
 

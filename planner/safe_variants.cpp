@@ -39,12 +39,17 @@ namespace {
 // Adds a plugin's required facts to an operator's precondition; false when one of them is not
 // a fact of the task (it can never hold, so neither can the operator run).
 bool add_requirements(Operator& op, const StepAnnotation& a,
-                      const std::map<std::string, FactId>& fact_id) {
+                      const std::map<std::string, FactId>& fact_id, const std::string& what,
+                      std::vector<std::string>& conditions) {
+  if (a.needs.empty()) return true;
+  std::string need;
   for (const auto& f : a.needs) {
     auto it = fact_id.find(atom_name(f.predicate, f.args));
     if (it == fact_id.end()) return false;
     op.precondition.push_back({it->second, true});
+    need += (need.empty() ? "" : " ") + atom_name(f.predicate, f.args);
   }
+  conditions.push_back(what + " needs " + need + ": " + a.reason);
   return true;
 }
 
@@ -80,7 +85,7 @@ void check_plain_steps(GroundTask& task, const Domain& domain, const Problem& pr
       out.unreachable.emplace_back(q, a.reason);
       continue;
     }
-    if (!add_requirements(op, a, ids)) {
+    if (!add_requirements(op, a, ids, op.ipc_string(), out.conditions)) {
       out.unreachable.emplace_back(q, a.reason + " (and what it needs can never hold)");
       continue;
     }
@@ -158,7 +163,10 @@ SafeExpansion expand_safe_variants(GroundTask& task, const Domain& domain, const
         const FactId free_h = fact(atom_name(free_decl.name, {h}));
         const FactId hand_supports = fact(atom_name(pred, held));
         Operator v = op;
-        if (!add_requirements(v, a, fact_id)) {
+        if (!add_requirements(v, a, fact_id,
+                              "safe variant of " + op.ipc_string() + " with the " + h +
+                                  " hand securing " + q.secured,
+                              out.conditions)) {
           out.rejected.emplace_back(q, a.reason + " (and what it needs can never hold)");
           continue;
         }

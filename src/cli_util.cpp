@@ -120,9 +120,12 @@ void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot, CLI::Opt
   if (with_robot)
     need(sub->add_option("--robot", o.robot, "robot model (URDF) for the safe steps' IK"));
   need(sub->add_option("--config", o.config, "robot config (JSON); default: beside the URDF"));
-  need(sub->add_option("--robot-pose", o.pose, "the robot base in the scene: \"x y z yaw\"")
-           ->expected(4)
-           ->delimiter(' '));
+  o.pose_option = sub->add_option("--robot-pose", o.pose,
+                                  "the robot base in the scene: \"x y z yaw\" (default: the "
+                                  "scene's robot_pose, else the origin)")
+                      ->expected(4)
+                      ->delimiter(' ');
+  need(o.pose_option);
   sub->add_option("--hip", o.hip, "hip joints free in safe-step IK: full (3) or yaw")
       ->check(CLI::IsMember({"full", "yaw"}))
       ->capture_default_str();
@@ -138,7 +141,7 @@ void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot, CLI::Opt
                      "check plain lifts and pushes by IK too (pre-pose and target pose)"));
 }
 
-LoadedRobot load_robot(const RobotOptions& o) {
+LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene) {
   LoadedRobot r{
       grounding::RobotModel::from_urdf_file(o.robot),
       grounding::BimanualConfig::from_json_file(
@@ -148,6 +151,11 @@ LoadedRobot load_robot(const RobotOptions& o) {
   r.ik.hip = grounding::hip_mode_from_string(o.hip);
   r.ik.avoid_collisions = !o.no_collision;
   r.ik.min_clearance = o.min_clearance;
+  if (scene && scene->robot_pose && !(o.pose_option && o.pose_option->count() > 0)) {
+    r.base = Eigen::Isometry3d::Identity();
+    r.base.translation() = scene->robot_pose->position;
+    r.base.linear() = scene->robot_pose->orientation.normalized().toRotationMatrix();
+  }
   return r;
 }
 

@@ -29,6 +29,7 @@ struct RobotOptions {
   double min_clearance = 0.01;           // m
   bool pile_clearance = false;           // keep the clearance from the movable objects too
   bool check_reach = false;              // check plain lifts and pushes by IK too
+  CLI::Option* pose_option = nullptr;    // --robot-pose, to tell whether it was given
 };
 // Registers --robot (when `with_robot`), --config, --robot-pose and --hip; all but --hip need
 // `needs` when it is given.
@@ -41,8 +42,9 @@ struct LoadedRobot {
   grounding::IkOptions ik;
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  // in the scene's world frame
 };
-// Reads the URDF and its config (beside it unless --config); throws pileplan::Error.
-LoadedRobot load_robot(const RobotOptions& o);
+// Reads the URDF and its config (beside it unless --config); throws pileplan::Error. The base
+// is --robot-pose, else the scene's robot_pose (when `scene` has one), else the origin.
+LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene = nullptr);
 
 // Registers --short-window, --long-window, --threshold and --gravity (fall detection).
 void add_fall_detector_options(CLI::App* sub, grounding::FallDetectorParams& params,

@@ -111,7 +111,7 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
       throw planner::LimitReached(planner::PlanStatus::kUnsolvable, what);
     }
   }
-  const LoadedRobot robot = load_robot(o.robot);
+  const LoadedRobot robot = load_robot(o.robot, &scene);
   grounding::ScenePlanningOptions so;
   so.ik = robot.ik;
   so.base_in_world = robot.base;
@@ -292,6 +292,7 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&, Clock:
           std::cerr << "pileplan plan: safe variant of (" << q.action << " ...) with the "
                     << q.securing_hand << " hand securing " << q.secured << " rejected: " << why
                     << "\n";
+        for (const auto& c : src.expansion->conditions) std::cerr << "pileplan plan: " << c << "\n";
       }
       break;
     case PlanStatus::kSearchFailed:

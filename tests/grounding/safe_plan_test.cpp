@@ -146,8 +146,9 @@ TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {
 }
 
 // Fig. 4: with the pile's objects as obstacles, the only secure pose of A (its face flush with
-// C's) brings the securing hand into C: the safe variants are rejected, with the reason.
-// Without --pile-clearance (the default) the table and the links alone are checked.
+// C's) brings the securing hand into C: the safe variants need C away first, which cannot be
+// (C rests on A's partner), and the message says so. Without --pile-clearance (the default)
+// the table and the links alone are checked.
 TEST(SafePlanCli, ASecurePoseThroughANeighbourIsRejectedWithTheReason) {
   const std::string base = "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
                            source_path("examples/scenes/fig4_partial_supporters.json") +
@@ -155,9 +156,9 @@ TEST(SafePlanCli, ASecurePoseThroughANeighbourIsRejectedWithTheReason) {
                            " --clear";
   const auto strict = pileplan::test::run_cli(base + " --pile-clearance", "safe_cli_pile");
   EXPECT_EQ(strict.exit_code, 10) << strict.err;
-  EXPECT_NE(strict.err.find("no collision-free bimanual IK solution"), std::string::npos)
+  EXPECT_NE(strict.err.find("hand securing a needs (away c): the hands pass where C now is"),
+            std::string::npos)
       << strict.err;
-  EXPECT_NE(strict.err.find("hand_r_base and C"), std::string::npos) << strict.err;
   const auto plain = pileplan::test::run_cli(base, "safe_cli_table");
   EXPECT_EQ(plain.exit_code, 0) << plain.err;
 }
@@ -174,6 +175,66 @@ TEST(SafePlanCli, CheckReachKeepsTheStackClearable) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["steps"].size(), 6u);
+}
+
+// A wall between the robot and a small box: the arm can reach the box only once the wall is
+// gone. With the pile's clearance and plain steps checked, the plan puts the wall away first
+// and says why; with the paper's reach-only check it lifts the box at once.
+TEST(SafePlanCli, WhatIsInTheArmsWayIsPutAwayFirst) {
+  const std::string scene = ::testing::TempDir() + "pileplan_wall.json";
+  std::ofstream(scene) << R"({"objects": [
+    {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
+    {"id": "low", "shape": "box", "extents": [0.06, 0.06, 0.06], "position": [0.62, -0.2, 0.83]},
+    {"id": "wall", "shape": "box", "extents": [0.04, 0.6, 0.4], "position": [0.52, -0.2, 1.0]}]})";
+  const std::string base =
+      "plan --domain " + source_path("domains/pile.pddl") + " --scene " + scene + " --robot " +
+      source_path("examples/robots/armar3_upper_body.urdf") + " --goal '(away low)' --format json";
+  const auto checked = pileplan::test::run_cli(base + " --pile-clearance --check-reach", "wall1");
+  ASSERT_EQ(checked.exit_code, 0) << checked.err;
+  const auto j = nlohmann::json::parse(checked.out);
+  ASSERT_EQ(j["steps"].size(), 4u) << checked.out;
+  EXPECT_EQ(j["steps"][0]["arguments"][0], "wall");
+  EXPECT_EQ(j["steps"][2]["action"], "lift");
+  EXPECT_EQ(j["steps"][2]["arguments"][0], "low");
+  const auto& d = j["steps"][2]["details"];
+  EXPECT_EQ(d["needs_away"], nlohmann::json::array({"wall"}));
+  EXPECT_GE(d["clearance"]["pre_pose"]["distance"].get<double>(), 0.01);
+  EXPECT_GE(d["clearance"]["target_pose"]["distance"].get<double>(), 0.01);
+  const auto paper = pileplan::test::run_cli(base, "wall2");
+  ASSERT_EQ(paper.exit_code, 0) << paper.err;
+  EXPECT_EQ(nlohmann::json::parse(paper.out)["steps"].size(), 2u) << paper.out;
+}
+
+// A scene made elsewhere has its table at the origin, where the robot's base is by default:
+// planning says so instead of planning with the robot inside the table; the scene's
+// robot_pose, or --robot-pose, places the robot in front of it.
+TEST(SafePlanCli, ARobotInsideTheTableIsRefusedAndTheScenesRobotPoseIsUsed) {
+  const std::string objects = R"("objects": [
+    {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0, 0, 0.78], "static": true},
+    {"id": "can", "shape": "cylinder", "radius": 0.03, "height": 0.1, "position": [-0.2, 0, 0.85]}])";
+  const std::string inside = ::testing::TempDir() + "pileplan_robot_inside.json";
+  const std::string placed = ::testing::TempDir() + "pileplan_robot_placed.json";
+  std::ofstream(inside) << "{" << objects << "}";
+  std::ofstream(placed) << "{" << objects << R"(, "robot_pose": {"position": [-0.8, 0, 0],
+    "orientation": {"w": 1, "x": 0, "y": 0, "z": 0}}})";
+  auto plan = [](const std::string& scene, const std::string& extra, const std::string& tag) {
+    return pileplan::test::run_cli(
+        "plan --domain " + source_path("domains/pile.pddl") + " --scene " + scene + " --robot " +
+            source_path("examples/robots/armar3_upper_body.urdf") + " --clear" + extra,
+        tag);
+  };
+  const auto refused = plan(inside, "", "robot_in");
+  EXPECT_EQ(refused.exit_code, 3) << refused.err;
+  EXPECT_NE(refused.err.find("overlaps the static object \"table\""), std::string::npos)
+      << refused.err;
+  EXPECT_NE(refused.err.find("--robot-pose"), std::string::npos) << refused.err;
+  EXPECT_EQ(refused.out, "");
+  const auto from_scene = plan(placed, "", "robot_scene");
+  EXPECT_EQ(from_scene.exit_code, 0) << from_scene.err;
+  const auto from_option = plan(inside, " --robot-pose '-0.8 0 0 0'", "robot_opt");
+  EXPECT_EQ(from_option.exit_code, 0) << from_option.err;
+  // The paper's reach-only check has no link shapes to place: it plans as before.
+  EXPECT_EQ(plan(inside, " --no-collision", "robot_nc").exit_code, 0);
 }
 
 TEST(SafePlanCli, NoFallReplansFromTheCorrectedGraphWithOneHand) {

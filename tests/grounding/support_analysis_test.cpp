@@ -61,7 +61,8 @@ Scene fig3a() {
   return {{table(), slab("A", -0.1, 0.1, -0.1, 0.1, 0, 0.1),
            slab("B", -0.05, 0.05, -0.05, 0.05, 0.1, 0.15)},
           {},
-          ""};
+          "",
+          {}};
 }
 
 // Fig. 3b: A rests with a small part on C and carries B, which also lies on the tall D: B may
@@ -71,7 +72,8 @@ Scene fig3b() {
            slab("A", -0.2, 0.2, -0.1, 0.1, 0.1, 0.15), slab("D", 0.25, 0.35, -0.1, 0.1, 0, 0.15),
            slab("B", 0.1, 0.3, -0.05, 0.05, 0.15, 0.2)},
           {},
-          ""};
+          "",
+          {}};
 }
 
 // Fig. 3c: A and C side by side on the table (a vertical separating plane), B on A.
@@ -79,7 +81,8 @@ Scene fig3c() {
   return {{table(), slab("A", -0.1, 0, -0.1, 0.1, 0, 0.1), slab("C", 0, 0.1, -0.1, 0.1, 0, 0.1),
            slab("B", -0.09, -0.01, -0.05, 0.05, 0.1, 0.15)},
           {},
-          ""};
+          "",
+          {}};
 }
 
 // Fig. 4: A supports B and is supported by C and D, which hold only parts of its footprint.
@@ -92,7 +95,8 @@ Scene fig4() {
            slab("D", 0.15, 0.25, -0.01, 0.01, 0, 0.1), slab("A", -0.2, 0.2, -0.1, 0.1, 0.1, 0.15),
            slab("B", -0.05, 0.05, -0.05, 0.05, 0.15, 0.2)},
           {},
-          ""};
+          "",
+          {}};
 }
 
 }  // namespace
@@ -155,7 +159,7 @@ TEST(SupportAnalysis, A10SAddsUnknownEdgesInBothDirections) {
 
 TEST(SupportAnalysis, A0TurnsAnAlmostVerticalPlaneIntoAnActRelation) {
   // B leans on A through a plane 5° from vertical: α0 decides who acts, α10N calls it unknown.
-  Scene s{{table(), slab("A", -0.1, 0, -0.1, 0.1, 0, 0.2)}, {}, ""};
+  Scene s{{table(), slab("A", -0.1, 0, -0.1, 0.1, 0, 0.2)}, {}, "", {}};
   Object b = box("B", {0.05, 0.2, 0.2}, {0, 0, 0});
   const double tilt = 5 * M_PI / 180;
   b.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY()));
@@ -212,7 +216,7 @@ TEST(SupportAnalysis, StaticSurfacesAreNeverFoundUncertain) {
 
 TEST(SupportAnalysis, ContactMarginDecidesWhetherAGapIsContact) {
   // A 15 mm gap: each shape is inflated by δc, so δc = 10 mm closes it and δc = 5 mm does not.
-  Scene s{{table(), slab("A", -0.1, 0.1, -0.1, 0.1, 0.015, 0.1)}, {}, ""};
+  Scene s{{table(), slab("A", -0.1, 0.1, -0.1, 0.1, 0.015, 0.1)}, {}, "", {}};
   SupportParams p;
   EXPECT_TRUE(analyse_support(s, p).graph.has_edge(0, 1));
   p.contact_margin = 0.005;
@@ -259,7 +263,7 @@ TEST(SupportAnalysis, BoardStandingOnItsEdgeIsSupportedByTheTable) {
   Object stand = box("stand", {0.12, 0.2, 0.2}, {0.74, 0, 0.9}, true);
   Object board = box("board", {0.02, 0.12, 0.28}, {0.645692, 0, 0.934977});
   board.orientation = Eigen::Quaterniond(0.984808, 0, 0.173648, 0).normalized();
-  const auto r = analyse_support(Scene{{tab, stand, board}, {}, ""});
+  const auto r = analyse_support(Scene{{tab, stand, board}, {}, "", {}});
   EXPECT_EQ(labelled_edges(r.graph),
             (std::vector<Labelled>{{"table", "board", SupportLabel::kCertain},
                                    {"stand", "board", SupportLabel::kCertain}}));
@@ -270,7 +274,8 @@ TEST(SupportAnalysis, NoEdgeEndsInAStaticObject) {
   Scene s{{table(), box("stand", {0.1, 0.1, 0.1}, {0, 0, 0.05}, true),
            slab("A", -0.05, 0.05, -0.05, 0.05, 0.1, 0.15)},
           {},
-          ""};
+          "",
+          {}};
   for (auto st : {SupportStrategy::kAlpha0, SupportStrategy::kAlphaSupport}) {
     const auto r = analyse_support(s, strategy(st, true));
     EXPECT_EQ(labelled_edges(r.graph),

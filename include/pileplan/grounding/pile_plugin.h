@@ -47,7 +47,8 @@ class PilePlugin : public planner::GroundingPlugin {
   // Facts: every edge of `graph` is a (supp a b) fact, certain edges true, unknown and
   // uncertain ones uncertain; a hand is free unless it supports something. `graph`'s vertices
   // are scene ids or hand names (a corrected graph G_new holds the securing hand). Throws
-  // pileplan::Error when a vertex is neither, or a scene id is the name of a hand.
+  // pileplan::Error when a vertex is neither, or a scene id is the name of a hand, or the
+  // robot (with link shapes and clearance on) stands inside a static object such as the table.
   PilePlugin(const Scene& scene, const SupportGraph& graph, const RobotModel& robot,
              const BimanualConfig& config, const IkOptions& ik,
              const Eigen::Isometry3d& base_in_world, PilePluginOptions options = {});
@@ -95,6 +96,8 @@ class PilePlugin : public planner::GroundingPlugin {
   std::vector<ClearanceObstacle> obstacles(const Object* acted_on, Hand acting,
                                            const Object* secured) const;
   const Object* object(const std::string& pddl_name) const;
+  // Throws pileplan::Error when the robot in its rest posture overlaps a static object.
+  void check_robot_placement();
   std::string pddl_name(const Object& o) const;
 
   Scene scene_;

@@ -41,6 +41,8 @@ struct Scene {
   std::vector<Object> objects;
   std::optional<Pose> camera_pose;  // set by perception: the camera's pose in the world
   std::string description;
+  // Where the robot's base stands in the world, when the scene says (--robot-pose overrides).
+  std::optional<Pose> robot_pose;
 
   // Index of the object with this id, or -1.
   int find(const std::string& id) const;

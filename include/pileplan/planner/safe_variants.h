@@ -38,6 +38,9 @@ struct SafeExpansion {
   // plugin's annotation of the plain steps it kept, by their IPC form "(lift a b right)".
   std::vector<std::pair<StepQuery, std::string>> unreachable;
   std::map<std::string, std::string> step_details;
+  // Steps kept on a condition the plugin added (StepAnnotation::needs), for people: "(lift a
+  // b right) needs (away c): <the plugin's reason>"; says why a task may have no plan.
+  std::vector<std::string> conditions;
 
   const SafeVariant* find(std::size_t op) const;
 };
