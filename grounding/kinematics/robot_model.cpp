@@ -215,7 +215,13 @@ LinkShape link_shape(const std::string& source, const std::string& mesh_director
       const Eigen::Vector3d scale(positive(g.scale.x, "mesh scale"),
                                   positive(g.scale.y, "mesh scale"),
                                   positive(g.scale.z, "mesh scale"));
-      TriangleMesh m = read_stl_file(file);
+      TriangleMesh m;
+      try {
+        m = read_stl_file(file);
+      } catch (const Error& e) {
+        throw Error(e.where(),
+                    e.message() + " (the collision mesh of link '" + link + "' in " + source + ")");
+      }
       s.type = LinkShapeType::kMesh;
       for (const auto& v : m.vertices) s.vertices.push_back(v.cwiseProduct(scale));
       s.triangles = std::move(m.triangles);
@@ -254,6 +260,11 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
     fail(source, text);
   }
 
+  // urdfdom drops a <collision> whose geometry it cannot read (a <capsule>, say) and only logs
+  // it: a link would silently lose its shape.
+  for (const auto& m : messages)
+    if (m.find("eometry") != std::string::npos || m.find("ollision") != std::string::npos)
+      fail(source, "malformed URDF: " + m);
   RobotModel model;
   model.name_ = parsed->getName();
   model.source_ = source;
