@@ -12,6 +12,12 @@
 namespace pileplan::grounding {
 
 namespace {
+// The second look, among the movable objects, after a solution around the fixed ones exists:
+// a few restarts, since that solution already shows the step can be done once they are gone.
+IkOptions quick_options(IkOptions o) {
+  o.max_restarts = std::min(o.max_restarts, 10);
+  return o;
+}
 std::string lower(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -31,7 +37,8 @@ PilePlugin::PilePlugin(const Scene& scene, const SupportGraph& graph, const Robo
       graph_(graph),
       base_(base_in_world),
       options_(std::move(options)),
-      solver_(std::make_unique<BimanualIkSolver>(robot, config, ik)) {
+      solver_(std::make_unique<BimanualIkSolver>(robot, config, ik)),
+      quick_(std::make_unique<BimanualIkSolver>(robot, config, quick_options(ik))) {
   options_.manipulation.validate();
   // Vertices are scene objects, or hands (a corrected graph G_new has the securing hand).
   for (int v = 0; v < graph_.num_vertices(); ++v) {
@@ -167,35 +174,46 @@ nlohmann::ordered_json clearance_json(const IkResult& r) {
 
 std::vector<IkResult> PilePlugin::solve_around(
     const std::vector<std::pair<IkTarget, IkTarget>>& targets,
-    std::vector<ClearanceObstacle> obstacles, const std::string& keep,
+    const std::vector<ClearanceObstacle>& obstacles, const std::set<std::string>& keep,
     std::vector<std::string>& blockers) {
-  std::vector<IkResult> results;
-  while (true) {
-    solver_->set_obstacles(obstacles);
-    results.clear();
-    const IkResult* failed = nullptr;
+  auto solve_all = [&](BimanualIkSolver& solver) {
+    std::vector<IkResult> results;
     for (const auto& [l, r] : targets) {
-      results.push_back(solver_->solve(l, r));
-      if (!results.back().feasible) {
-        failed = &results.back();
-        break;
-      }
+      results.push_back(solver.solve(l, r));
+      if (!results.back().feasible) break;
     }
-    if (!failed || !failed->clearance_checked || !failed->clearance.b_is_obstacle) return results;
-    // Only a solution that reached both targets says which object is in the way.
-    const auto& o = solver_->options();
-    if (failed->left.position > o.position_tolerance ||
-        failed->right.position > o.position_tolerance ||
-        failed->left.orientation > o.orientation_tolerance ||
-        failed->right.orientation > o.orientation_tolerance)
-      return results;
-    auto in_way = std::find_if(obstacles.begin(), obstacles.end(),
-                               [&](const auto& c) { return c.object.id == failed->clearance.b; });
-    if (in_way == obstacles.end() || in_way->object.is_static || in_way->object.id == keep)
-      return results;
-    blockers.push_back(in_way->object.id);
-    obstacles.erase(in_way);
+    return results;
+  };
+  auto all_feasible = [&](const std::vector<IkResult>& rs) {
+    return rs.size() == targets.size() &&
+           std::all_of(rs.begin(), rs.end(), [](const IkResult& r) { return r.feasible; });
+  };
+  // What can never move (static objects, the objects the step acts on and secures) first:
+  // without a solution there, the step is out of reach whatever is put away.
+  std::vector<ClearanceObstacle> fixed;
+  for (const auto& c : obstacles)
+    if (c.object.is_static || keep.count(c.object.id)) fixed.push_back(c);
+  solver_->set_obstacles(fixed);
+  std::vector<IkResult> around_fixed = solve_all(*solver_);
+  if (!all_feasible(around_fixed) || fixed.size() == obstacles.size()) return around_fixed;
+  // That solution among the movable objects too: usually clear, and then it is the answer.
+  solver_->set_obstacles(obstacles);
+  std::set<std::string> in_way;
+  for (const IkResult& r : around_fixed)
+    for (const auto& n :
+         solver_->clearance()->near(r.joint_values, solver_->options().min_clearance))
+      if (n.pair.b_is_obstacle && !keep.count(n.pair.b)) in_way.insert(n.pair.b);
+  if (in_way.empty()) {
+    for (IkResult& r : around_fixed) r.clearance = solver_->clearance()->closest(r.joint_values);
+    return around_fixed;
   }
+  // Another way around them, with a few restarts; else they are in the way, and the solution
+  // around the fixed objects holds once they are put away.
+  quick_->set_obstacles(obstacles);
+  std::vector<IkResult> around_all = solve_all(*quick_);
+  if (all_feasible(around_all)) return around_all;
+  blockers.assign(in_way.begin(), in_way.end());
+  return around_fixed;
 }
 
 const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach approach, Hand acting) {
@@ -214,7 +232,7 @@ const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach appr
     targets.push_back(acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a});
   }
   const auto results =
-      solve_around(targets, obstacles(&target, acting, nullptr), target.id, s.blockers);
+      solve_around(targets, obstacles(&target, acting, nullptr), {target.id}, s.blockers);
   s.pre = results[0];
   // A failed pre-pose leaves the target pose unsolved: report the pre-pose's result for both.
   s.at = results.size() > 1 ? results[1] : results[0];
@@ -270,7 +288,7 @@ const PilePlugin::Solved& PilePlugin::solve(const Object& target, const Object& 
   s.securing_pose = secure_pose(secured, base_, options_.manipulation);
   const IkTarget a = to_ik_target(s.acting_pose, base_), b = to_ik_target(s.securing_pose, base_);
   s.ik = solve_around({acting == Hand::kLeft ? std::pair{a, b} : std::pair{b, a}},
-                      obstacles(&target, acting, &secured), secured.id, s.blockers)
+                      obstacles(&target, acting, &secured), {target.id, secured.id}, s.blockers)
              .front();
   return ik_cache_.emplace(key, std::move(s)).first->second;
 }

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "pileplan/grounding/bimanual_ik.h"
@@ -83,12 +84,14 @@ class PilePlugin : public planner::GroundingPlugin {
     IkResult pre, at;                   // the acting hand at the pre-pose and at the target pose
     std::vector<std::string> blockers;  // movable objects in the way: put away first
   };
-  // IK for each target pair in `targets` (left, right) with `obstacles`; while a solution
-  // misses the clearance only to a movable obstacle (not `keep`), that obstacle is taken out
-  // and named a blocker, and the solves run again. The results are of the last round.
+  // IK for each target pair in `targets` (left, right) among `obstacles`: first around the
+  // static ones and `keep` (the objects the step acts on and secures), then, when that
+  // solution comes too close to movable objects, among all with a few restarts; failing that,
+  // those movable objects are `blockers` (put away first) and the first solution is returned.
   std::vector<IkResult> solve_around(const std::vector<std::pair<IkTarget, IkTarget>>& targets,
-                                     std::vector<ClearanceObstacle> obstacles,
-                                     const std::string& keep, std::vector<std::string>& blockers);
+                                     const std::vector<ClearanceObstacle>& obstacles,
+                                     const std::set<std::string>& keep,
+                                     std::vector<std::string>& blockers);
   const Reached& reach(const Object& target, Approach approach, Hand acting);
   // The scene's objects in the base frame, but those `acted_on` holds up (they are gone before
   // the step); the hands' links may touch `acted_on` (the acting hand) and `secured` (the other
@@ -105,6 +108,7 @@ class PilePlugin : public planner::GroundingPlugin {
   Eigen::Isometry3d base_;
   PilePluginOptions options_;
   std::unique_ptr<BimanualIkSolver> solver_;
+  std::unique_ptr<BimanualIkSolver> quick_;  // solver_'s options with at most 4 restarts
   std::map<std::tuple<std::string, std::string, int, int>, Solved> ik_cache_;
   std::map<std::tuple<std::string, int, int>, Reached> step_cache_;
 };
