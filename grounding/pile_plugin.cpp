@@ -159,6 +159,13 @@ std::string closest_text(const IkResult& r) {
          std::to_string(static_cast<long>(std::lround(r.clearance.distance * 1e3))) + " mm apart";
 }
 
+// Both hands within the tolerances: an infeasible result that reached is one that collides.
+bool hands_reached(const IkResult& r, const IkOptions& o) {
+  return r.left.position <= o.position_tolerance && r.right.position <= o.position_tolerance &&
+         r.left.orientation <= o.orientation_tolerance &&
+         r.right.orientation <= o.orientation_tolerance;
+}
+
 std::string join_ids(const std::vector<std::string>& ids) {
   std::string out;
   for (const auto& id : ids) out += (out.empty() ? "" : ", ") + id;
@@ -254,10 +261,7 @@ planner::StepAnnotation PilePlugin::check_step(const planner::StepQuery& q) {
   for (const auto& [what, r] : {std::pair{"pre-pose", &s.pre}, std::pair{"target pose", &s.at}}) {
     if (r->feasible) continue;
     a.applicable = false;
-    const bool reached = r->left.position <= solver_->options().position_tolerance &&
-                         r->right.position <= solver_->options().position_tolerance &&
-                         r->left.orientation <= solver_->options().orientation_tolerance &&
-                         r->right.orientation <= solver_->options().orientation_tolerance;
+    const bool reached = hands_reached(*r, solver_->options());
     a.reason = std::string(reached ? "no collision-free IK solution: " : "no IK solution: ") +
                to_string(acting) + " hand at the " + what + " of " + q.action + " " + target->id +
                (reached ? " (closest: " + closest_text(*r) + ")" : " (" + r->status + ")");
@@ -323,11 +327,7 @@ planner::StepAnnotation PilePlugin::check_safe_step(const planner::SafeStepQuery
   const Solved& s = solve(*target, *secured, approach, acting);
   const HandAssignment chosen = choose_hands(base_, *target);
   if (!s.ik.feasible) {
-    const auto& o = solver_->options();
-    const bool reached = s.ik.left.position <= o.position_tolerance &&
-                         s.ik.right.position <= o.position_tolerance &&
-                         s.ik.left.orientation <= o.orientation_tolerance &&
-                         s.ik.right.orientation <= o.orientation_tolerance;
+    const bool reached = hands_reached(s.ik, solver_->options());
     a.reason = std::string(reached ? "no collision-free bimanual IK solution: "
                                    : "no bimanual IK solution: ") +
                to_string(acting) + " hand at the pre-pose of " + q.action + " " + target->id +
