@@ -180,7 +180,9 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
                graph: Optional[SupportGraph] = None, strategy: str = "a10n", ud: bool = True,
                search: str = _pileplan.DEFAULT_SEARCH, time_limit: Optional[float] = None,
                memory_limit: Optional[int] = None,
-               robot_pose: Sequence[float] = (0.0, 0.0, 0.0, 0.0), hip: str = "full",
+               robot_pose: Optional[Sequence[float]] = None, hip: str = "full",
+               collision: bool = True, min_clearance: float = 0.01,
+               pile_clearance: bool = False, check_reach: bool = False,
                **support: float) -> ScenePlan:
     """A plan for a pile scene with a robot, as ``pileplan plan --scene``.
 
@@ -188,7 +190,11 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
     PDDL goal over scene ids such as ``"(away box_4)"``; problem (path or text) adds objects,
     facts and goals. graph: plan with this support graph instead of analysing the scene.
     Steps that might make an object fall are safe bimanual steps (``step.safe``), each
-    checked by bimanual IK. robot_pose: the robot base in the scene (x, y, z, yaw).
+    checked by bimanual IK. robot_pose: the robot base in the scene (x, y, z, yaw); by default
+    the scene's robot_pose, else the origin. collision=False: IK checks reach only, as in the
+    paper; min_clearance [m] between the links and from the table; pile_clearance: from the
+    pile's objects too; check_reach: plain lifts and pushes checked by IK as well (the CLI's
+    --no-collision, --min-clearance, --pile-clearance, --check-reach).
     memory_limit [MB]: by default half of the machine's memory (as the CLI), 0 for none.
     support: the keyword arguments of :func:`support_graph`.
     """
@@ -201,7 +207,9 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
     return _pileplan._plan_scene(
         _text_or_path(domain), _scene(scene), _robot(robot), goal or "", bool(clear),
         _text_or_path(problem) if problem is not None else "", graph, strategy, ud, search,
-        time_limit, memory_limit, list(robot_pose), hip, **support)
+        time_limit, memory_limit, list(robot_pose) if robot_pose is not None else None, hip,
+        bool(collision), float(min_clearance), bool(pile_clearance), bool(check_reach),
+        **support)
 
 
 # --- perception -------------------------------------------------------------------------------

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "bindings.h"
@@ -145,8 +146,12 @@ struct SceneRequest {
   grounding::SupportParams support;
   planner::SearchOptions search;
   std::size_t memory_limit_mb = 0;
-  std::vector<double> robot_pose{0, 0, 0, 0};
+  std::optional<std::vector<double>> robot_pose;  // none: the scene's robot_pose, else the origin
   std::string hip = "full";
+  bool collision = true;
+  double min_clearance = 0.01;
+  bool pile_clearance = false;
+  bool check_reach = false;
 };
 
 PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, const PyRobot& robot) {
@@ -172,8 +177,18 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
   }
   grounding::ScenePlanningOptions so;
   so.ik.hip = grounding::hip_mode_from_string(q.hip);
-  so.base_in_world =
-      grounding::robot_pose(q.robot_pose[0], q.robot_pose[1], q.robot_pose[2], q.robot_pose[3]);
+  so.ik.avoid_collisions = q.collision;
+  so.ik.min_clearance = q.min_clearance;
+  so.plugin.pile_obstacles = q.pile_clearance;
+  so.plugin.check_plain_steps = q.check_reach;
+  if (q.robot_pose) {
+    const auto& p = *q.robot_pose;
+    so.base_in_world = grounding::robot_pose(p[0], p[1], p[2], p[3]);
+  } else if (scene.robot_pose) {
+    so.base_in_world = Eigen::Isometry3d::Identity();
+    so.base_in_world.translation() = scene.robot_pose->position;
+    so.base_in_world.linear() = scene.robot_pose->orientation.normalized().toRotationMatrix();
+  }
   so.goal = q.goal;
   so.clear = q.clear;
   if (!q.problem.empty()) {
@@ -347,8 +362,9 @@ void init_planning(py::module_& m) {
          const std::string& goal, bool clear, const std::string& problem,
          const PySupportGraph* graph, const std::string& strategy, bool ud,
          const std::string& search, std::optional<double> time_limit,
-         std::optional<std::size_t> memory_limit, std::vector<double> robot_pose,
-         const std::string& hip, const py::kwargs& kw) {
+         std::optional<std::size_t> memory_limit, std::optional<std::vector<double>> robot_pose,
+         const std::string& hip, bool collision, double min_clearance, bool pile_clearance,
+         bool check_reach, const py::kwargs& kw) {
         SceneRequest q;
         q.domain = domain;
         q.problem = problem;
@@ -361,8 +377,15 @@ void init_planning(py::module_& m) {
         if (memory_limit && *memory_limit == 0) memory_limit.reset();
         q.search = search_options(search, time_limit, memory_limit);
         q.memory_limit_mb = memory_limit.value_or(0);
-        if (robot_pose.size() != 4) argument_error("robot_pose", "expected (x, y, z, yaw)");
+        if (robot_pose && robot_pose->size() != 4)
+          argument_error("robot_pose", "expected (x, y, z, yaw)");
+        if (!(min_clearance >= 0) || !std::isfinite(min_clearance))
+          argument_error("min_clearance", "expected a distance >= 0 [m]");
         q.robot_pose = robot_pose;
+        q.collision = collision;
+        q.min_clearance = min_clearance;
+        q.pile_clearance = pile_clearance;
+        q.check_reach = check_reach;
         grounding::hip_mode_from_string(hip);
         q.hip = hip;
         py::gil_scoped_release release;
@@ -370,8 +393,9 @@ void init_planning(py::module_& m) {
       },
       py::arg("domain"), py::arg("scene"), py::arg("robot"), py::arg("goal"), py::arg("clear"),
       py::arg("problem"), py::arg("graph").none(true), py::arg("strategy"), py::arg("ud"),
-      py::arg("search"), py::arg("time_limit"), py::arg("memory_limit"), py::arg("robot_pose"),
-      py::arg("hip"));
+      py::arg("search"), py::arg("time_limit"), py::arg("memory_limit"),
+      py::arg("robot_pose").none(true), py::arg("hip"), py::arg("collision"),
+      py::arg("min_clearance"), py::arg("pile_clearance"), py::arg("check_reach"));
 }
 
 }  // namespace pileplan::python

@@ -109,3 +109,43 @@ def test_plan_scene_argument_errors(robot):
     assert "nothing" in str(e.value)
     with pytest.raises(pileplan.Error) as e:
         pileplan.plan_scene(str(DOMAIN), str(FIG1), robot, hip="knee")
+
+
+def test_plan_scene_clearance_options_as_the_cli(robot):
+    # A wall between the robot and a small box: with the pile's clearance and plain steps
+    # checked, the wall goes first (as `plan --pile-clearance --check-reach`).
+    scene = {"objects": [
+        {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78],
+         "static": True},
+        {"id": "low", "shape": "box", "extents": [0.06, 0.06, 0.06], "position": [0.62, -0.2, 0.83]},
+        {"id": "wall", "shape": "box", "extents": [0.04, 0.6, 0.4], "position": [0.52, -0.2, 1.0]}]}
+    strict = pileplan.plan_scene(str(DOMAIN), scene, robot, goal="(away low)",
+                                 pile_clearance=True, check_reach=True)
+    assert strict.solved
+    assert [s.action for s in strict.steps] == ["lift", "put-away", "lift", "put-away"]
+    assert strict.steps[0].arguments[0] == "wall" and strict.steps[2].arguments[0] == "low"
+    assert strict.steps[2].details["needs_away"] == ["wall"]
+    paper = pileplan.plan_scene(str(DOMAIN), scene, robot, goal="(away low)")
+    assert len(paper.steps) == 2
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.plan_scene(str(DOMAIN), scene, robot, goal="(away low)", min_clearance=-1)
+    assert "min_clearance" in str(e.value)
+
+
+def test_plan_scene_places_the_robot_from_the_scene(robot):
+    # The table at the origin, where the robot stands by default: refused; the scene's
+    # robot_pose, or robot_pose=, places the robot in front of it; collision=False plans as the
+    # paper (no link shapes to place).
+    table = {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04],
+             "position": [0, 0, 0.78], "static": True}
+    can = {"id": "can", "shape": "cylinder", "radius": 0.03, "height": 0.1,
+           "position": [-0.2, 0, 0.85]}
+    inside = {"objects": [table, can]}
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.plan_scene(str(DOMAIN), inside, robot)
+    assert 'overlaps the static object "table"' in str(e.value)
+    placed = dict(inside, robot_pose={"position": [-0.8, 0, 0],
+                                      "orientation": {"w": 1, "x": 0, "y": 0, "z": 0}})
+    assert pileplan.plan_scene(str(DOMAIN), placed, robot).solved
+    assert pileplan.plan_scene(str(DOMAIN), inside, robot, robot_pose=(-0.8, 0, 0, 0)).solved
+    assert pileplan.plan_scene(str(DOMAIN), inside, robot, collision=False).solved
