@@ -35,11 +35,11 @@ struct PilePluginOptions {
   bool prefer_chosen_hands = true;
   // Check plain lifts and pushes for reach and clearance too (check_step). Off by default:
   // in piles whose objects touch side by side, the hand at a target's face comes closer than
-  // the clearance to its neighbours, and the check would leave most steps out (docs/kinematics.md).
+  // the clearance to its neighbours, and the check would leave steps out (docs/safe-plans.md).
   bool check_plain_steps = false;
   // The IK checks keep the clearance from the movable objects too, not only from the static
   // ones (the table) and between the links. Off by default for the same reason: a hand that
-  // secures a thin board touches what the board lies on (docs/kinematics.md, "Clearance").
+  // secures a thin board touches what the board lies on (docs/safe-plans.md, "Clearance").
   bool pile_obstacles = false;
 };
 

@@ -1,6 +1,7 @@
 // How close the robot's links come to each other and to the scene's objects: the clearance that
-// collision-aware IK keeps (docs/kinematics.md, "Clearance"). Distances come from FCL between
-// the links' URDF collision shapes and the objects' primitives. SI units, robot base frame.
+// collision-aware IK keeps (docs/kinematics.md, "Link shapes and clearance"). Distances come
+// from FCL between the links' URDF collision shapes and the objects' primitives. SI units,
+// robot base frame.
 #pragma once
 
 #include <Eigen/Geometry>
