@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "pileplan/error.h"
+#include "pileplan/grounding/scene_frames.h"
 
 namespace pileplan::grounding {
 
@@ -139,9 +140,7 @@ std::vector<ClearanceObstacle> PilePlugin::obstacles(const Object* acted_on, Han
   for (const auto& o : scene_.objects) {
     if (gone.count(lower(o.id)) || (!o.is_static && !options_.pile_obstacles)) continue;
     ClearanceObstacle c;
-    c.object = o;
-    c.object.position = to_base * o.position;
-    c.object.orientation = Eigen::Quaterniond(to_base.linear()) * o.orientation;
+    c.object = in_frame(o, to_base);
     if (&o == acted_on) c.touching_links = acting_links;
     if (&o == secured)
       c.touching_links.insert(c.touching_links.end(), other_links.begin(), other_links.end());

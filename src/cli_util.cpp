@@ -7,6 +7,7 @@
 
 #include "pileplan/error.h"
 #include "pileplan/grounding/safe_manipulation.h"
+#include "pileplan/grounding/scene_frames.h"
 
 namespace pileplan::cli {
 
@@ -152,9 +153,7 @@ LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene) {
   r.ik.avoid_collisions = !o.no_collision;
   r.ik.min_clearance = o.min_clearance;
   if (scene && scene->robot_pose && !(o.pose_option && o.pose_option->count() > 0)) {
-    r.base = Eigen::Isometry3d::Identity();
-    r.base.translation() = scene->robot_pose->position;
-    r.base.linear() = scene->robot_pose->orientation.normalized().toRotationMatrix();
+    r.base = grounding::to_isometry(*scene->robot_pose);
   }
   return r;
 }

@@ -15,6 +15,7 @@
 #include "pileplan/grounding/bimanual_ik.h"
 #include "pileplan/grounding/safe_manipulation.h"
 #include "pileplan/grounding/scene.h"
+#include "pileplan/grounding/scene_frames.h"
 
 namespace pileplan::cli {
 
@@ -183,11 +184,8 @@ void register_ik(CLI::App& app, CommandTable& table) {
           robot_pose(o->robot_pose[0], o->robot_pose[1], o->robot_pose[2], o->robot_pose[3])
               .inverse();
       std::vector<ClearanceObstacle> obstacles;
-      for (Object ob : load_scene(o->scene).objects) {
-        ob.position = to_base * ob.position;
-        ob.orientation = Eigen::Quaterniond(to_base.linear()) * ob.orientation;
-        obstacles.push_back({ob, {}});
-      }
+      for (const Object& ob : load_scene(o->scene).objects)
+        obstacles.push_back({in_frame(ob, to_base), {}});
       solver.set_obstacles(std::move(obstacles));
     }
     const IkResult r = solver.solve(left, right);

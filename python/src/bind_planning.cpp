@@ -10,6 +10,7 @@
 #include "pileplan/error.h"
 #include "pileplan/grounding/safe_manipulation.h"
 #include "pileplan/grounding/scene.h"
+#include "pileplan/grounding/scene_frames.h"
 #include "pileplan/grounding/scene_planning.h"
 #include "pileplan/grounding/support_deadlocks.h"
 #include "pileplan/planner/instantiate.h"
@@ -185,9 +186,7 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
     const auto& p = *q.robot_pose;
     so.base_in_world = grounding::robot_pose(p[0], p[1], p[2], p[3]);
   } else if (scene.robot_pose) {
-    so.base_in_world = Eigen::Isometry3d::Identity();
-    so.base_in_world.translation() = scene.robot_pose->position;
-    so.base_in_world.linear() = scene.robot_pose->orientation.normalized().toRotationMatrix();
+    so.base_in_world = grounding::to_isometry(*scene.robot_pose);
   }
   so.goal = q.goal;
   so.clear = q.clear;
