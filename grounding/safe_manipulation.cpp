@@ -73,12 +73,27 @@ double reach_to_surface(const Object& o, const Eigen::Vector3d& d) {
   return 0;
 }
 
+// A box is secured flat against its face that faces the robot most: the palm parallel to the
+// face, so that the whole hand keeps the standoff from it and from what is flush with it (a
+// palm square to the line from the robot stands askew to the face, one edge closer).
+Eigen::Vector3d secure_direction(const Object& o, const Eigen::Vector3d& d) {
+  if (o.shape != ShapeType::kBox) return d;  // round: the surface is square to d already
+  const Eigen::Matrix3d R = o.orientation.toRotationMatrix();
+  const Eigen::Vector3d local = R.transpose() * (-d);
+  int i = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(local[k]) > std::abs(local[i])) i = k;
+  Eigen::Vector3d n = R.col(i) * (local[i] < 0 ? -1.0 : 1.0);  // out of the face, to the robot
+  n.z() = 0;
+  return n.norm() > 1e-6 ? Eigen::Vector3d(-n.normalized()) : d;
+}
+
 }  // namespace
 
 HandTarget secure_pose(const Object& secured, const Eigen::Isometry3d& base_in_world,
                        const ManipulationParams& params) {
   params.validate();
-  const Eigen::Vector3d d = away_from_robot(secured, base_in_world);
+  const Eigen::Vector3d d = secure_direction(secured, away_from_robot(secured, base_in_world));
   const auto [bottom, top] = vertical_extent(secured);
   HandTarget t;
   t.approach = d;  // palm towards the object

@@ -179,9 +179,9 @@
     <origin xyz="0 0 0" rpy="1.570796326794897 0 0"/>
   </joint>
   <link name="hand_l_base">
-    <!-- hand: wrist to the tool centre point, 130 mm (Simox TCP); palm 0.10 m wide and 0.05 m thick estimated, the palm's normal along -x (the approach axis of the IK config) -->
+    <!-- hand: wrist to the tool centre point, 130 mm (Simox TCP); palm 0.10 m wide and 0.05 m thick estimated, the palm's normal along -x (the approach axis of the IK config), its face through the TCP and the hand behind it (x from 0 to 0.05), so that a palm laid on a face at the TCP does not reach into what lies beside or below that face -->
     <collision>
-      <origin xyz="0 0 0.075" rpy="0 0 0"/>
+      <origin xyz="0.025 0 0.075" rpy="0 0 0"/>
       <geometry><box size="0.05 0.10 0.11"/></geometry>
     </collision>
   </link>
@@ -291,9 +291,9 @@
     <origin xyz="0 0 0" rpy="1.570796326794897 0 0"/>
   </joint>
   <link name="hand_r_base">
-    <!-- hand: wrist to the tool centre point, 130 mm (Simox TCP); palm 0.10 m wide and 0.05 m thick estimated, the palm's normal along -x (the approach axis of the IK config) -->
+    <!-- hand: wrist to the tool centre point, 130 mm (Simox TCP); palm 0.10 m wide and 0.05 m thick estimated, the palm's normal along -x (the approach axis of the IK config), its face through the TCP and the hand behind it (x from 0 to 0.05), so that a palm laid on a face at the TCP does not reach into what lies beside or below that face -->
     <collision>
-      <origin xyz="0 0 0.075" rpy="0 0 0"/>
+      <origin xyz="0.025 0 0.075" rpy="0 0 0"/>
       <geometry><box size="0.05 0.10 0.11"/></geometry>
     </collision>
   </link>

@@ -49,7 +49,9 @@ struct HandTarget {
 };
 
 // The securing hand against the side of `secured` that faces the robot, palm towards it, at
-// `secure_height` between its bottom and top.
+// `secure_height` between its bottom and top. A box's palm lies flat on the face that faces the
+// robot most (the approach is that face's inward normal, made horizontal); a cylinder's or a
+// sphere's points at the object from the robot.
 HandTarget secure_pose(const Object& secured, const Eigen::Isometry3d& base_in_world,
                        const ManipulationParams& params = {});
 // Where the acting hand executes the action: on top of the object (from above) or against the
