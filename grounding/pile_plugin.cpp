@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -14,9 +15,10 @@ namespace pileplan::grounding {
 
 namespace {
 // The second look, among the movable objects, after a solution around the fixed ones exists:
-// a few restarts, since that solution already shows the step can be done once they are gone.
+// it starts from that solution (a move of the elbow or the hip is usually enough) and tries a
+// few random starts, since the step can be done anyway once the objects in the way are gone.
 IkOptions quick_options(IkOptions o) {
-  o.max_restarts = std::min(o.max_restarts, 10);
+  o.max_restarts = std::min(o.max_restarts, 3);
   return o;
 }
 std::string lower(std::string s) {
@@ -182,11 +184,17 @@ std::vector<IkResult> PilePlugin::solve_around(
     const std::vector<std::pair<IkTarget, IkTarget>>& targets,
     const std::vector<ClearanceObstacle>& obstacles, const std::set<std::string>& keep,
     std::vector<std::string>& blockers) {
-  auto solve_all = [&](BimanualIkSolver& solver) {
+  // Each pose after the first starts where the one before ended: the hand moves on from the
+  // pre-pose along its approach. `seeds` (when given) start each pose instead, and every pose
+  // is solved even after one fails.
+  auto solve_all = [&](BimanualIkSolver& solver, const std::vector<IkResult>* seeds) {
     std::vector<IkResult> results;
     for (const auto& [l, r] : targets) {
-      results.push_back(solver.solve(l, r));
-      if (!results.back().feasible) break;
+      const std::size_t i = results.size();
+      results.push_back(seeds   ? solver.solve(l, r, (*seeds)[i].joint_values)
+                        : i > 0 ? solver.solve(l, r, results[i - 1].joint_values)
+                                : solver.solve(l, r));
+      if (!results.back().feasible && !seeds) break;
     }
     return results;
   };
@@ -194,32 +202,58 @@ std::vector<IkResult> PilePlugin::solve_around(
     return rs.size() == targets.size() &&
            std::all_of(rs.begin(), rs.end(), [](const IkResult& r) { return r.feasible; });
   };
+  // The movable objects that results reaching every pose come too close to; none when they
+  // miss a pose or come too close to a link or to something that stays.
+  const RobotClearance& clearance = *solver_->clearance();
+  auto in_way_of = [&](const std::vector<IkResult>& rs) -> std::optional<std::set<std::string>> {
+    if (rs.size() != targets.size()) return std::nullopt;
+    std::set<std::string> ids;
+    for (const IkResult& r : rs) {
+      if (!hands_reached(r, solver_->options())) return std::nullopt;
+      for (const auto& n : clearance.near(r.joint_values, solver_->options().min_clearance)) {
+        if (!n.pair.b_is_obstacle || keep.count(n.pair.b)) return std::nullopt;
+        ids.insert(n.pair.b);
+      }
+    }
+    for (const auto& c : obstacles)
+      if (c.object.is_static && ids.count(c.object.id)) return std::nullopt;
+    return ids;
+  };
   // What can never move (static objects, the objects the step acts on and secures) first:
   // without a solution there, the step is out of reach whatever is put away.
   std::vector<ClearanceObstacle> fixed;
   for (const auto& c : obstacles)
     if (c.object.is_static || keep.count(c.object.id)) fixed.push_back(c);
   solver_->set_obstacles(fixed);
-  std::vector<IkResult> around_fixed = solve_all(*solver_);
+  std::vector<IkResult> around_fixed = solve_all(*solver_, nullptr);
   if (!all_feasible(around_fixed) || fixed.size() == obstacles.size()) return around_fixed;
   // That solution among the movable objects too: usually clear, and then it is the answer.
   solver_->set_obstacles(obstacles);
-  std::set<std::string> in_way;
-  for (const IkResult& r : around_fixed)
-    for (const auto& n :
-         solver_->clearance()->near(r.joint_values, solver_->options().min_clearance))
-      if (n.pair.b_is_obstacle && !keep.count(n.pair.b)) in_way.insert(n.pair.b);
+  const std::set<std::string> in_way = in_way_of(around_fixed).value_or(std::set<std::string>{});
   if (in_way.empty()) {
-    for (IkResult& r : around_fixed) r.clearance = solver_->clearance()->closest(r.joint_values);
+    for (IkResult& r : around_fixed) r.clearance = clearance.closest(r.joint_values);
     return around_fixed;
   }
-  // Another way around them, with a few restarts; else they are in the way, and the solution
-  // around the fixed objects holds once they are put away.
+  // Another way around them, from that solution and a few restarts. Else the objects in the
+  // way of the closest miss (the fewest) or of the solution around the fixed ones must be put
+  // away first; that solution holds once they are.
   quick_->set_obstacles(obstacles);
-  std::vector<IkResult> around_all = solve_all(*quick_);
+  std::vector<IkResult> around_all = solve_all(*quick_, &around_fixed);
   if (all_feasible(around_all)) return around_all;
-  blockers.assign(in_way.begin(), in_way.end());
-  return around_fixed;
+  const auto fewer = in_way_of(around_all);
+  std::vector<IkResult>& chosen =
+      fewer && fewer->size() < in_way.size() ? around_all : around_fixed;
+  const std::set<std::string>& away = &chosen == &around_all ? *fewer : in_way;
+  blockers.assign(away.begin(), away.end());
+  std::vector<ClearanceObstacle> staying;
+  for (const auto& c : obstacles)
+    if (!away.count(c.object.id)) staying.push_back(c);
+  solver_->set_obstacles(std::move(staying));
+  for (IkResult& r : chosen) {
+    r.feasible = true;  // once the objects in the way are gone
+    r.clearance = clearance.closest(r.joint_values);
+  }
+  return chosen;
 }
 
 const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach approach, Hand acting) {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "json_util.h"
+#include "pileplan/planner/deferred_checks.h"
 #include "pileplan/planner/ground_validate.h"
 #include "pileplan/planner/plugin_task.h"
 
@@ -94,13 +95,63 @@ SceneTask build_scene_task(const planner::Domain& domain, const Scene& scene,
   planner::CachingPlugin plugin(cached ? static_cast<planner::GroundingPlugin&>(*cached) : pile);
   SceneTask st;
   st.goal = o.clear ? clear_goal(scene) : o.goal;
-  planner::PluginTask pt = planner::build_plugin_task(
-      domain, plugin, st.goal, "--goal", o.extra_problem_text, o.extra_problem_file, o.limits);
+  auto build = [&](planner::GroundingPlugin& p) {
+    return planner::build_plugin_task(domain, p, st.goal, "--goal", o.extra_problem_text,
+                                      o.extra_problem_file, o.limits);
+  };
+  planner::PluginTask pt;
+  if (o.defer_checks) {
+    // The rest of a plan being executed is checked first: when it still holds, it stays.
+    planner::CandidatePlan candidate;
+    if (!o.candidate_plan.empty())
+      candidate = [&](const planner::PluginTask& t) -> std::optional<std::vector<std::size_t>> {
+        std::vector<std::size_t> ops;
+        if (!map_scene_plan_steps(t.task, t.expansion, o.candidate_plan, ops)) return std::nullopt;
+        return ops;
+      };
+    planner::DeferredTask d =
+        planner::build_with_deferred_checks(build, plugin, o.search, candidate);
+    pt = std::move(d.task);
+    st.searches = d.searches;
+    st.checked_steps = d.checked;
+    st.unchecked_steps = d.unchecked;
+  } else {
+    pt = build(plugin);
+    st.checked_steps = plugin.queries();
+  }
   st.task = std::move(pt.task);
   st.expansion = std::move(pt.expansion);
   st.uncertain_facts = pt.uncertain.size();
   st.ik_solves = pile.ik_solves();
   return st;
+}
+
+namespace {
+
+// A plan step and the ground operator that is the same step in another task.
+std::string step_key(const std::string& ipc, bool safe, const std::string& securing,
+                     const std::string& secured) {
+  return safe ? ipc + " secured by " + securing + " " + secured : ipc;
+}
+
+}  // namespace
+
+bool map_scene_plan_steps(const planner::GroundTask& task, const planner::SafeExpansion& expansion,
+                          const std::vector<ScenePlanStep>& steps, std::vector<std::size_t>& ops) {
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < task.operators.size(); ++i) {
+    const auto& op = task.operators[i];
+    const planner::SafeVariant* v = expansion.find(i);
+    index.emplace(
+        step_key(op.ipc_string(), v != nullptr, v ? v->securing_hand : "", v ? v->secured : ""), i);
+  }
+  ops.clear();
+  for (const auto& s : steps) {
+    const auto it = index.find(step_key(s.ipc(), s.safe, s.securing_hand, s.secured));
+    if (it == index.end()) return false;
+    ops.push_back(it->second);
+  }
+  return true;
 }
 
 std::string ScenePlanStep::ipc() const {

@@ -3,6 +3,7 @@ add_library(pileplan_planner
   error.cpp
   task.cpp
   safe_variants.cpp
+  deferred_checks.cpp
   plugin_task.cpp
   ground_validate.cpp
   planner.cpp
@@ -12,6 +13,7 @@ add_library(pileplan_planner
   search/search_task.cpp
   search/successor_generator.cpp
   search/relaxation_heuristic.cpp
+  search/unreachable_goals.cpp
   search/ff_heuristic.cpp
   search/lmcut_heuristic.cpp
   search/blind_heuristic.cpp

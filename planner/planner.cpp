@@ -11,6 +11,7 @@
 #include "search/eager_search.h"
 #include "search/heuristic.h"
 #include "search/lazy_search.h"
+#include "search/unreachable_goals.h"
 
 namespace pileplan::planner {
 
@@ -107,6 +108,15 @@ PlanResult plan(const GroundTask& task, const SearchOptions& options) {
     result.status = PlanStatus::kMemoryLimit;
   }
   return result;
+}
+
+std::vector<std::string> relaxed_unreachable_goals(const GroundTask& task) {
+  std::vector<std::string> out;
+  for (const Literal& l : search::relaxed_unreachable_goals(task)) {
+    const std::string& f = task.fact_names[l.fact];
+    out.push_back(l.value ? f : "(not " + f + ")");
+  }
+  return out;
 }
 
 }  // namespace pileplan::planner

@@ -131,15 +131,18 @@ void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot, CLI::Opt
       ->check(CLI::IsMember({"full", "yaw"}))
       ->capture_default_str();
   need(sub->add_flag("--no-collision", o.no_collision,
-                     "safe-step IK checks reach only, as in the paper (no clearance)"));
+                     "the paper's check: IK for reach only (no clearance), plain steps unchecked"));
   need(sub->add_option("--min-clearance", o.min_clearance,
                        "metres the arms keep from each other and from the scene's objects")
            ->check(CLI::NonNegativeNumber)
            ->capture_default_str());
-  need(sub->add_flag("--pile-clearance", o.pile_clearance,
-                     "keep the clearance from the pile's objects too, not only from the table"));
-  need(sub->add_flag("--check-reach", o.check_reach,
-                     "check plain lifts and pushes by IK too (pre-pose and target pose)"));
+  need(sub->add_flag("--pile-clearance,!--no-pile-clearance", o.pile_clearance,
+                     "keep the clearance from the pile's objects too, not only from the table "
+                     "(default)"));
+  need(sub->add_flag("--check-reach,!--no-reach-check", o.check_reach,
+                     "check plain lifts and pushes by IK too, pre-pose and target pose (default)"));
+  need(sub->add_flag("--check-every-step", o.check_every_step,
+                     "check every step while the task is built, not only those a plan uses"));
 }
 
 LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene) {
@@ -148,10 +151,16 @@ LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene) {
       grounding::BimanualConfig::from_json_file(
           o.config.empty() ? grounding::BimanualConfig::default_path_for(o.robot) : o.config),
       {},
-      grounding::robot_pose(o.pose[0], o.pose[1], o.pose[2], o.pose[3])};
+      grounding::robot_pose(o.pose[0], o.pose[1], o.pose[2], o.pose[3]),
+      true,
+      true,
+      true};
   r.ik.hip = grounding::hip_mode_from_string(o.hip);
   r.ik.avoid_collisions = !o.no_collision;
   r.ik.min_clearance = o.min_clearance;
+  r.pile_obstacles = o.pile_clearance && !o.no_collision;
+  r.check_plain_steps = o.check_reach && !o.no_collision;
+  r.defer_checks = !o.check_every_step;
   if (scene && scene->robot_pose && !(o.pose_option && o.pose_option->count() > 0)) {
     r.base = grounding::to_isometry(*scene->robot_pose);
   }

@@ -27,8 +27,9 @@ struct RobotOptions {
   std::vector<double> pose{0, 0, 0, 0};  // x y z yaw
   bool no_collision = false;             // reach only, the paper's check
   double min_clearance = 0.01;           // m
-  bool pile_clearance = false;           // keep the clearance from the movable objects too
-  bool check_reach = false;              // check plain lifts and pushes by IK too
+  bool pile_clearance = true;            // keep the clearance from the movable objects too
+  bool check_reach = true;               // check plain lifts and pushes by IK too
+  bool check_every_step = false;         // check every step while the task is built
   CLI::Option* pose_option = nullptr;    // --robot-pose, to tell whether it was given
 };
 // Registers --robot (when `with_robot`), --config, --robot-pose and --hip; all but --hip need
@@ -41,6 +42,8 @@ struct LoadedRobot {
   grounding::BimanualConfig config;
   grounding::IkOptions ik;
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  // in the scene's world frame
+  // The pile plugin's checks as the options ask (--no-collision: none of them, as the paper).
+  bool pile_obstacles = true, check_plain_steps = true, defer_checks = true;
 };
 // Reads the URDF and its config (beside it unless --config); throws pileplan::Error. The base
 // is --robot-pose, else the scene's robot_pose (when `scene` has one), else the origin.

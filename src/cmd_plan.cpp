@@ -115,8 +115,9 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
   grounding::ScenePlanningOptions so;
   so.ik = robot.ik;
   so.base_in_world = robot.base;
-  so.plugin.pile_obstacles = o.robot.pile_clearance;
-  so.plugin.check_plain_steps = o.robot.check_reach;
+  so.plugin.pile_obstacles = robot.pile_obstacles;
+  so.plugin.check_plain_steps = robot.check_plain_steps;
+  so.defer_checks = robot.defer_checks;
   so.goal = o.goal;
   so.clear = o.clear;
   const auto t1 = Clock::now();
@@ -124,6 +125,9 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
   so.extra_problem_file = o.problem;
   if (o.time_limit > 0) so.limits.time_limit_seconds = o.time_limit - seconds_since(start);
   so.limits.memory_limit_bytes = o.memory_limit * std::size_t{1024} * 1024;
+  so.search.search = o.search;
+  if (o.time_limit > 0) so.search.time_limit_seconds = o.time_limit - seconds_since(start);
+  so.search.memory_limit_mb = o.memory_limit;
   grounding::SceneTask st =
       grounding::build_scene_task(domain, scene, graph, robot.model, robot.config, so);
   src.task = std::move(st.task);
@@ -137,6 +141,9 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
   src.stats["safe_variant_candidates"] = src.expansion->candidates;
   src.stats["safe_variants"] = src.expansion->variants.size();
   src.stats["ik_solves"] = st.ik_solves;
+  src.stats["deferred_searches"] = st.searches;
+  src.stats["checked_steps"] = st.checked_steps;
+  src.stats["unchecked_steps"] = st.unchecked_steps;
   for (const auto& [q, why] : src.expansion->rejected) {
     std::string step = "(" + q.action;
     for (const auto& a : q.args) step += " " + a;
@@ -277,10 +284,16 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&, Clock:
       if (stopped_early)
         std::cerr << deadlock_message;
       else if (r.stats.initial_h < 0 && r.stats.expanded == 0)
-        // Complement atoms make the relaxation see negative preconditions that never hold.
+      // Complement atoms make the relaxation see negative preconditions that never hold.
+      {
         std::cerr << "pileplan plan: unsolvable: no relaxed plan exists (the delete relaxation "
                      "reaches no goal from the initial state)\n";
-      else
+        std::string goals;
+        for (const auto& g : planner::relaxed_unreachable_goals(task)) goals += " " + g;
+        if (!goals.empty())
+          std::cerr << "pileplan plan: never reached, even ignoring what steps delete:" << goals
+                    << "\n";
+      } else
         std::cerr << "pileplan plan: the task is unsolvable (search space exhausted)\n";
       if (src.expansion) {
         for (const auto& [q, why] : src.expansion->unreachable) {

@@ -200,8 +200,9 @@ int run_bench(const BenchOptions& o) {
       lo.execution.support = strategies[k].support;
       lo.planning.ik = robot.ik;
       lo.planning.base_in_world = robot.base;
-      lo.planning.plugin.pile_obstacles = o.robot.pile_clearance;
-      lo.planning.plugin.check_plain_steps = o.robot.check_reach;
+      lo.planning.plugin.pile_obstacles = robot.pile_obstacles;
+      lo.planning.plugin.check_plain_steps = robot.check_plain_steps;
+      lo.planning.defer_checks = robot.defer_checks;
       lo.planning.clear = true;
       lo.time_limit_seconds = o.time_limit;
       lo.search.time_limit_seconds = o.search_time_limit;

@@ -133,8 +133,9 @@ int run_loop(const SimRunOptions& o) {
   lo.planning.ik = robot.ik;
   lo.planning.base_in_world = robot.base;
   lo.planning.goal = o.goal;
-  lo.planning.plugin.pile_obstacles = o.robot.pile_clearance;
-  lo.planning.plugin.check_plain_steps = o.robot.check_reach;
+  lo.planning.plugin.pile_obstacles = robot.pile_obstacles;
+  lo.planning.plugin.check_plain_steps = robot.check_plain_steps;
+  lo.planning.defer_checks = robot.defer_checks;
   lo.planning.clear = o.goal.empty();
   lo.search.search = o.search;
   lo.max_replans = o.max_replans;

@@ -232,6 +232,9 @@ class BimanualIkSolver::Impl {
   ClearancePair closest(const Eigen::VectorXd& x) const {
     return clearance_ ? clearance_->closest(x) : ClearancePair{};
   }
+  std::size_t too_close(const Eigen::VectorXd& x) const {
+    return clearance_ ? clearance_->near(x, opt_.min_clearance).size() : 0;
+  }
   bool clear(const Eigen::VectorXd& x) const {
     return !clearance_ || closest(x).distance >= opt_.min_clearance;
   }
@@ -678,7 +681,9 @@ IkResult BimanualIkSolver::Impl::solve(const IkTarget& l, const IkTarget& r,
     const bool ok = reached && clear(x);
     collided = reached && !ok;
     if (collided) collided_at = x;
-    const double c = residual_cost(x) + (reached && !ok ? 1.0 : 0.0);  // clear ones first
+    // Clear answers first; of those that reach but collide, the one with the fewest pairs too
+    // close (what is in the way of a step is then as little as can be seen).
+    const double c = residual_cost(x) + (collided ? 1.0 + static_cast<double>(too_close(x)) : 0.0);
     if (ok || c < best_cost) {
       best_cost = c;
       best.joint_values = x;

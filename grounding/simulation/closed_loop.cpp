@@ -46,31 +46,6 @@ std::string step_name(std::size_t index, const ScenePlanStep& s) {
   return "step " + std::to_string(index + 1) + " " + s.ipc();
 }
 
-// A plan step and the ground operator that is the same step in another task.
-std::string step_key(const std::string& ipc, bool safe, const std::string& securing,
-                     const std::string& secured) {
-  return safe ? ipc + " secured by " + securing + " " + secured : ipc;
-}
-
-// The rest of a plan as operators of `task`; false when a step has no operator there.
-bool map_steps(const SceneTask& task, const std::vector<ScenePlanStep>& steps,
-               std::vector<std::size_t>& ops) {
-  std::map<std::string, std::size_t> index;
-  for (std::size_t i = 0; i < task.task.operators.size(); ++i) {
-    const auto& op = task.task.operators[i];
-    const planner::SafeVariant* v = task.expansion.find(i);
-    index.emplace(
-        step_key(op.ipc_string(), v != nullptr, v ? v->securing_hand : "", v ? v->secured : ""), i);
-  }
-  ops.clear();
-  for (const auto& s : steps) {
-    const auto it = index.find(step_key(s.ipc(), s.safe, s.securing_hand, s.secured));
-    if (it == index.end()) return false;
-    ops.push_back(it->second);
-  }
-  return true;
-}
-
 void count(ClosedLoopResult& r, const StepRecord& rec) {
   if (rec.step.action == "lift") ++r.lifts;
   if (rec.step.safe) ++r.safe_steps;
@@ -185,8 +160,13 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
   // The task from the world as it is now: its objects, graph and state. Most objects stay put
   // from one step to the next, and with them the answers of their safe steps' IK.
   SafeStepCache cache;
-  auto build = [&] {
+  // `rest`: the steps of the plan still to run, which the task's checks take first.
+  auto build = [&](const std::vector<ScenePlanStep>& rest) {
     ScenePlanningOptions po = o.planning;
+    po.candidate_plan = rest;
+    po.search = o.search;
+    po.search.time_limit_seconds =
+        std::min(po.search.time_limit_seconds, std::max(0.0, time_left()));
     po.cache = &cache;
     po.plugin.manipulation = o.execution.manipulation;
     po.extra_problem_text = x.planning_problem();
@@ -231,6 +211,19 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
       r.message = std::string("no plan") +
                   (r.plans ? " after step " + std::to_string(r.steps.size()) : "") + ": " +
                   planner::to_string(p.result.status);
+      // Why, when the relaxation already says so: the goals never reached, and the first
+      // step left out by the reach checks.
+      if (p.result.status == planner::PlanStatus::kUnsolvable) {
+        const auto goals = planner::relaxed_unreachable_goals(t.task);
+        for (std::size_t i = 0; i < goals.size(); ++i)
+          r.message += (i ? " " : "; never reached: ") + goals[i];
+        if (!t.expansion.unreachable.empty()) {
+          const auto& [q, why] = t.expansion.unreachable.front();
+          std::string step = "(" + q.action;
+          for (const auto& a : q.args) step += " " + a;
+          r.message += "; " + step + ") left out: " + why;
+        }
+      }
       return false;
     }
     ++r.plans;
@@ -242,8 +235,9 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
   };
 
   SceneTask task;
+  std::vector<ScenePlanStep> remaining;
   try {
-    task = build();
+    task = build(remaining);
   } catch (const planner::LimitReached& e) {
     r.outcome = LoopOutcome::kTimeLimit;
     r.plan_status = e.status();
@@ -251,7 +245,6 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
     finish(r, x);
     return r;
   }
-  std::vector<ScenePlanStep> remaining;
   if (!goal_holds(task) && !search(task, remaining)) {
     finish(r, x);
     return r;
@@ -313,7 +306,8 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
       ls.replan = "unintended fall: " + ids;
     }
     try {
-      task = build();
+      // A step that upset the plan replans among every step; else the plan's rest goes first.
+      task = build(ls.replan.empty() ? remaining : std::vector<ScenePlanStep>{});
     } catch (const planner::LimitReached& e) {
       r.steps.push_back(ls);
       if (observer) observer(r.steps.back(), x);
@@ -325,7 +319,7 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
     const bool done = goal_holds(task);
     if (!done && ls.replan.empty()) {
       std::vector<std::size_t> ops;
-      if (!map_steps(task, remaining, ops)) {
+      if (!map_scene_plan_steps(task.task, task.expansion, remaining, ops)) {
         ls.replan = "the next steps are not possible in the world";
       } else if (const auto v = planner::validate_ground_plan(task.task, ops); !v.valid) {
         ls.replan = remaining.empty() ? "the plan ended before the goal held"

@@ -182,7 +182,7 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
                memory_limit: Optional[int] = None,
                robot_pose: Optional[Sequence[float]] = None, hip: str = "full",
                collision: bool = True, min_clearance: float = 0.01,
-               pile_clearance: bool = False, check_reach: bool = False,
+               pile_clearance: bool = True, check_reach: bool = True,
                **support: float) -> ScenePlan:
     """A plan for a pile scene with a robot, as ``pileplan plan --scene``.
 
@@ -191,10 +191,11 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
     facts and goals. graph: plan with this support graph instead of analysing the scene.
     Steps that might make an object fall are safe bimanual steps (``step.safe``), each
     checked by bimanual IK. robot_pose: the robot base in the scene (x, y, z, yaw); by default
-    the scene's robot_pose, else the origin. collision=False: IK checks reach only, as in the
-    paper; min_clearance [m] between the links and from the table; pile_clearance: from the
-    pile's objects too; check_reach: plain lifts and pushes checked by IK as well (the CLI's
-    --no-collision, --min-clearance, --pile-clearance, --check-reach).
+    the scene's robot_pose, else the origin. min_clearance [m] between the links and from the
+    scene's objects; pile_clearance=False: from the table only; check_reach=False: plain lifts
+    and pushes not checked by IK; collision=False: the paper's check, IK for reach only and
+    plain steps unchecked (the CLI's --min-clearance, --no-pile-clearance, --no-reach-check,
+    --no-collision). Steps are checked when a plan uses them (docs/safe-plans.md).
     memory_limit [MB]: by default half of the machine's memory (as the CLI), 0 for none.
     support: the keyword arguments of :func:`support_graph`.
     """

@@ -151,8 +151,8 @@ struct SceneRequest {
   std::string hip = "full";
   bool collision = true;
   double min_clearance = 0.01;
-  bool pile_clearance = false;
-  bool check_reach = false;
+  bool pile_clearance = true;
+  bool check_reach = true;
 };
 
 PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, const PyRobot& robot) {
@@ -180,8 +180,10 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
   so.ik.hip = grounding::hip_mode_from_string(q.hip);
   so.ik.avoid_collisions = q.collision;
   so.ik.min_clearance = q.min_clearance;
-  so.plugin.pile_obstacles = q.pile_clearance;
-  so.plugin.check_plain_steps = q.check_reach;
+  // collision=False: the paper's check, none of the clearance and reach checks.
+  so.plugin.pile_obstacles = q.collision && q.pile_clearance;
+  so.plugin.check_plain_steps = q.collision && q.check_reach;
+  so.search = q.search;
   if (q.robot_pose) {
     const auto& p = *q.robot_pose;
     so.base_in_world = grounding::robot_pose(p[0], p[1], p[2], p[3]);
@@ -196,6 +198,8 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
     so.extra_problem_file = psource;
   }
   so.limits.time_limit_seconds = q.search.time_limit_seconds - since(start);
+  so.search.time_limit_seconds = so.limits.time_limit_seconds;
+  so.search.memory_limit_mb = q.memory_limit_mb;
   so.limits.memory_limit_bytes = q.memory_limit_mb * std::size_t{1024} * 1024;
   const auto t1 = Clock::now();
   grounding::SceneTask task;
@@ -211,6 +215,8 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
   stats["uncertain_facts"] = task.uncertain_facts;
   stats["safe_variants"] = task.expansion.variants.size();
   stats["ik_solves"] = task.ik_solves;
+  stats["checked_steps"] = task.checked_steps;
+  stats["unchecked_steps"] = task.unchecked_steps;
   for (const auto& [sq, why] : task.expansion.rejected) {
     std::string step = "(" + sq.action;
     for (const auto& a : sq.args) step += " " + a;

@@ -113,20 +113,23 @@ def test_plan_scene_argument_errors(robot):
 
 def test_plan_scene_clearance_options_as_the_cli(robot):
     # A wall between the robot and a small box: with the pile's clearance and plain steps
-    # checked, the wall goes first (as `plan --pile-clearance --check-reach`).
+    # checked (the default), the wall goes first; collision=False is the paper's check, and so
+    # are pile_clearance=False with check_reach=False here (the wall is not in the table's way).
     scene = {"objects": [
         {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78],
          "static": True},
         {"id": "low", "shape": "box", "extents": [0.06, 0.06, 0.06], "position": [0.62, -0.2, 0.83]},
         {"id": "wall", "shape": "box", "extents": [0.04, 0.6, 0.4], "position": [0.52, -0.2, 1.0]}]}
-    strict = pileplan.plan_scene(str(DOMAIN), scene, robot, goal="(away low)",
-                                 pile_clearance=True, check_reach=True)
+    strict = pileplan.plan_scene(str(DOMAIN), scene, robot, goal="(away low)")
     assert strict.solved
     assert [s.action for s in strict.steps] == ["lift", "put-away", "lift", "put-away"]
     assert strict.steps[0].arguments[0] == "wall" and strict.steps[2].arguments[0] == "low"
     assert strict.steps[2].details["needs_away"] == ["wall"]
-    paper = pileplan.plan_scene(str(DOMAIN), scene, robot, goal="(away low)")
+    paper = pileplan.plan_scene(str(DOMAIN), scene, robot, goal="(away low)", collision=False)
     assert len(paper.steps) == 2
+    loose = pileplan.plan_scene(str(DOMAIN), scene, robot, goal="(away low)",
+                                pile_clearance=False, check_reach=False)
+    assert len(loose.steps) == 2
     with pytest.raises(pileplan.Error) as e:
         pileplan.plan_scene(str(DOMAIN), scene, robot, goal="(away low)", min_clearance=-1)
     assert "min_clearance" in str(e.value)

@@ -145,36 +145,70 @@ TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {
   EXPECT_NE(bad.err.find("--goal:1:"), std::string::npos) << bad.err;
 }
 
-// Fig. 4: with the pile's objects as obstacles, the only secure pose of A (its face flush with
-// C's) brings the securing hand into C: the safe variants need C away first, which cannot be
-// (C rests on A's partner), and the message says so. Without --pile-clearance (the default)
-// the table and the links alone are checked.
+// Fig. 4 with a post fixed to the table in front of A: A's only secure pose (palm 2 cm off its
+// front face) is inside the post, which can never be put away, so every safe variant securing
+// A is rejected naming the post, and B (which may hold A) cannot be lifted: no plan. The
+// paper's reach-only check (--no-collision) plans through the post.
 TEST(SafePlanCli, ASecurePoseThroughANeighbourIsRejectedWithTheReason) {
   const std::string base = "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
-                           source_path("examples/scenes/fig4_partial_supporters.json") +
-                           " --robot " + source_path("examples/robots/armar3_upper_body.urdf") +
-                           " --clear";
-  const auto strict = pileplan::test::run_cli(base + " --pile-clearance", "safe_cli_pile");
+                           source_path("tests/data/scenes/fig4_post_in_front.json") + " --robot " +
+                           source_path("examples/robots/armar3_upper_body.urdf") + " --clear";
+  const auto strict = pileplan::test::run_cli(base, "safe_cli_post");
   EXPECT_EQ(strict.exit_code, 10) << strict.err;
-  EXPECT_NE(strict.err.find("hand securing a needs (away c): the hands pass where C now is"),
+  EXPECT_NE(strict.err.find("with the left hand securing a rejected: no collision-free bimanual "
+                            "IK solution: right hand at the pre-pose of lift B, left hand "
+                            "securing A (closest: hand_l_base and post"),
             std::string::npos)
       << strict.err;
-  const auto plain = pileplan::test::run_cli(base, "safe_cli_table");
-  EXPECT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_NE(strict.err.find("never reached, even ignoring what steps delete:"), std::string::npos)
+      << strict.err;
+  const auto paper = pileplan::test::run_cli(base + " --no-collision", "safe_cli_post_paper");
+  EXPECT_EQ(paper.exit_code, 0) << paper.err;
+  // Without the post, the hand secures A in front of C (flush with A's face, 2 cm off).
+  const auto fig4 = pileplan::test::run_cli(
+      "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
+          source_path("examples/scenes/fig4_partial_supporters.json") + " --robot " +
+          source_path("examples/robots/armar3_upper_body.urdf") + " --clear",
+      "safe_cli_fig4");
+  EXPECT_EQ(fig4.exit_code, 0) << fig4.err;
 }
 
-// --check-reach: plain lifts are checked too; a stack's lower boxes are reachable once what
-// they hold up is gone, so the stack is still cleared, and the steps carry their clearance.
+// Plain lifts are checked too (the default; --check-reach says so): a stack's lower boxes are
+// reachable once what they hold up is gone, so the stack is still cleared, with the steps a
+// plan uses checked and the others not (deferred checks), or with every step checked.
 TEST(SafePlanCli, CheckReachKeepsTheStackClearable) {
   const auto r =
       pileplan::test::run_cli("plan --domain " + source_path("domains/pile.pddl") + " --scene " +
                                   source_path("examples/scenes/fig3a_stack.json") + " --robot " +
                                   source_path("examples/robots/armar3_upper_body.urdf") +
-                                  " --clear --check-reach --pile-clearance --format json",
+                                  " --clear --check-reach --pile-clearance --format json" +
+                                  " --stats " + ::testing::TempDir() + "reach_stats.json",
                               "safe_cli_reach");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["steps"].size(), 6u);
+  ASSERT_EQ(j["steps"].size(), 6u);
+  for (const auto& s : j["steps"])
+    if (s["action"] == "lift") {
+      EXPECT_TRUE(s["details"].contains("clearance")) << s;
+    }
+  const auto stats =
+      nlohmann::json::parse(std::ifstream(::testing::TempDir() + "reach_stats.json"));
+  const auto checked = stats["time"]["checked_steps"].get<int>();
+  EXPECT_GE(checked, 3);  // at least the plan's three lifts
+  EXPECT_GT(stats["time"]["unchecked_steps"].get<int>(), 0);
+  const auto every =
+      pileplan::test::run_cli("plan --domain " + source_path("domains/pile.pddl") + " --scene " +
+                                  source_path("examples/scenes/fig3a_stack.json") + " --robot " +
+                                  source_path("examples/robots/armar3_upper_body.urdf") +
+                                  " --clear --check-every-step --format json --stats " +
+                                  ::testing::TempDir() + "reach_stats_all.json",
+                              "safe_cli_reach_all");
+  ASSERT_EQ(every.exit_code, 0) << every.err;
+  EXPECT_EQ(nlohmann::json::parse(every.out)["steps"].size(), 6u);
+  const auto all =
+      nlohmann::json::parse(std::ifstream(::testing::TempDir() + "reach_stats_all.json"));
+  EXPECT_EQ(all["time"]["unchecked_steps"].get<int>(), 0);
+  EXPECT_GT(all["time"]["checked_steps"].get<int>(), checked);
 }
 
 // A wall between the robot and a small box: the arm can reach the box only once the wall is
@@ -189,7 +223,7 @@ TEST(SafePlanCli, WhatIsInTheArmsWayIsPutAwayFirst) {
   const std::string base =
       "plan --domain " + source_path("domains/pile.pddl") + " --scene " + scene + " --robot " +
       source_path("examples/robots/armar3_upper_body.urdf") + " --goal '(away low)' --format json";
-  const auto checked = pileplan::test::run_cli(base + " --pile-clearance --check-reach", "wall1");
+  const auto checked = pileplan::test::run_cli(base, "wall1");
   ASSERT_EQ(checked.exit_code, 0) << checked.err;
   const auto j = nlohmann::json::parse(checked.out);
   ASSERT_EQ(j["steps"].size(), 4u) << checked.out;
@@ -200,7 +234,7 @@ TEST(SafePlanCli, WhatIsInTheArmsWayIsPutAwayFirst) {
   EXPECT_EQ(d["needs_away"], nlohmann::json::array({"wall"}));
   EXPECT_GE(d["clearance"]["pre_pose"]["distance"].get<double>(), 0.01);
   EXPECT_GE(d["clearance"]["target_pose"]["distance"].get<double>(), 0.01);
-  const auto paper = pileplan::test::run_cli(base, "wall2");
+  const auto paper = pileplan::test::run_cli(base + " --no-collision", "wall2");
   ASSERT_EQ(paper.exit_code, 0) << paper.err;
   EXPECT_EQ(nlohmann::json::parse(paper.out)["steps"].size(), 2u) << paper.out;
 }
@@ -270,8 +304,8 @@ TEST(SafePlanCli, AProblemFileAddsObjectsFactsAndGoals) {
                           "  (:init (pushed cup))\n  (:goal (and (away sugar) (pushed cup))))\n";
   const std::string base = "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
                            source_path("examples/scenes/fig1_coffee_filters.json") + " --robot " +
-                           source_path("examples/robots/armar3_upper_body.urdf") + " --problem " +
-                           extra;
+                           source_path("examples/robots/armar3_upper_body.urdf") +
+                           " --no-collision --problem " + extra;
   const auto r = pileplan::test::run_cli(base + " --goal '(away cup)' --format json", "extra1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::set<std::string> away;

@@ -108,9 +108,15 @@ TEST(ClosedLoop, NoFallReplansFromTheCorrectedGraph) {
   EXPECT_EQ(r.unintended_falls, 0);
 }
 
+// The executor's reach check, the plan's own checks off (with them, there is no plan).
 TEST(ClosedLoop, ARobotThatCannotReachStopsAtTheFirstStep) {
   ClosedLoopOptions o = clear_options();
   o.planning.base_in_world = robot_pose(-3, 0, 0, 0);
+  const ClosedLoopResult planned = run(example("fig3a_stack"), o);
+  EXPECT_EQ(planned.outcome, LoopOutcome::kNoPlan);
+  EXPECT_NE(planned.message.find("never reached: (away box_a)"), std::string::npos)
+      << planned.message;
+  o.planning.plugin.check_plain_steps = false;
   const ClosedLoopResult r = run(example("fig3a_stack"), o);
   EXPECT_EQ(r.outcome, LoopOutcome::kUnreachable);
   EXPECT_TRUE(r.steps.empty());
@@ -130,15 +136,23 @@ TEST(ClosedLoop, SameSceneSameReport) {
 namespace pileplan::grounding {
 namespace {
 
-// A box far to the robot's right: the plan lifts it with the left hand, which cannot reach it;
-// the right hand can, and the loop takes it with that one instead of giving up.
+// A box far to the robot's right: unchecked, the plan lifts it with the left hand, which cannot
+// reach it; the right hand can, and the loop takes it with that one instead of giving up. With
+// the plan's reach checks, the plan says right from the start.
 TEST(ClosedLoop, WhatThePlannedHandCannotReachTheOtherHandLifts) {
   const Scene s = parse_scene(R"({"objects": [
     {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
     {"id": "box", "shape": "box", "extents": [0.06, 0.06, 0.08], "position": [0.55, -0.55, 0.84]}
   ]})",
                               "far_right");
-  const ClosedLoopResult r = run(s, clear_options());
+  const ClosedLoopResult checked = run(s, clear_options());
+  ASSERT_FALSE(checked.steps.empty()) << checked.message;
+  EXPECT_TRUE(checked.cleared);
+  EXPECT_EQ(checked.steps.front().record.step.ipc(), "(lift box table right)");
+  EXPECT_EQ(checked.plans, 1);
+  ClosedLoopOptions o = clear_options();
+  o.planning.plugin.check_plain_steps = false;
+  const ClosedLoopResult r = run(s, o);
   ASSERT_FALSE(r.steps.empty()) << r.message;
   EXPECT_EQ(r.outcome, LoopOutcome::kGoalReached) << r.message;
   EXPECT_TRUE(r.cleared);

@@ -127,10 +127,19 @@ TEST(SimCli, UnknownObjectInAPlanStepIsBadInput) {
   EXPECT_FALSE(std::ifstream(out).good());  // nothing written
 }
 
+// A robot 3 m from the pile: the plan's reach checks find nothing reachable (no plan, exit 10,
+// naming the goals and a step left out); with them off, the executor's reach check stops the
+// run at its first step (exit 6).
 TEST(SimCli, ARobotThatCannotReachIsAClearError) {
-  const auto r = run_cli(
-      "sim run --scene " + scene("fig3a_stack") + kRobot + kDomain + " --robot-pose \"-3 0 0 0\"",
-      "sim_unreachable");
+  const std::string base =
+      "sim run --scene " + scene("fig3a_stack") + kRobot + kDomain + " --robot-pose \"-3 0 0 0\"";
+  const auto planned = run_cli(base, "sim_unreachable_plan");
+  EXPECT_EQ(planned.exit_code, 10);
+  EXPECT_NE(planned.err.find("never reached: (away box_a) (away box_b) (away box_c)"),
+            std::string::npos)
+      << planned.err;
+  EXPECT_NE(planned.err.find("left out: no IK solution"), std::string::npos) << planned.err;
+  const auto r = run_cli(base + " --no-reach-check", "sim_unreachable");
   EXPECT_EQ(r.exit_code, 6);
   EXPECT_NE(r.err.find("step 1 (lift box_c"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("no IK solution"), std::string::npos) << r.err;

@@ -33,14 +33,13 @@ struct PilePluginOptions {
   // ChooseHands: the hand on the target's side acts; the mirrored assignment is used only when
   // that one is infeasible.
   bool prefer_chosen_hands = true;
-  // Check plain lifts and pushes for reach and clearance too (check_step). Off by default:
-  // in piles whose objects touch side by side, the hand at a target's face comes closer than
-  // the clearance to its neighbours, and the check would leave steps out (docs/safe-plans.md).
-  bool check_plain_steps = false;
+  // Check plain lifts and pushes for reach and clearance too (check_step), at the pre-pose
+  // and the target pose, the other hand at rest.
+  bool check_plain_steps = true;
   // The IK checks keep the clearance from the movable objects too, not only from the static
-  // ones (the table) and between the links. Off by default for the same reason: a hand that
-  // secures a thin board touches what the board lies on (docs/safe-plans.md, "Clearance").
-  bool pile_obstacles = false;
+  // ones (the table) and between the links; an object in the way becomes a condition of the
+  // step: (away X) first (docs/safe-plans.md, "Clearance").
+  bool pile_obstacles = true;
 };
 
 class PilePlugin : public planner::GroundingPlugin {

@@ -32,6 +32,19 @@ struct SafeStepCache {
   std::size_t hits = 0;
 };
 
+// One step of a scene plan. Names are the plan's (lower-case scene ids, hand names).
+struct ScenePlanStep {
+  std::string action;
+  std::vector<std::string> arguments;
+  bool safe = false;  // a safe bimanual step (a branch point of Algorithm 1)
+  // Safe steps only (empty otherwise): the hands, and the uncertain edge secured against:
+  // `supporter` may support `secured`, which the securing hand holds while the acting hand acts.
+  std::string acting_hand, securing_hand, supporter, secured;
+  std::string details;  // safe steps: the plugin's annotation (JSON: poses, IK); else empty
+
+  std::string ipc() const;  // "(lift filters container right)"
+};
+
 struct ScenePlanningOptions {
   IkOptions ik;  // of the safe steps' feasibility checks
   Eigen::Isometry3d base_in_world = Eigen::Isometry3d::Identity();
@@ -45,6 +58,14 @@ struct ScenePlanningOptions {
   planner::InstantiateLimits limits;
   PilePluginOptions plugin;
   SafeStepCache* cache = nullptr;  // not owned; null: every task solves its own IK
+  // Check (IK) only the steps a plan uses (planner/deferred_checks.h): the task is searched
+  // with `search` until a plan uses checked steps only; the steps no plan needed are left out.
+  // Off: every step is checked while the task is built, as the paper does.
+  bool defer_checks = true;
+  planner::SearchOptions search;
+  // Deferred checks: a plan to check before any search (the rest of a plan being executed);
+  // while it is a plan of the task, the task keeps its steps.
+  std::vector<ScenePlanStep> candidate_plan;
 };
 
 // The determinised task the planner searches, with the safe variants it was expanded with.
@@ -54,6 +75,10 @@ struct SceneTask {
   std::string goal;                 // as handed to the task builder
   std::size_t uncertain_facts = 0;  // facts the plugin labelled uncertain
   std::size_t ik_solves = 0;        // distinct bimanual IK problems solved
+  // Deferred checks: searches made to find the steps to check, steps checked, steps no plan
+  // needed (left out unchecked).
+  int searches = 0;
+  std::size_t checked_steps = 0, unchecked_steps = 0;
 };
 
 // "(and (away a) (away b) ...)" over the scene's movable objects, in scene order.
@@ -65,18 +90,10 @@ SceneTask build_scene_task(const planner::Domain& domain, const Scene& scene,
                            const SupportGraph& graph, const RobotModel& robot,
                            const BimanualConfig& config, const ScenePlanningOptions& options);
 
-// One step of a scene plan. Names are the plan's (lower-case scene ids, hand names).
-struct ScenePlanStep {
-  std::string action;
-  std::vector<std::string> arguments;
-  bool safe = false;  // a safe bimanual step (a branch point of Algorithm 1)
-  // Safe steps only (empty otherwise): the hands, and the uncertain edge secured against:
-  // `supporter` may support `secured`, which the securing hand holds while the acting hand acts.
-  std::string acting_hand, securing_hand, supporter, secured;
-  std::string details;  // safe steps: the plugin's annotation (JSON: poses, IK); else empty
-
-  std::string ipc() const;  // "(lift filters container right)"
-};
+// The steps as operators of `task` (a safe step by its securing hand and secured object); false
+// when a step has no operator there.
+bool map_scene_plan_steps(const planner::GroundTask& task, const planner::SafeExpansion& expansion,
+                          const std::vector<ScenePlanStep>& steps, std::vector<std::size_t>& ops);
 
 // The plan's steps, auxiliary operators left out.
 std::vector<ScenePlanStep> scene_plan_steps(const planner::GroundTask& task,

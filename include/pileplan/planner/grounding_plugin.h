@@ -107,6 +107,7 @@ class CachingPlugin : public GroundingPlugin {
   }
   std::size_t hits() const { return hits_; }
   std::size_t misses() const { return cache_.size(); }
+  std::size_t queries() const { return cache_.size() + step_cache_.size(); }  // distinct ones
 
  private:
   GroundingPlugin& inner_;

@@ -92,6 +92,11 @@ PlanResult plan(const GroundTask& task, const SearchOptions& options = {});
 
 // The plan's steps as "(action arg ...)", auxiliary operators left out.
 std::vector<std::string> plan_steps(const GroundTask& task, const std::vector<std::size_t>& plan);
+
+// The goals no relaxed plan from the initial state reaches (deletes ignored, negative
+// conditions as complement facts), as "(away box_3)" or "(not (on a b))", in goal order: why a
+// task is relaxed-unsolvable. Empty when a relaxed plan exists.
+std::vector<std::string> relaxed_unreachable_goals(const GroundTask& task);
 // IPC plan text: one step per line, then "; cost = N (unit cost)" or "(general cost)".
 std::string format_ipc_plan(const GroundTask& task, const std::vector<std::size_t>& plan);
 

@@ -1,0 +1,137 @@
+#include "pileplan/planner/deferred_checks.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "pileplan/planner/ground_validate.h"
+
+namespace pileplan::planner {
+
+StepAnnotation DeferredChecks::check_safe_step(const SafeStepQuery& q) {
+  asked_safe_.insert(q);
+  if (auto it = safe_.find(q); it != safe_.end()) return it->second;
+  StepAnnotation a;
+  a.applicable = !drop_unchecked_;
+  if (drop_unchecked_) a.reason = kNotChecked;
+  return a;
+}
+
+StepAnnotation DeferredChecks::check_step(const StepQuery& q) {
+  asked_plain_.insert(q);
+  if (auto it = plain_.find(q); it != plain_.end()) return it->second;
+  StepAnnotation a;
+  a.applicable = !drop_unchecked_;
+  if (drop_unchecked_) a.reason = kNotChecked;
+  return a;
+}
+
+std::size_t DeferredChecks::check(const SafeStepQuery& q) {
+  if (!asked_safe_.count(q) || safe_.count(q)) return 0;
+  safe_.emplace(q, inner_.check_safe_step(q));
+  return 1;
+}
+
+std::size_t DeferredChecks::check(const StepQuery& q) {
+  if (!asked_plain_.count(q) || plain_.count(q)) return 0;
+  plain_.emplace(q, inner_.check_step(q));
+  return 1;
+}
+
+std::size_t DeferredChecks::check_plan(const PluginTask& t, const std::vector<std::size_t>& plan) {
+  std::size_t n = 0;
+  // A plain step was asked about with its first hand argument as the acting hand; which of the
+  // plan's steps were asked about, the asked set says.
+  auto plain_of = [&](const Operator& op) {
+    for (const auto& q : asked_plain_)
+      if (q.action == op.name && q.args == op.args) n += check(q);
+  };
+  for (std::size_t i : plan) {
+    const Operator& op = t.task.operators[i];
+    if (const SafeVariant* v = t.expansion.find(i)) {
+      const Operator& original = t.task.operators[v->original];
+      n += check(SafeStepQuery{original.name, original.args, v->acting_hand, v->securing_hand,
+                               v->supporter, v->secured});
+      plain_of(original);
+    } else {
+      plain_of(op);
+    }
+  }
+  return n;
+}
+
+std::size_t DeferredChecks::check_all() {
+  std::size_t n = 0;
+  for (const auto& q : asked_plain_) n += check(q);
+  for (const auto& q : asked_safe_) n += check(q);
+  return n;
+}
+
+namespace {
+
+// The steps left out because no plan needed them are not findings: out of the lists of
+// rejected and unreachable steps.
+void forget_unchecked(SafeExpansion& x) {
+  auto unchecked = [](const auto& entry) { return entry.second == DeferredChecks::kNotChecked; };
+  x.rejected.erase(std::remove_if(x.rejected.begin(), x.rejected.end(), unchecked),
+                   x.rejected.end());
+  x.unreachable.erase(std::remove_if(x.unreachable.begin(), x.unreachable.end(), unchecked),
+                      x.unreachable.end());
+}
+
+}  // namespace
+
+DeferredTask build_with_deferred_checks(const std::function<PluginTask(GroundingPlugin&)>& build,
+                                        GroundingPlugin& plugin, const SearchOptions& search,
+                                        const CandidatePlan& candidate) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto seconds_since = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
+  double optimistic_seconds = 0;
+  DeferredChecks d(plugin);
+  DeferredTask out;
+  bool try_candidate = static_cast<bool>(candidate);
+  for (;;) {
+    PluginTask t = build(d);
+    PlanResult r;
+    if (try_candidate) {
+      const auto ops = candidate(t);
+      try_candidate = ops && validate_ground_plan(t.task, *ops).valid;
+      if (try_candidate) {
+        r.status = PlanStatus::kSolved;
+        r.plan = *ops;
+      }
+    }
+    bool over_budget = false;
+    if (!try_candidate) {
+      // The searches of the optimistic tasks share a budget: a task whose search space is
+      // large (or has no plan but a relaxed one) is searched once, fully checked, below.
+      SearchOptions s = search;
+      const double left = search.time_limit_seconds - seconds_since(start);
+      const double budget = kOptimisticSearchSeconds - optimistic_seconds;
+      s.time_limit_seconds = std::min(left, budget);
+      r.status = PlanStatus::kTimeLimit;
+      const auto t0 = Clock::now();
+      if (s.time_limit_seconds > 0) r = plan(t.task, s);
+      optimistic_seconds += seconds_since(t0);
+      over_budget = r.status == PlanStatus::kTimeLimit && budget < left;
+      ++out.searches;
+    }
+    if (r.status == PlanStatus::kSolved && d.check_plan(t, r.plan) > 0) continue;
+    if (r.status == PlanStatus::kUnsolvable || over_budget) {
+      // Every reason, for "why is there no plan"; or the search is the caller's.
+      out.task = d.check_all() > 0 ? build(d) : std::move(t);
+    } else {
+      // A plan of checked steps, or a limit reached: what was not checked is left out.
+      d.drop_unchecked(true);
+      out.task = build(d);
+      forget_unchecked(out.task.expansion);
+    }
+    out.checked = d.checked();
+    out.unchecked = d.unchecked();
+    return out;
+  }
+}
+
+}  // namespace pileplan::planner
