@@ -114,9 +114,11 @@ int run_execute(const SimRunOptions& o) {
   Eigen::Isometry3d base =
       grounding::robot_pose(o.robot.pose[0], o.robot.pose[1], o.robot.pose[2], o.robot.pose[3]);
   if (!o.robot.robot.empty()) {
-    robot = load_robot(o.robot);
-    reach = std::make_unique<grounding::ReachCheck>(robot->model, robot->config, robot->ik,
-                                                    robot->base, params.manipulation);
+    robot = load_robot(o.robot, &scene);
+    base = robot->base;  // the scene's robot_pose unless --robot-pose
+    reach =
+        std::make_unique<grounding::ReachCheck>(robot->model, robot->config, robot->ik, robot->base,
+                                                params.manipulation, robot->pile_obstacles);
   }
   return report("execute",
                 grounding::execute_plan(scene, plan, base, params, reach.get(),

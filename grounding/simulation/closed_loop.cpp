@@ -152,7 +152,8 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
     return o.time_limit_seconds - std::chrono::duration<double>(Clock::now() - start).count();
   };
   const Eigen::Isometry3d& base = o.planning.base_in_world;
-  ReachCheck reach(robot, config, o.planning.ik, base, o.execution.manipulation);
+  ReachCheck reach(robot, config, o.planning.ik, base, o.execution.manipulation,
+                   o.planning.plugin.pile_obstacles);
   PlanExecutor x(scene, base, o.execution, &reach);
   ClosedLoopResult r;
   const int max_steps = o.max_steps > 0 ? o.max_steps : 3 * movable_objects(scene) + 10;

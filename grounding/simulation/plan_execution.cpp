@@ -419,8 +419,9 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   }
   // An object already in the hand (put-away) needs no reaching.
   if (w.reach && !(action == Action::kPutAway)) {
+    const Scene now = w.world.current_scene();
     if (auto why = w.reach->unreachable(acting, target_now, approach,
-                                        secured_now ? &*secured_now : nullptr))
+                                        secured_now ? &*secured_now : nullptr, &now))
       throw StepFailure(StepFailure::Kind::kUnreachable, name + ": " + *why);
   }
 

@@ -1,11 +1,15 @@
 #include "pileplan/grounding/reach_check.h"
 
+#include "pileplan/grounding/scene_frames.h"
+
 namespace pileplan::grounding {
 
 ReachCheck::ReachCheck(const RobotModel& robot, const BimanualConfig& config, const IkOptions& ik,
-                       const Eigen::Isometry3d& base_in_world, const ManipulationParams& params)
+                       const Eigen::Isometry3d& base_in_world, const ManipulationParams& params,
+                       bool pile_obstacles)
     : base_(base_in_world),
       params_(params),
+      pile_obstacles_(pile_obstacles),
       solver_(std::make_unique<BimanualIkSolver>(robot, config, ik)) {
   params_.validate();
 }
@@ -13,7 +17,26 @@ ReachCheck::ReachCheck(const RobotModel& robot, const BimanualConfig& config, co
 ReachCheck::~ReachCheck() = default;
 
 std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& target,
-                                                   Approach approach, const Object* secured) {
+                                                   Approach approach, const Object* secured,
+                                                   const Scene* world) {
+  std::vector<ClearanceObstacle> obstacles;
+  if (world && solver_->clearance()) {
+    const Eigen::Isometry3d to_base = base_.inverse();
+    for (const Object& o : world->objects) {
+      if (!o.is_static && !pile_obstacles_) continue;
+      ClearanceObstacle c;
+      c.object = in_frame(o, to_base);
+      // Ids name the same object in the world and in the step.
+      if (o.id == target.id)
+        c.touching_links =
+            acting == Hand::kLeft ? solver_->left_hand_links() : solver_->right_hand_links();
+      if (secured && o.id == secured->id)
+        c.touching_links =
+            acting == Hand::kLeft ? solver_->right_hand_links() : solver_->left_hand_links();
+      obstacles.push_back(std::move(c));
+    }
+  }
+  solver_->set_obstacles(std::move(obstacles));
   const HandTarget act = pre_pose(target_pose(target, approach, base_, params_), params_);
   const IkTarget a = to_ik_target(act, base_);
   IkTarget b;
@@ -32,6 +55,9 @@ std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& ta
                     " hand at the pre-pose of " + target.id;
   if (secured)
     why += " with the " + std::string(to_string(other(acting))) + " hand securing " + secured->id;
+  if (r.clearance_checked && r.clearance.distance < solver_->options().min_clearance)
+    return why + " clear of the links and objects (closest: " + r.clearance.a + " and " +
+           r.clearance.b + ")";
   return why + " (" + r.status + ")";
 }
 

@@ -7,6 +7,7 @@
 #include "../common/test_paths.h"
 #include "pileplan/error.h"
 #include "pileplan/grounding/closed_loop.h"
+#include "pileplan/grounding/reach_check.h"
 #include "pileplan/grounding/robot_model.h"
 #include "pileplan/grounding/scene.h"
 #include "pileplan/planner/pddl.h"
@@ -158,6 +159,40 @@ TEST(ClosedLoop, WhatThePlannedHandCannotReachTheOtherHandLifts) {
   EXPECT_TRUE(r.cleared);
   EXPECT_EQ(r.steps.front().record.step.ipc(), "(lift box table right)");
   EXPECT_EQ(r.plans, 2);  // the plan said left; the rest of it was made again
+}
+
+}  // namespace
+}  // namespace pileplan::grounding
+
+namespace pileplan::grounding {
+namespace {
+
+// The executor's reach check keeps clear of the world as it is now: a wall between the robot
+// and a small box stops a lift of the box, naming the wall; without the pile's objects as
+// obstacles (the paper's reach), the lift runs.
+TEST(ClosedLoop, TheExecutorsReachCheckKeepsClearOfTheWorldNow) {
+  const Scene s = parse_scene(R"({"objects": [
+    {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
+    {"id": "low", "shape": "box", "extents": [0.06, 0.06, 0.06], "position": [0.62, -0.2, 0.83]},
+    {"id": "wall", "shape": "box", "extents": [0.04, 0.6, 0.4], "position": [0.52, -0.2, 1.0]}
+  ]})",
+                              "wall");
+  ScenePlanStep lift;
+  lift.action = "lift";
+  lift.arguments = {"low", "table", "right"};
+  const Fixture& f = fixture();
+  IkOptions ik;
+  ik.hip = HipMode::kFull;
+  const Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  ReachCheck strict(f.robot, f.config, ik, base, {}, true);
+  const ClosedLoopResult r = execute_plan(s, {lift}, base, {}, &strict);
+  EXPECT_EQ(r.outcome, LoopOutcome::kUnreachable);
+  EXPECT_NE(r.message.find("clear of the links and objects (closest: "), std::string::npos)
+      << r.message;
+  EXPECT_NE(r.message.find("wall"), std::string::npos) << r.message;
+  ReachCheck loose(f.robot, f.config, ik, base, {}, false);
+  const ClosedLoopResult ok = execute_plan(s, {lift}, base, {}, &loose);
+  EXPECT_EQ(ok.outcome, LoopOutcome::kPlanExecuted) << ok.message;
 }
 
 }  // namespace

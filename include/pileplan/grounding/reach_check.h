@@ -1,5 +1,7 @@
 // Whether the robot can reach what a plan step asks of its hands, at the objects' poses of now:
-// the executor's check before a hand moves (the planner checks only safe steps, at plan time).
+// the executor's check before a hand moves (the planner checks at plan time, with the poses
+// it perceived then). With link shapes, the solution keeps the IK's clearance from the world's
+// objects as they are now.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -16,21 +18,28 @@ namespace pileplan::grounding {
 
 class ReachCheck {
  public:
+  // `pile_obstacles`: the movable objects are obstacles too (as the pile plugin's option),
+  // not only the static ones.
   ReachCheck(const RobotModel& robot, const BimanualConfig& config, const IkOptions& ik,
-             const Eigen::Isometry3d& base_in_world, const ManipulationParams& params = {});
+             const Eigen::Isometry3d& base_in_world, const ManipulationParams& params = {},
+             bool pile_obstacles = true);
   ~ReachCheck();
   ReachCheck(const ReachCheck&) = delete;
   ReachCheck& operator=(const ReachCheck&) = delete;
 
   // The acting hand at the pre-pose of `target` (approached as `approach`) and, for a safe
   // step, the other hand at `secured`'s secure pose; without one, the other hand keeps the
-  // position it has in the rest posture. nullopt when IK finds a solution, else the reason.
+  // position it has in the rest posture. `world` (world frame, may be null): the objects to keep
+  // clear of; the acting hand may touch `target`, the other hand `secured`. nullopt when IK
+  // finds a solution, else the reason.
   std::optional<std::string> unreachable(Hand acting, const Object& target, Approach approach,
-                                         const Object* secured = nullptr);
+                                         const Object* secured = nullptr,
+                                         const Scene* world = nullptr);
 
  private:
   Eigen::Isometry3d base_;
   ManipulationParams params_;
+  bool pile_obstacles_;
   std::unique_ptr<BimanualIkSolver> solver_;
 };
 
