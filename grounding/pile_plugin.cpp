@@ -185,8 +185,7 @@ std::vector<IkResult> PilePlugin::solve_around(
     const std::vector<ClearanceObstacle>& obstacles, const std::set<std::string>& keep,
     std::vector<std::string>& blockers) {
   // Each pose after the first starts where the one before ended: the hand moves on from the
-  // pre-pose along its approach. `seeds` (when given) start each pose instead, and every pose
-  // is solved even after one fails.
+  // pre-pose along its approach. `seeds` (when given) start each pose instead.
   auto solve_all = [&](BimanualIkSolver& solver, const std::vector<IkResult>* seeds) {
     std::vector<IkResult> results;
     for (const auto& [l, r] : targets) {
@@ -194,7 +193,10 @@ std::vector<IkResult> PilePlugin::solve_around(
       results.push_back(seeds   ? solver.solve(l, r, (*seeds)[i].joint_values)
                         : i > 0 ? solver.solve(l, r, results[i - 1].joint_values)
                                 : solver.solve(l, r));
-      if (!results.back().feasible && !seeds) break;
+      // Past a pose it missed, a run is no answer; one that reached but came too close goes
+      // on when seeded, to see what is in the way at every pose.
+      if (!results.back().feasible && (!seeds || !hands_reached(results.back(), solver.options())))
+        break;
     }
     return results;
   };
