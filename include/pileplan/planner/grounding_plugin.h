@@ -71,7 +71,8 @@ class GroundingPlugin {
   virtual std::vector<PluginFact> initial_facts() const = 0;
   // Whether the safe step can be executed. The geometry a plugin reasons about does not change
   // with the symbolic state (objects keep their perceived poses), so the answer depends on the
-  // query alone: the planner asks once per ground variant, when it builds the task.
+  // query alone: the planner asks once per ground variant, when it builds the task, or (behind
+  // DeferredChecks, deferred_checks.h) only for the variants a plan uses.
   virtual StepAnnotation check_safe_step(const SafeStepQuery& query) = 0;
   // Whether a plain step can be executed (the acting hand reaches it); asked once per ground
   // action with a hand argument, when the planner builds the task. An inapplicable step is
