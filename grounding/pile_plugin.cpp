@@ -206,13 +206,13 @@ std::vector<IkResult> PilePlugin::solve_around(
   };
   // The movable objects that results reaching every pose come too close to; none when they
   // miss a pose or come too close to a link or to something that stays.
-  const RobotClearance& clearance = *solver_->clearance();
+  const RobotClearance* clearance = solver_->clearance();  // null: reach only
   auto in_way_of = [&](const std::vector<IkResult>& rs) -> std::optional<std::set<std::string>> {
     if (rs.size() != targets.size()) return std::nullopt;
     std::set<std::string> ids;
     for (const IkResult& r : rs) {
       if (!hands_reached(r, solver_->options())) return std::nullopt;
-      for (const auto& n : clearance.near(r.joint_values, solver_->options().min_clearance)) {
+      for (const auto& n : clearance->near(r.joint_values, solver_->options().min_clearance)) {
         if (!n.pair.b_is_obstacle || keep.count(n.pair.b)) return std::nullopt;
         ids.insert(n.pair.b);
       }
@@ -228,12 +228,13 @@ std::vector<IkResult> PilePlugin::solve_around(
     if (c.object.is_static || keep.count(c.object.id)) fixed.push_back(c);
   solver_->set_obstacles(fixed);
   std::vector<IkResult> around_fixed = solve_all(*solver_, nullptr);
-  if (!all_feasible(around_fixed) || fixed.size() == obstacles.size()) return around_fixed;
+  if (!clearance || !all_feasible(around_fixed) || fixed.size() == obstacles.size())
+    return around_fixed;
   // That solution among the movable objects too: usually clear, and then it is the answer.
   solver_->set_obstacles(obstacles);
   const std::set<std::string> in_way = in_way_of(around_fixed).value_or(std::set<std::string>{});
   if (in_way.empty()) {
-    for (IkResult& r : around_fixed) r.clearance = clearance.closest(r.joint_values);
+    for (IkResult& r : around_fixed) r.clearance = clearance->closest(r.joint_values);
     return around_fixed;
   }
   // Another way around them, from that solution and a few restarts. Else the objects in the
@@ -253,7 +254,7 @@ std::vector<IkResult> PilePlugin::solve_around(
   solver_->set_obstacles(std::move(staying));
   for (IkResult& r : chosen) {
     r.feasible = true;  // once the objects in the way are gone
-    r.clearance = clearance.closest(r.joint_values);
+    r.clearance = clearance->closest(r.joint_values);
   }
   return chosen;
 }
