@@ -7,43 +7,56 @@
 
 namespace pileplan::planner {
 
-StepAnnotation DeferredChecks::check_safe_step(const SafeStepQuery& q) {
-  asked_safe_.insert(q);
-  if (auto it = safe_.find(q); it != safe_.end()) return it->second;
+namespace {
+
+// A step's answer: the checked one, else applicable until unchecked steps are dropped.
+template <class Query>
+StepAnnotation answer(const Query& q, std::set<Query>& asked,
+                      const std::map<Query, StepAnnotation>& checked, bool drop_unchecked) {
+  asked.insert(q);
+  if (auto it = checked.find(q); it != checked.end()) return it->second;
   StepAnnotation a;
-  a.applicable = !drop_unchecked_;
-  if (drop_unchecked_) a.reason = kNotChecked;
+  a.applicable = !drop_unchecked;
+  if (drop_unchecked) a.reason = DeferredChecks::kNotChecked;
   return a;
+}
+
+// Asks the plugin about a step asked about but not checked yet; 1 when it did.
+template <class Query, class Ask>
+std::size_t check_once(const Query& q, const std::set<Query>& asked,
+                       std::map<Query, StepAnnotation>& checked, Ask ask) {
+  if (!asked.count(q) || checked.count(q)) return 0;
+  checked.emplace(q, ask(q));
+  return 1;
+}
+
+}  // namespace
+
+StepAnnotation DeferredChecks::check_safe_step(const SafeStepQuery& q) {
+  return answer(q, asked_safe_, safe_, drop_unchecked_);
 }
 
 StepAnnotation DeferredChecks::check_step(const StepQuery& q) {
-  asked_plain_.insert(q);
-  if (auto it = plain_.find(q); it != plain_.end()) return it->second;
-  StepAnnotation a;
-  a.applicable = !drop_unchecked_;
-  if (drop_unchecked_) a.reason = kNotChecked;
-  return a;
+  return answer(q, asked_plain_, plain_, drop_unchecked_);
 }
 
 std::size_t DeferredChecks::check(const SafeStepQuery& q) {
-  if (!asked_safe_.count(q) || safe_.count(q)) return 0;
-  safe_.emplace(q, inner_.check_safe_step(q));
-  return 1;
+  return check_once(q, asked_safe_, safe_,
+                    [&](const auto& x) { return inner_.check_safe_step(x); });
 }
 
 std::size_t DeferredChecks::check(const StepQuery& q) {
-  if (!asked_plain_.count(q) || plain_.count(q)) return 0;
-  plain_.emplace(q, inner_.check_step(q));
-  return 1;
+  return check_once(q, asked_plain_, plain_, [&](const auto& x) { return inner_.check_step(x); });
 }
 
 std::size_t DeferredChecks::check_plan(const PluginTask& t, const std::vector<std::size_t>& plan) {
   std::size_t n = 0;
-  // A plain step was asked about with its first hand argument as the acting hand; which of the
-  // plan's steps were asked about, the asked set says.
+  // A plain step was asked about with its first hand argument as the acting hand: the asked
+  // queries of an operator are those with its name and arguments (adjacent in the set).
   auto plain_of = [&](const Operator& op) {
-    for (const auto& q : asked_plain_)
-      if (q.action == op.name && q.args == op.args) n += check(q);
+    for (auto it = asked_plain_.lower_bound(StepQuery{op.name, op.args, ""});
+         it != asked_plain_.end() && it->action == op.name && it->args == op.args; ++it)
+      n += check(*it);
   };
   for (std::size_t i : plan) {
     const Operator& op = t.task.operators[i];

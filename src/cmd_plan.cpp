@@ -145,16 +145,12 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
   src.stats["checked_steps"] = st.checked_steps;
   src.stats["unchecked_steps"] = st.unchecked_steps;
   for (const auto& [q, why] : src.expansion->rejected) {
-    std::string step = "(" + q.action;
-    for (const auto& a : q.args) step += " " + a;
     src.stats["rejected_safe_steps"].push_back(
-        {{"step", step + ")"}, {"securing_hand", q.securing_hand}, {"reason", why}});
+        {{"step", q.ipc()}, {"securing_hand", q.securing_hand}, {"reason", why}});
   }
   src.stats["unreachable_steps"] = nlohmann::ordered_json::array();
   for (const auto& [q, why] : src.expansion->unreachable) {
-    std::string step = "(" + q.action;
-    for (const auto& a : q.args) step += " " + a;
-    src.stats["unreachable_steps"].push_back({{"step", step + ")"}, {"reason", why}});
+    src.stats["unreachable_steps"].push_back({{"step", q.ipc()}, {"reason", why}});
   }
   return src;
 }
@@ -297,9 +293,7 @@ int run_plan(const PlanOptions& o, TaskSource (*load)(const PlanOptions&, Clock:
         std::cerr << "pileplan plan: the task is unsolvable (search space exhausted)\n";
       if (src.expansion) {
         for (const auto& [q, why] : src.expansion->unreachable) {
-          std::cerr << "pileplan plan: (" << q.action;
-          for (const auto& a : q.args) std::cerr << " " << a;
-          std::cerr << ") left out: " << why << "\n";
+          std::cerr << "pileplan plan: " << q.ipc() << " left out: " << why << "\n";
         }
         for (const auto& [q, why] : src.expansion->rejected)
           std::cerr << "pileplan plan: safe variant of (" << q.action << " ...) with the "

@@ -220,9 +220,7 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
           r.message += (i ? " " : "; never reached: ") + goals[i];
         if (!t.expansion.unreachable.empty()) {
           const auto& [q, why] = t.expansion.unreachable.front();
-          std::string step = "(" + q.action;
-          for (const auto& a : q.args) step += " " + a;
-          r.message += "; " + step + ") left out: " + why;
+          r.message += "; " + q.ipc() + " left out: " + why;
         }
       }
       return false;

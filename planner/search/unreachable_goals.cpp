@@ -1,6 +1,6 @@
 #include "unreachable_goals.h"
 
-#include "relaxation_heuristic.h"
+#include "max_heuristic.h"
 #include "search_task.h"
 
 namespace pileplan::planner::search {
@@ -8,18 +8,13 @@ namespace pileplan::planner::search {
 namespace {
 
 // h_max's exploration, read out per goal proposition.
-class Reachability : public RelaxationHeuristic {
+class Reachability : public MaxHeuristic {
  public:
-  using RelaxationHeuristic::RelaxationHeuristic;
-  std::int64_t evaluate(const Word* s, std::vector<OpId>*) override {
-    return explore(s, Aggregation::kMax);
-  }
-  bool admissible() const override { return false; }
-  std::string name() const override { return "reachability"; }
+  using MaxHeuristic::MaxHeuristic;
 
   std::vector<Literal> unreachable(const GroundTask& task, const Word* s) {
     std::vector<Literal> out;
-    if (explore(s, Aggregation::kMax) != kInfinity) return out;
+    if (evaluate(s, nullptr) != kInfinity) return out;
     // A goal literal's proposition: the fact, or its complement (num_facts() + its index in
     // complemented_).
     for (const Literal& l : task.goal) {

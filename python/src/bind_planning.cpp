@@ -218,10 +218,8 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
   stats["checked_steps"] = task.checked_steps;
   stats["unchecked_steps"] = task.unchecked_steps;
   for (const auto& [sq, why] : task.expansion.rejected) {
-    std::string step = "(" + sq.action;
-    for (const auto& a : sq.args) step += " " + a;
     stats["rejected_safe_steps"].push_back(
-        {{"step", step + ")"}, {"securing_hand", sq.securing_hand}, {"reason", why}});
+        {{"step", sq.ipc()}, {"securing_hand", sq.securing_hand}, {"reason", why}});
   }
   planner::SearchOptions search = q.search;
   search.time_limit_seconds = q.search.time_limit_seconds - since(start);

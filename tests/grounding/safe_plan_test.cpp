@@ -23,6 +23,12 @@ using pileplan::test::source_path;
 
 namespace {
 
+// "plan --domain domains/pile.pddl --scene SCENE --robot ARMAR-III": what the CLI tests run.
+std::string plan_args(const std::string& scene) {
+  return "plan --domain " + source_path("domains/pile.pddl") + " --scene " + scene + " --robot " +
+         source_path("examples/robots/armar3_upper_body.urdf");
+}
+
 struct ScenePlan {
   planner::PluginTask t;
   planner::PlanResult r;
@@ -115,9 +121,7 @@ TEST(SafePlan, UnknownEdgesOfA10SAreUncertainFacts) {
 
 TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {
   const auto r = pileplan::test::run_cli(
-      "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
-          source_path("examples/scenes/fig1_coffee_filters.json") + " --robot " +
-          source_path("examples/robots/armar3_upper_body.urdf") + " --clear --format json",
+      plan_args(source_path("examples/scenes/fig1_coffee_filters.json")) + " --clear --format json",
       "safe_cli");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -136,11 +140,10 @@ TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {
     }
   }
   EXPECT_EQ(safe, 1);
-  const auto bad = pileplan::test::run_cli(
-      "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
-          source_path("examples/scenes/fig1_coffee_filters.json") + " --robot " +
-          source_path("examples/robots/armar3_upper_body.urdf") + " --goal '(away nothing)'",
-      "safe_cli_bad");
+  const auto bad =
+      pileplan::test::run_cli(plan_args(source_path("examples/scenes/fig1_coffee_filters.json")) +
+                                  " --goal '(away nothing)'",
+                              "safe_cli_bad");
   EXPECT_EQ(bad.exit_code, 3);
   EXPECT_NE(bad.err.find("--goal:1:"), std::string::npos) << bad.err;
 }
@@ -150,9 +153,8 @@ TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {
 // A is rejected naming the post, and B (which may hold A) cannot be lifted: no plan. The
 // paper's reach-only check (--no-collision) plans through the post.
 TEST(SafePlanCli, ASecurePoseThroughANeighbourIsRejectedWithTheReason) {
-  const std::string base = "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
-                           source_path("tests/data/scenes/fig4_post_in_front.json") + " --robot " +
-                           source_path("examples/robots/armar3_upper_body.urdf") + " --clear";
+  const std::string base =
+      plan_args(source_path("tests/data/scenes/fig4_post_in_front.json")) + " --clear";
   const auto strict = pileplan::test::run_cli(base, "safe_cli_post");
   EXPECT_EQ(strict.exit_code, 10) << strict.err;
   EXPECT_NE(strict.err.find("with the left hand securing a rejected: no collision-free bimanual "
@@ -166,9 +168,7 @@ TEST(SafePlanCli, ASecurePoseThroughANeighbourIsRejectedWithTheReason) {
   EXPECT_EQ(paper.exit_code, 0) << paper.err;
   // Without the post, the hand secures A in front of C (flush with A's face, 2 cm off).
   const auto fig4 = pileplan::test::run_cli(
-      "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
-          source_path("examples/scenes/fig4_partial_supporters.json") + " --robot " +
-          source_path("examples/robots/armar3_upper_body.urdf") + " --clear",
+      plan_args(source_path("examples/scenes/fig4_partial_supporters.json")) + " --clear",
       "safe_cli_fig4");
   EXPECT_EQ(fig4.exit_code, 0) << fig4.err;
 }
@@ -178,9 +178,7 @@ TEST(SafePlanCli, ASecurePoseThroughANeighbourIsRejectedWithTheReason) {
 // plan uses checked and the others not (deferred checks), or with every step checked.
 TEST(SafePlanCli, CheckReachKeepsTheStackClearable) {
   const auto r =
-      pileplan::test::run_cli("plan --domain " + source_path("domains/pile.pddl") + " --scene " +
-                                  source_path("examples/scenes/fig3a_stack.json") + " --robot " +
-                                  source_path("examples/robots/armar3_upper_body.urdf") +
+      pileplan::test::run_cli(plan_args(source_path("examples/scenes/fig3a_stack.json")) +
                                   " --clear --check-reach --pile-clearance --format json" +
                                   " --stats " + ::testing::TempDir() + "reach_stats.json",
                               "safe_cli_reach");
@@ -197,9 +195,7 @@ TEST(SafePlanCli, CheckReachKeepsTheStackClearable) {
   EXPECT_GE(checked, 3);  // at least the plan's three lifts
   EXPECT_GT(stats["time"]["unchecked_steps"].get<int>(), 0);
   const auto every =
-      pileplan::test::run_cli("plan --domain " + source_path("domains/pile.pddl") + " --scene " +
-                                  source_path("examples/scenes/fig3a_stack.json") + " --robot " +
-                                  source_path("examples/robots/armar3_upper_body.urdf") +
+      pileplan::test::run_cli(plan_args(source_path("examples/scenes/fig3a_stack.json")) +
                                   " --clear --check-every-step --format json --stats " +
                                   ::testing::TempDir() + "reach_stats_all.json",
                               "safe_cli_reach_all");
@@ -220,9 +216,7 @@ TEST(SafePlanCli, WhatIsInTheArmsWayIsPutAwayFirst) {
     {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
     {"id": "low", "shape": "box", "extents": [0.06, 0.06, 0.06], "position": [0.62, -0.2, 0.83]},
     {"id": "wall", "shape": "box", "extents": [0.04, 0.6, 0.4], "position": [0.52, -0.2, 1.0]}]})";
-  const std::string base =
-      "plan --domain " + source_path("domains/pile.pddl") + " --scene " + scene + " --robot " +
-      source_path("examples/robots/armar3_upper_body.urdf") + " --goal '(away low)' --format json";
+  const std::string base = plan_args(scene) + " --goal '(away low)' --format json";
   const auto checked = pileplan::test::run_cli(base, "wall1");
   ASSERT_EQ(checked.exit_code, 0) << checked.err;
   const auto j = nlohmann::json::parse(checked.out);
@@ -252,10 +246,7 @@ TEST(SafePlanCli, ARobotInsideTheTableIsRefusedAndTheScenesRobotPoseIsUsed) {
   std::ofstream(placed) << "{" << objects << R"(, "robot_pose": {"position": [-0.8, 0, 0],
     "orientation": {"w": 1, "x": 0, "y": 0, "z": 0}}})";
   auto plan = [](const std::string& scene, const std::string& extra, const std::string& tag) {
-    return pileplan::test::run_cli(
-        "plan --domain " + source_path("domains/pile.pddl") + " --scene " + scene + " --robot " +
-            source_path("examples/robots/armar3_upper_body.urdf") + " --clear" + extra,
-        tag);
+    return pileplan::test::run_cli(plan_args(scene) + " --clear" + extra, tag);
   };
   const auto refused = plan(inside, "", "robot_in");
   EXPECT_EQ(refused.exit_code, 3) << refused.err;
@@ -287,11 +278,10 @@ TEST(SafePlanCli, NoFallReplansFromTheCorrectedGraphWithOneHand) {
                                     "rp2")
                 .exit_code,
             0);
-  const auto r = pileplan::test::run_cli(
-      "plan --domain " + source_path("domains/pile.pddl") + " --scene " + scene + " --robot " +
-          source_path("examples/robots/armar3_upper_body.urdf") + " --graph " + dir +
-          "gcorr.json --goal '(holding right filters)' --format json",
-      "rp3");
+  const auto r =
+      pileplan::test::run_cli(plan_args(scene) + " --graph " + dir +
+                                  "gcorr.json --goal '(holding right filters)' --format json",
+                              "rp3");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["steps"].size(), 1u);
@@ -302,9 +292,7 @@ TEST(SafePlanCli, AProblemFileAddsObjectsFactsAndGoals) {
   const std::string extra = ::testing::TempDir() + "extra.pddl";
   std::ofstream(extra) << "(define (problem extra) (:domain pile)\n  (:objects tray - surface)\n"
                           "  (:init (pushed cup))\n  (:goal (and (away sugar) (pushed cup))))\n";
-  const std::string base = "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
-                           source_path("examples/scenes/fig1_coffee_filters.json") + " --robot " +
-                           source_path("examples/robots/armar3_upper_body.urdf") +
+  const std::string base = plan_args(source_path("examples/scenes/fig1_coffee_filters.json")) +
                            " --no-collision --problem " + extra;
   const auto r = pileplan::test::run_cli(base + " --goal '(away cup)' --format json", "extra1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -327,9 +315,7 @@ TEST(SafePlanCli, AProblemFileAddsObjectsFactsAndGoals) {
 TEST(SafePlanCli, SceneTaskInstantiationStopsAtTheMemoryLimit) {
   const std::string scene = ::testing::TempDir() + "pile_400.json";
   std::ofstream(scene) << pileplan::grounding::scene_to_json(pileplan::test::random_pile(400, 3));
-  const std::string base = "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
-                           scene + " --robot " +
-                           source_path("examples/robots/armar3_upper_body.urdf") + " --clear";
+  const std::string base = plan_args(scene) + " --clear";
   const auto r = pileplan::test::run_cli(base + " --memory-limit 1", "scene_memory_limit");
   EXPECT_EQ(r.exit_code, pileplan::kExitMemoryLimit) << r.err;
   EXPECT_NE(r.err.find("instantiating"), std::string::npos) << r.err;
@@ -356,9 +342,7 @@ TEST(SafePlanCli, SceneTasksHaveADefaultMemoryLimit) {
   EXPECT_NEAR(static_cast<double>(pileplan::planner::default_memory_limit_mb(0.25)), half_mb / 2,
               0.02 * half_mb);
   const std::string stats = ::testing::TempDir() + "scene_default_memory.json";
-  const std::string base = "plan --domain " + source_path("domains/pile.pddl") + " --scene " +
-                           source_path("examples/scenes/fig1_coffee_filters.json") + " --robot " +
-                           source_path("examples/robots/armar3_upper_body.urdf") +
+  const std::string base = plan_args(source_path("examples/scenes/fig1_coffee_filters.json")) +
                            " --clear --stats " + stats;
   ASSERT_EQ(pileplan::test::run_cli(base, "scene_default_memory").exit_code, 0);
   nlohmann::json j;
@@ -379,10 +363,7 @@ TEST(SafePlanCli, ClearingAnUnsupportedObjectIsNamedAtOnce) {
  {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
  {"id": "box_1", "shape": "box", "extents": [0.1, 0.1, 0.1], "position": [0.6, 0, 0.85]},
  {"id": "ghost", "shape": "box", "extents": [0.1, 0.1, 0.1], "position": [0.6, 0.2, 1.1]}]})";
-  const auto r = pileplan::test::run_cli(
-      "plan --domain " + source_path("domains/pile.pddl") + " --scene " + scene + " --robot " +
-          source_path("examples/robots/armar3_upper_body.urdf") + " --clear",
-      "plan_floating");
+  const auto r = pileplan::test::run_cli(plan_args(scene) + " --clear", "plan_floating");
   EXPECT_EQ(r.exit_code, pileplan::kExitUnsolvable) << r.err;
   EXPECT_NE(r.err.find("cannot clear the pile: ghost: nothing supports it"), std::string::npos)
       << r.err;

@@ -10,21 +10,14 @@
 #include "pileplan/planner/planner.h"
 #include "pileplan/planner/plugin_task.h"
 
+#include "kitchen_domain.h"
+
 using namespace pileplan;
 using namespace pileplan::planner;
 
 namespace {
 
-const char* kDomain = R"((define (domain kitchen)
-  (:requirements :strips :typing :negative-preconditions :universal-preconditions)
-  (:types thing gripper)
-  (:predicates (rests ?x - object ?y - object) (idle ?g - gripper) (gone ?t - thing))
-  (:uncertain (rests ?x ?y) :at-risk ?y :free-hand idle)
-  (:action scoop
-    :parameters (?a - thing ?g - gripper)
-    :precondition (and (idle ?g) (forall (?x - thing) (not (rests ?a ?x))))
-    :effect (and (gone ?a) (not (idle ?g)))))
-)";
+const char* kDomain = test::kKitchenDomain;
 
 // Rejects the plain steps named in `unreachable`; counts what it is asked.
 class CountingPlugin : public GroundingPlugin {

@@ -28,6 +28,13 @@ struct PluginFact {
 // `acting_hand` (the action's hand argument; empty when it has none) while `securing_hand`
 // secures `secured`, the object that might fall if the uncertain atom `(predicate supporter
 // secured)` is true.
+// "(action arg ...)".
+inline std::string ipc_step(const std::string& action, const std::vector<std::string>& args) {
+  std::string s = "(" + action;
+  for (const auto& a : args) s += " " + a;
+  return s + ")";
+}
+
 struct SafeStepQuery {
   std::string action;
   std::vector<std::string> args;
@@ -39,6 +46,7 @@ struct SafeStepQuery {
   auto key() const {
     return std::tie(action, args, acting_hand, securing_hand, supporter, secured);
   }
+  std::string ipc() const { return ipc_step(action, args); }  // the step made safe
   friend bool operator<(const SafeStepQuery& a, const SafeStepQuery& b) {
     return a.key() < b.key();
   }
@@ -52,6 +60,7 @@ struct StepQuery {
   std::string acting_hand;
 
   auto key() const { return std::tie(action, args, acting_hand); }
+  std::string ipc() const { return ipc_step(action, args); }  // "(lift a b right)"
   friend bool operator<(const StepQuery& a, const StepQuery& b) { return a.key() < b.key(); }
 };
 
