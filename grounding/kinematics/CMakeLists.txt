@@ -7,6 +7,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)
 target_sources(pileplan_grounding PRIVATE
   robot_model.cpp
   stl_mesh.cpp
+  oriented_box.cpp
   robot_clearance.cpp
   bimanual_config.cpp
   bimanual_ik.cpp

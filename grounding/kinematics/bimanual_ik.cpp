@@ -236,7 +236,7 @@ class BimanualIkSolver::Impl {
     return clearance_ ? clearance_->near(x, opt_.min_clearance).size() : 0;
   }
   bool clear(const Eigen::VectorXd& x) const {
-    return !clearance_ || closest(x).distance >= opt_.min_clearance;
+    return !clearance_ || clearance_->keeps(x, opt_.min_clearance);
   }
 
   double cost(const Eigen::VectorXd& x, const Eigen::VectorXd& r) const {

@@ -1,6 +1,7 @@
 // Link shapes posed by forward kinematics of one chain per shaped link, distances by FCL. A pair
-// is handed to FCL only when the two boxes bounding its shapes (axis-aligned, in the base
-// frame) are closer than the distance asked about: most pairs of a pile are far apart.
+// is handed to FCL only when the two boxes bounding its shapes (axis-aligned in the base frame,
+// then oriented with each shape) are closer than the distance asked about: most pairs of a pile
+// are far apart, and a tilted box's axis-aligned bounds are loose.
 #include "pileplan/grounding/robot_clearance.h"
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <set>
 
+#include "oriented_box.h"
 #include "pileplan/error.h"
 
 namespace pileplan::grounding {
@@ -60,6 +62,16 @@ double box_gap(const fcl::AABBd& a, const fcl::AABBd& b) {
   return gap.norm();
 }
 
+// The box bounding a posed FCL object: its geometry's local bounds carried by its pose.
+OrientedBox bounding_box(const fcl::CollisionObjectd& o) {
+  const fcl::AABBd& local = o.collisionGeometry()->aabb_local;
+  OrientedBox b;
+  b.axes = o.getRotation();
+  b.centre = o.getTransform() * local.center();
+  b.half = 0.5 * (local.max_ - local.min_);
+  return b;
+}
+
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d m;
   m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
@@ -80,9 +92,11 @@ class RobotClearance::Impl {
     int link = 0;
     Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
     std::unique_ptr<fcl::CollisionObjectd> object;  // posed by pose_all
+    mutable OrientedBox box;                        // bounds object, posed with it
   };
   struct Obstacle {
     std::unique_ptr<fcl::CollisionObjectd> object;
+    OrientedBox box;
     std::set<int> touching;  // links allowed to touch it
   };
 
@@ -110,6 +124,7 @@ class RobotClearance::Impl {
       const Eigen::Isometry3d t = pose[static_cast<std::size_t>(s.link)] * s.origin;
       s.object->setTransform(t.linear(), t.translation());
       s.object->computeAABB();
+      s.box = bounding_box(*s.object);
     }
   }
 
@@ -140,29 +155,35 @@ class RobotClearance::Impl {
     return out;
   }
 
+  // Whether two posed objects' bounding boxes are further apart than `within`.
+  static bool apart(const fcl::CollisionObjectd& a, const OrientedBox& box_a,
+                    const fcl::CollisionObjectd& b, const OrientedBox& box_b, double within) {
+    within = std::max(within, 0.0);
+    return box_gap(a.getAABB(), b.getAABB()) > within || gap(box_a, box_b) > within;
+  }
+
   // Calls f(pair, link_a, link_b or -1) for every checked pair whose bounding boxes are closer
-  // than `within`, read anew for every pair (f may lower it).
+  // than `within`, read anew for every pair (f may lower it); stops when f returns false.
   template <class F>
   void for_pairs(const double& within, F&& f) const {
     for (const auto& [i, j] : self_pairs) {
       const Shape& a = shapes[static_cast<std::size_t>(i)];
       const Shape& b = shapes[static_cast<std::size_t>(j)];
-      if (box_gap(a.object->getAABB(), b.object->getAABB()) > std::max(within, 0.0)) continue;
+      if (apart(*a.object, a.box, *b.object, b.box, within)) continue;
       ClearancePair p = distance(*a.object, *b.object);
       p.a = links[static_cast<std::size_t>(a.link)].name;
       p.b = links[static_cast<std::size_t>(b.link)].name;
-      f(p, a.link, b.link);
+      if (!f(p, a.link, b.link)) return;
     }
     for (std::size_t o = 0; o < obstacles.size(); ++o)
       for (const Shape& a : shapes) {
         if (obstacles[o].touching.count(a.link)) continue;
-        if (box_gap(a.object->getAABB(), obstacles[o].object->getAABB()) > std::max(within, 0.0))
-          continue;
+        if (apart(*a.object, a.box, *obstacles[o].object, obstacles[o].box, within)) continue;
         ClearancePair p = distance(*a.object, *obstacles[o].object);
         p.a = links[static_cast<std::size_t>(a.link)].name;
         p.b = given[o].object.id;
         p.b_is_obstacle = true;
-        f(p, a.link, -1);
+        if (!f(p, a.link, -1)) return;
       }
   }
 };
@@ -268,6 +289,7 @@ void RobotClearance::set_obstacles(std::vector<ClearanceObstacle> obstacles) {
     ob.object =
         std::make_unique<fcl::CollisionObjectd>(geometry(o.object), t.linear(), t.translation());
     ob.object->computeAABB();
+    ob.box = bounding_box(*ob.object);
     for (const auto& name : o.touching_links)
       for (std::size_t l = 0; l < m.links.size(); ++l)
         if (m.links[l].name == name) ob.touching.insert(static_cast<int>(l));
@@ -286,8 +308,19 @@ ClearancePair RobotClearance::closest(const Eigen::VectorXd& x) const {
   // Only pairs whose boxes are closer than the best distance so far can beat it.
   impl_->for_pairs(best.distance, [&](const ClearancePair& p, int, int) {
     if (p.distance < best.distance) best = p;
+    return true;
   });
   return best;
+}
+
+bool RobotClearance::keeps(const Eigen::VectorXd& x, double d) const {
+  impl_->pose_all(x);
+  bool kept = true;
+  impl_->for_pairs(d, [&](const ClearancePair& p, int, int) {
+    kept = !(p.distance < d);
+    return kept;
+  });
+  return kept;
 }
 
 std::vector<RobotClearance::Near> RobotClearance::near(const Eigen::VectorXd& x,
@@ -295,7 +328,7 @@ std::vector<RobotClearance::Near> RobotClearance::near(const Eigen::VectorXd& x,
   impl_->pose_all(x);
   std::vector<Near> out;
   impl_->for_pairs(within, [&](const ClearancePair& p, int la, int lb) {
-    if (!(p.distance < within)) return;
+    if (!(p.distance < within)) return true;
     Near nr;
     nr.pair = p;
     // d grows along n = (a - b) / |a - b| for separated shapes; FCL's witness points of
@@ -305,13 +338,14 @@ std::vector<RobotClearance::Near> RobotClearance::near(const Eigen::VectorXd& x,
     nr.gradient = Eigen::VectorXd::Zero(impl_->n);
     if (d.norm() < 1e-12) {
       out.push_back(std::move(nr));
-      return;
+      return true;
     }
     const Eigen::Vector3d u = d.normalized();
     nr.gradient = (u.transpose() * impl_->point_jacobian(la, p.point_a, x)).transpose();
     if (lb >= 0)
       nr.gradient -= (u.transpose() * impl_->point_jacobian(lb, p.point_b, x)).transpose();
     out.push_back(std::move(nr));
+    return true;
   });
   return out;
 }

@@ -8,9 +8,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <numbers>
 #include <random>
 #include <set>
 
+#include "../../grounding/kinematics/oriented_box.h"
 #include "../common/test_paths.h"
 #include "pileplan/error.h"
 #include "pileplan/grounding/bimanual_ik.h"
@@ -116,6 +119,76 @@ Object box(const std::string& id, const Eigen::Vector3d& centre, const Eigen::Ve
   o.extents = size;
   o.position = centre;
   return o;
+}
+
+OrientedBox oriented(const Eigen::Vector3d& centre, const Eigen::Vector3d& half,
+                     const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity()) {
+  OrientedBox b;
+  b.centre = centre;
+  b.half = half;
+  b.axes = axes;
+  return b;
+}
+
+// Points on a box's surface: a grid on each face.
+std::vector<Eigen::Vector3d> surface(const OrientedBox& b, int n) {
+  std::vector<Eigen::Vector3d> out;
+  for (int axis = 0; axis < 3; ++axis)
+    for (double side : {-1.0, 1.0})
+      for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) {
+          Eigen::Vector3d u;
+          u[axis] = side;
+          u[(axis + 1) % 3] = -1 + 2.0 * i / n;
+          u[(axis + 2) % 3] = -1 + 2.0 * j / n;
+          out.push_back(b.centre + b.axes * u.cwiseProduct(b.half));
+        }
+  return out;
+}
+
+TEST(OrientedBoxGap, NeverMoreThanTheDistanceAndExactForFacingBoxes) {
+  // Side by side, 5 cm between their faces: the gap is the distance.
+  const Eigen::Vector3d half(0.05, 0.1, 0.02);
+  EXPECT_NEAR(gap(oriented({0, 0, 0}, half), oriented({0.15, 0.03, 0}, half)), 0.05, 1e-12);
+  EXPECT_EQ(gap(oriented({0, 0, 0}, half), oriented({0.09, 0, 0}, half)), 0);  // overlapping
+  // A box turned 45 degrees about z beside the corner of another: its axis-aligned bounds
+  // reach into the first box, the oriented ones do not.
+  const Eigen::Matrix3d turned =
+      Eigen::AngleAxisd(std::numbers::pi / 4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const OrientedBox a = oriented({0, 0, 0}, {0.1, 0.1, 0.1});
+  const OrientedBox b = oriented({0.23, 0.23, 0}, {0.1, 0.02, 0.1}, turned);
+  EXPECT_GT(gap(a, b), 0.07);
+  // Random pairs: never more than the closest pair of surface points (which is at least the
+  // true distance), and symmetric.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1), len(0.01, 0.15);
+  for (int k = 0; k < 200; ++k) {
+    auto random_box = [&] {
+      const Eigen::Quaterniond q = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
+      return oriented(0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng)), {len(rng), len(rng), len(rng)},
+                      q.toRotationMatrix());
+    };
+    const OrientedBox p = random_box(), q = random_box();
+    double closest = std::numeric_limits<double>::infinity();
+    const auto sp = surface(p, 12), sq = surface(q, 12);
+    for (const auto& x : sp)
+      for (const auto& y : sq) closest = std::min(closest, (x - y).norm());
+    const double g = gap(p, q);
+    EXPECT_LE(g, closest + 1e-12) << k;
+    EXPECT_NEAR(g, gap(q, p), 1e-12) << k;
+  }
+}
+
+TEST(RobotClearance, KeepsSaysWhetherTheClosestPairIsAtLeastThatFarApart) {
+  Armar a;
+  BimanualIkSolver s(a.model, a.config);
+  const Eigen::Vector3d hand = s.left_pose(s.rest_posture()).translation();
+  s.set_obstacles(
+      {{box("can", hand + Eigen::Vector3d(0, 0, -0.2), Eigen::Vector3d::Constant(0.04)), {}}});
+  const double d = s.clearance()->closest(s.rest_posture()).distance;
+  ASSERT_GT(d, 0.005);
+  EXPECT_TRUE(s.clearance()->keeps(s.rest_posture(), d - 1e-4));
+  EXPECT_FALSE(s.clearance()->keeps(s.rest_posture(), d + 1e-4));
 }
 
 TEST(RobotClearance, RestPostureIsClearAndNeighboursAreNotChecked) {

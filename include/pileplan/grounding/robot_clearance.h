@@ -60,6 +60,9 @@ class RobotClearance {
 
   // The closest checked pair at x (infinite distance when nothing is checked).
   ClearancePair closest(const Eigen::VectorXd& x) const;
+  // Whether every checked pair is at least d apart at x (stops at the first that is not: a
+  // cheaper question than the closest pair's distance).
+  bool keeps(const Eigen::VectorXd& x, double d) const;
 
   // Every checked pair closer than `within` at x, with the gradient of its distance by x.
   struct Near {
