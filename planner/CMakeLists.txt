@@ -16,6 +16,8 @@ add_library(pileplan_planner
   search/unreachable_goals.cpp
   search/ff_heuristic.cpp
   search/lmcut_heuristic.cpp
+  search/landmark_graph.cpp
+  search/landmark_count_heuristic.cpp
   search/blind_heuristic.cpp
   search/heuristic_factory.cpp
   search/search_engine.cpp

@@ -10,11 +10,18 @@ namespace {
 using Engine = SearchConfig::Engine;
 
 std::string heuristic_name(const std::string& h) {
-  static const std::map<std::string, std::string> aliases = {
-      {"ff", "ff"},       {"hff", "ff"},       {"add", "add"},
-      {"hadd", "add"},    {"max", "max"},      {"hmax", "max"},
-      {"lmcut", "lmcut"}, {"lm-cut", "lmcut"}, {"goalcount", "goalcount"},
-      {"blind", "blind"}};
+  static const std::map<std::string, std::string> aliases = {{"ff", "ff"},
+                                                             {"hff", "ff"},
+                                                             {"add", "add"},
+                                                             {"hadd", "add"},
+                                                             {"max", "max"},
+                                                             {"hmax", "max"},
+                                                             {"lmcut", "lmcut"},
+                                                             {"lm-cut", "lmcut"},
+                                                             {"lmcount", "lmcount"},
+                                                             {"lm-count", "lmcount"},
+                                                             {"goalcount", "goalcount"},
+                                                             {"blind", "blind"}};
   const auto it = aliases.find(h);
   return it == aliases.end() ? std::string() : it->second;
 }
@@ -46,6 +53,9 @@ SearchConfig parse_search_config(const std::string& text) {
   std::string name = text.substr(0, colon);
   const std::string opts = colon == std::string::npos ? "" : text.substr(colon + 1);
   if (name == "blind") name = "astar-blind";
+  // LAMA's first iteration (Fast Downward's lama-first): lazy greedy search alternating FF and
+  // landmark count, both with preferred operators, unit costs.
+  if (name == "lama" || name == "lama-first") name = "gbfs-ff+lmcount";
   static const std::vector<std::pair<std::string, Engine>> engines = {
       {"lazy-gbfs-", Engine::kLazyGreedy},
       {"eager-gbfs-", Engine::kEagerGreedy},
@@ -65,12 +75,15 @@ SearchConfig parse_search_config(const std::string& text) {
       const std::string h = heuristic_name(hs.substr(pos, end - pos));
       if (h.empty())
         throw Error("search '" + text + "': unknown heuristic '" + hs.substr(pos, end - pos) +
-                    "' (ff, add, max, lmcut, goalcount, blind)");
+                    "' (ff, add, max, lmcut, lmcount, goalcount, blind)");
       c.heuristic += (c.heuristic.empty() ? "" : "+") + h;
       pos = end + 1;
     }
     if (c.heuristic.find('+') != std::string::npos && engine != Engine::kLazyGreedy)
       throw Error("search '" + text + "': only gbfs (lazy greedy) combines several heuristics");
+    if (c.heuristic.find("lmcount") != std::string::npos && engine != Engine::kLazyGreedy)
+      throw Error("search '" + text +
+                  "': lmcount depends on the path to a state; only gbfs (lazy greedy) uses it");
     matched = true;
     break;
   }
@@ -79,7 +92,9 @@ SearchConfig parse_search_config(const std::string& text) {
                 "' (expected gbfs-H, eager-gbfs-H, wastar-H, astar-H or blind)");
   if (c.engine == Engine::kWeightedAStar) c.weight = 2;
   if (c.engine == Engine::kEagerGreedy) c.reopen = false;
-  c.preferred = c.heuristic.find("ff") != std::string::npos && c.engine != Engine::kAStar;
+  c.preferred = (c.heuristic.find("ff") != std::string::npos ||
+                 c.heuristic.find("lmcount") != std::string::npos) &&
+                c.engine != Engine::kAStar;
   // Greedy search ignores costs for guidance by default, as LAMA's first iteration does: on
   // tasks with costs, cost-aware FF misleads it far more often than it helps.
   if (c.engine == Engine::kLazyGreedy || c.engine == Engine::kEagerGreedy) c.costs = "one";
@@ -125,8 +140,8 @@ SearchConfig parse_search_config(const std::string& text) {
 }
 
 std::vector<std::string> search_config_examples() {
-  return {"gbfs-ff+goalcount", "gbfs-ff",     "eager-gbfs-ff", "wastar-ff:w=2",
-          "gbfs-add",          "astar-lmcut", "astar-hmax",    "blind"};
+  return {"gbfs-ff+goalcount", "lama",        "gbfs-ff",    "eager-gbfs-ff", "wastar-ff:w=2",
+          "gbfs-add",          "astar-lmcut", "astar-hmax", "blind"};
 }
 
 }  // namespace pileplan::planner

@@ -4,7 +4,10 @@
 #
 #   scripts/bench_ipc.sh [TIME_LIMIT_SECONDS] [SEARCH]     (defaults: 30 s, the default search)
 #
-# Environment: PILEPLAN (the program, default build/src/pileplan), IPC_DIR, MEMORY_LIMIT (MB).
+# Environment: PILEPLAN (the program, default build/src/pileplan), IPC_DIR, MEMORY_LIMIT (MB),
+# COUNT (problems per domain, default 10; "all" for every one: unpack
+# tests/data/pddl/ipc-all.tar.xz and point IPC_DIR at its ipc/ folder), VALIDATE=1 (check every
+# plan found with `pileplan validate`; a plan that fails is reported "invalid", not solved).
 set -euo pipefail
 
 limit=${1:-30}
@@ -13,6 +16,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 bin=${PILEPLAN:-$root/build/src/pileplan}
 ipc=${IPC_DIR:-$root/tests/data/pddl/ipc}
 mem=${MEMORY_LIMIT:-4096}
+count=${COUNT:-10}
+validate=${VALIDATE:-0}
 domains="blocks depot elevators-sat08-strips gripper logistics00 miconic miconic-simpleadl mprime satellite visitall-sat11-strips"
 
 [ -x "$bin" ] || { echo "bench_ipc: $bin not found (set PILEPLAN)" >&2; exit 2; }
@@ -21,7 +26,11 @@ trap 'rm -rf "$tmp"' EXIT
 
 # "First ten" in the collection's natural order (sort -V: s2 before s10, p01 before p10).
 first_problems() {
-  find "$1" -maxdepth 1 -name '*.pddl' ! -name 'domain*.pddl' -printf '%f\n' | sort -V | head -n 10
+  if [ "$count" = all ]; then
+    find "$1" -maxdepth 1 -name '*.pddl' ! -name 'domain*.pddl' -printf '%f\n' | sort -V
+  else
+    find "$1" -maxdepth 1 -name '*.pddl' ! -name 'domain*.pddl' -printf '%f\n' | sort -V | head -n "$count"
+  fi
 }
 
 printf '%-24s %-22s %-7s %9s %6s %8s %10s\n' domain problem solved time_s length cost expanded
@@ -40,11 +49,16 @@ for d in $domains; do
     end=$(date +%s.%N)
     t=$(echo "$end - $start" | bc)
     total=$((total + 1))
+    if [ $rc -eq 0 ] && [ "$validate" = 1 ] &&
+      ! "$bin" validate "$dom" "$ipc/$d/$p" "$tmp/plan" >/dev/null 2>&1; then
+      rc=99
+    fi
     case $rc in
       0) status=yes; solved=$((solved + 1)) ;;
       10) status=unsolv ;;
       12) status=time ;;
       13) status=memory ;;
+      99) status=invalid ;;
       *) status="rc$rc" ;;
     esac
     len=-; cost=-; exp=-

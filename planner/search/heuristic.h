@@ -31,6 +31,16 @@ class Heuristic {
   virtual std::int64_t evaluate(const Word* s, std::vector<OpId>* preferred) = 0;
 
   virtual bool supports_preferred() const { return false; }
+
+  // Path-dependent heuristics (landmark count) keep what was reached on the way to each state:
+  // a search that uses one reports the initial state and, for every state it registers anew,
+  // the state and operator it came from, before evaluating it by id.
+  virtual bool path_dependent() const { return false; }
+  virtual void reached_initial(StateId, const Word*) {}
+  virtual void reached_by(StateId /*parent*/, OpId, StateId /*child*/, const Word*) {}
+  virtual std::int64_t evaluate_state(StateId, const Word* s, std::vector<OpId>* preferred) {
+    return evaluate(s, preferred);
+  }
   // Admissible for the task's real costs (only then may A* claim optimality).
   virtual bool admissible() const { return false; }
   virtual std::string name() const = 0;
@@ -49,7 +59,7 @@ inline std::int64_t adjusted_cost(std::int64_t cost, CostType type) {
   return cost;
 }
 
-// Builds a heuristic by name: "ff", "add", "max", "lmcut", "goalcount", "blind".
+// Builds a heuristic by name: "ff", "add", "max", "lmcut", "lmcount", "goalcount", "blind".
 std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const SearchTask& task,
                                           CostType costs);
 

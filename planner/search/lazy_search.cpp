@@ -26,6 +26,8 @@ PlanStatus LazySearch::search() {
   // The current state: registered, closed, about to be evaluated and expanded.
   StateId cur = register_state(kNoState, kNoOp).first;
   info_[cur].status = Status::kClosed;
+  for (Heuristic* x : h_)
+    if (x->path_dependent()) x->reached_initial(cur, registry_.lookup(cur));
   bool first = true;
   PlanStatus why;
   for (;;) {
@@ -37,7 +39,7 @@ PlanStatus LazySearch::search() {
     preferred_ops.clear();
     bool dead = false, progress = false;
     for (std::size_t i = 0; i < k && !dead; ++i) {
-      h[i] = h_[i]->evaluate(s, has_preferred_[i] ? &preferred_ops : nullptr);
+      h[i] = h_[i]->evaluate_state(cur, s, has_preferred_[i] ? &preferred_ops : nullptr);
       dead = h[i] == kInfinity;  // every heuristic here is safe: infinity proves a dead end
     }
     ++stats_.evaluated;
@@ -75,7 +77,11 @@ PlanStatus LazySearch::search() {
       const Entry e = open_.pop();
       const auto [id, fresh] = register_state(e.parent, e.op);
       ++stats_.generated;
-      if (!fresh) continue;  // every registered state is closed (or a dead end)
+      // Every registered state is closed (or a dead end). A path-dependent heuristic keeps what
+      // the first path to a state reached (Fast Downward intersects over later paths too).
+      if (!fresh) continue;
+      for (Heuristic* x : h_)
+        if (x->path_dependent()) x->reached_by(e.parent, e.op, id, registry_.lookup(id));
       StateInfo& i = info_[id];
       i.g = info_[e.parent].g + task_->cost(e.op);
       i.parent = e.parent;

@@ -22,8 +22,8 @@ class RelaxationHeuristic : public Heuristic {
   // Facts and their complements: the propositions of the relaxation.
   std::size_t num_props() const { return num_props_; }
 
- protected:
-  enum class Aggregation { kSum, kMax };
+  // The fact that complement proposition p (>= the task's fact count) says is false.
+  FactId complemented_fact(FactId p) const { return complemented_[p - task_->num_facts()]; }
 
   struct RelaxedOperator {
     std::uint32_t pre_begin = 0, pre_end = 0;  // into facts_
@@ -31,6 +31,15 @@ class RelaxationHeuristic : public Heuristic {
     OpId op = 0;                               // the task operator it comes from
     std::int64_t base_cost = 0;
   };
+
+ protected:
+  enum class Aggregation { kSum, kMax };
+
+  // Whether proposition p (a fact, or a complement: p >= num_facts) holds in s.
+  bool prop_holds(const Word* s, FactId p) const {
+    return p < task_->num_facts() ? test_fact(s, p)
+                                  : !test_fact(s, complemented_[p - task_->num_facts()]);
+  }
 
   // Computes prop_cost_ and supporter_ from `s`. Returns the aggregated cost of the positive
   // goal facts (sum or max), or kInfinity if one is unreachable. Stops as soon as every goal

@@ -12,6 +12,7 @@
 #include "pileplan/planner/instantiate.h"
 #include "pileplan/planner/pddl.h"
 #include "search/ff_heuristic.h"
+#include "search/landmark_count_heuristic.h"
 #include "search/search_task.h"
 #include "search/state_registry.h"
 #include "search/successor_generator.h"
@@ -70,6 +71,42 @@ void ff_initial(benchmark::State& state, const std::string& domain, const std::s
   state.counters["h"] = static_cast<double>(h);
 }
 
+// Landmark generation (Zhu-Givan label propagation) for the whole task, and one landmark-count
+// evaluation of the initial state with preferred operators.
+void landmarks(benchmark::State& state, const std::string& domain, const std::string& problem) {
+  const Loaded* l = load(domain, problem);
+  if (!l) {
+    state.SkipWithError(("no " + domain + "/" + problem + " (build the tests first)").c_str());
+    return;
+  }
+  std::size_t n = 0;
+  for (auto _ : state) {
+    pp::search::LandmarkCountHeuristic h(*l->search, pp::search::CostType::kOne);
+    n = h.graph().landmarks.size();
+    benchmark::DoNotOptimize(n);
+  }
+  state.counters["landmarks"] = static_cast<double>(n);
+}
+
+void lmcount_initial(benchmark::State& state, const std::string& domain,
+                     const std::string& problem) {
+  const Loaded* l = load(domain, problem);
+  if (!l) {
+    state.SkipWithError(("no " + domain + "/" + problem + " (build the tests first)").c_str());
+    return;
+  }
+  pp::search::LandmarkCountHeuristic lm(*l->search, pp::search::CostType::kOne);
+  const auto init = l->search->initial_state();
+  std::vector<pp::search::OpId> preferred;
+  std::int64_t h = 0;
+  for (auto _ : state) {
+    preferred.clear();
+    h = lm.evaluate(init.data(), &preferred);
+    benchmark::DoNotOptimize(h);
+  }
+  state.counters["h"] = static_cast<double>(h);
+}
+
 void successor_generator(benchmark::State& state, const std::string& domain,
                          const std::string& problem) {
   const Loaded* l = load(domain, problem);
@@ -97,4 +134,14 @@ BENCHMARK_CAPTURE(successor_generator, satellite_p33, "satellite", "p33-HC-pfile
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 
+BENCHMARK_CAPTURE(landmarks, satellite_p33, "satellite", "p33-HC-pfile13.pddl")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(landmarks, visitall_problem30, "visitall-sat11-strips", "problem30.pddl")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(landmarks, depot_p10, "depot", "p10.pddl")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(lmcount_initial, satellite_p33, "satellite", "p33-HC-pfile13.pddl")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(lmcount_initial, visitall_problem30, "visitall-sat11-strips", "problem30.pddl")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(lmcount_initial, depot_p10, "depot", "p10.pddl")->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -34,6 +34,15 @@ TEST(SearchConfigNames, DefaultsPerEngine) {
   EXPECT_EQ(multi.heuristic, "ff+goalcount");
   EXPECT_TRUE(multi.preferred);
   EXPECT_EQ(parse_search_config(SearchOptions{}.search).heuristic, "ff+goalcount");
+  // LAMA's first iteration: lazy greedy, FF and landmark count, preferred operators, unit costs.
+  for (const char* name : {"lama", "lama-first", "gbfs-ff+lmcount"}) {
+    const SearchConfig l = parse_search_config(name);
+    EXPECT_EQ(l.engine, Engine::kLazyGreedy) << name;
+    EXPECT_EQ(l.heuristic, "ff+lmcount") << name;
+    EXPECT_TRUE(l.preferred) << name;
+    EXPECT_EQ(l.costs, "one") << name;
+  }
+  EXPECT_TRUE(parse_search_config("gbfs-lmcount").preferred);  // its own preferred operators
 }
 
 TEST(SearchConfigNames, CanonicalFormParsesToTheSameConfiguration) {
@@ -47,10 +56,10 @@ TEST(SearchConfigNames, CanonicalFormParsesToTheSameConfiguration) {
 }
 
 TEST(SearchConfigNames, BadNamesAreRejected) {
-  for (const char* bad :
-       {"", "dfs-ff", "gbfs-foo", "astar-lmcut:w=2", "wastar-ff:w=0", "wastar-ff:w=x",
-        "gbfs-ff:pref", "gbfs-ff:pref=maybe", "gbfs-ff:costs=free", "gbfs-ff:colour=red",
-        "astar-lmcut+max", "gbfs-ff+", "gbfs-ff+nope"})
+  for (const char* bad : {"", "dfs-ff", "gbfs-foo", "astar-lmcut:w=2", "wastar-ff:w=0",
+                          "wastar-ff:w=x", "gbfs-ff:pref", "gbfs-ff:pref=maybe",
+                          "gbfs-ff:costs=free", "gbfs-ff:colour=red", "astar-lmcut+max", "gbfs-ff+",
+                          "gbfs-ff+nope", "astar-lmcount", "eager-gbfs-lmcount", "wastar-lmcount"})
     EXPECT_THROW(parse_search_config(bad), Error) << bad;
 }
 

@@ -101,7 +101,7 @@ TEST(IpcDomains, OtherConfigurationsGiveValidPlans) {
   for (const char* domain : {"blocks", "gripper", "miconic-simpleadl", "elevators-sat08-strips"}) {
     const std::string dir = test::data_path(std::string("pddl/ipc/") + domain);
     const std::string problem = first_problems(dir, 1).front();
-    for (const char* search : {"gbfs-ff", "eager-gbfs-ff", "wastar-ff:w=3", "gbfs-add"}) {
+    for (const char* search : {"gbfs-ff", "eager-gbfs-ff", "wastar-ff:w=3", "gbfs-add", "lama"}) {
       SCOPED_TRACE(std::string(domain) + "/" + problem + " " + search);
       const Solved s = solve_and_validate(dir, problem, search);
       ASSERT_EQ(s.result.status, PlanStatus::kSolved);

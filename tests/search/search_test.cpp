@@ -32,7 +32,9 @@ const std::vector<std::string> kAllConfigs = {"gbfs-ff",
                                               "blind",
                                               "gbfs-goalcount",
                                               "gbfs-ff+goalcount",
-                                              "gbfs-add+goalcount:pref=false"};
+                                              "gbfs-add+goalcount:pref=false",
+                                              "lama",
+                                              "gbfs-lmcount"};
 const std::vector<std::string> kOptimalConfigs = {"astar-lmcut", "astar-hmax", "blind"};
 
 // Direct route s->g costs 10; the detour through m1, m2 costs 3.
@@ -124,7 +126,7 @@ TEST(Search, AStarMatchesBlindOptimalCostOnRandomTasks) {
     const GroundTask t = test::random_task(seed, 9, 16, seed % 2 == 0, seed % 3 != 1);
     const PlanResult blind = run(t, "blind");
     for (const auto& c : {"astar-lmcut", "astar-hmax", "wastar-ff:w=1", "gbfs-ff", "gbfs-add",
-                          "gbfs-ff+goalcount"}) {
+                          "gbfs-ff+goalcount", "lama", "gbfs-lmcount:pref=false"}) {
       const PlanResult r = run(t, c);
       ASSERT_EQ(r.status == PlanStatus::kSolved, blind.status == PlanStatus::kSolved)
           << c << " seed " << seed;
@@ -249,7 +251,7 @@ TEST(Search, SmallCounterIsExhaustedCompletely) {
 TEST(Search, DeterministicPlans) {
   const GroundTask t = blocks(6);
   for (const auto& c :
-       {"gbfs-ff", "gbfs-ff+goalcount", "eager-gbfs-ff", "wastar-ff", "astar-lmcut"}) {
+       {"gbfs-ff", "gbfs-ff+goalcount", "eager-gbfs-ff", "wastar-ff", "astar-lmcut", "lama"}) {
     const PlanResult a = run(t, c);
     const GroundTask copy = t;
     const PlanResult b = run(copy, c);
