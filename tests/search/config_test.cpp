@@ -33,7 +33,7 @@ TEST(SearchConfigNames, DefaultsPerEngine) {
   const SearchConfig multi = parse_search_config("gbfs-hff+goalcount");
   EXPECT_EQ(multi.heuristic, "ff+goalcount");
   EXPECT_TRUE(multi.preferred);
-  EXPECT_EQ(parse_search_config(SearchOptions{}.search).heuristic, "ff+goalcount");
+  EXPECT_EQ(parse_search_config(SearchOptions{}.search).heuristic, "ff+lmcount");  // lama
   // LAMA's first iteration: lazy greedy, FF and landmark count, preferred operators, unit costs.
   for (const char* name : {"lama", "lama-first", "gbfs-ff+lmcount"}) {
     const SearchConfig l = parse_search_config(name);

@@ -84,6 +84,18 @@ Solved solve_and_validate(const std::string& dir, const std::string& problem,
   return s;
 }
 
+// A domain written for the planner's benchmarks (tests/data/pddl/generated): locked doors make
+// their keys landmarks, and landmark count guides the search to them.
+TEST(GeneratedDomains, KeysGridIsSolvedWithAValidPlanAndLandmarksGuideTheSearch) {
+  const std::string dir = test::data_path("pddl/generated/keys-grid");
+  const Solved lama = solve_and_validate(dir, "keys-10-30-6-6-1.pddl", "lama");
+  ASSERT_EQ(lama.result.status, PlanStatus::kSolved);
+  EXPECT_TRUE(lama.validation.valid) << lama.validation.message;
+  const Solved goalcount = solve_and_validate(dir, "keys-10-30-6-6-1.pddl", "gbfs-ff+goalcount");
+  ASSERT_EQ(goalcount.result.status, PlanStatus::kSolved);
+  EXPECT_LT(2 * lama.result.stats.expanded, goalcount.result.stats.expanded);
+}
+
 TEST(IpcDomains, DefaultSearchSolvesTheFirstProblemsWithValidPlans) {
   for (const char* domain : kDomains) {
     const std::string dir = test::data_path(std::string("pddl/ipc/") + domain);

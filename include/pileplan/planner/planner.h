@@ -30,9 +30,9 @@ int exit_code(PlanStatus status);
 
 struct SearchOptions {
   // A search configuration, see parse_search_config() and docs/planner.md:
-  // "gbfs-ff+goalcount" (default, satisficing), "gbfs-ff", "wastar-ff:w=2", "astar-lmcut",
-  // "astar-hmax", "blind", ...
-  std::string search = "gbfs-ff+goalcount";
+  // "lama" (default, satisficing: gbfs-ff+lmcount), "gbfs-ff+goalcount", "gbfs-ff",
+  // "wastar-ff:w=2", "astar-lmcut", "astar-hmax", "blind", ...
+  std::string search = "lama";
   double time_limit_seconds = std::numeric_limits<double>::infinity();
   std::size_t memory_limit_mb = 0;  // 0: no limit
 };
