@@ -17,6 +17,16 @@ HipMode hip_mode_from_string(const std::string& s) {
   throw Error("hip mode must be 'yaw' or 'full', got '" + s + "'");
 }
 
+const char* to_string(ClearanceMethod m) {
+  return m == ClearanceMethod::kConstraints ? "constraints" : "repair";
+}
+
+ClearanceMethod clearance_method_from_string(const std::string& s) {
+  if (s == "repair") return ClearanceMethod::kRepair;
+  if (s == "constraints") return ClearanceMethod::kConstraints;
+  throw Error("clearance method must be 'repair' or 'constraints', got '" + s + "'");
+}
+
 BimanualConfig BimanualConfig::from_json_file(const std::string& path) {
   return from_json_string(read_text_file(path), path);
 }

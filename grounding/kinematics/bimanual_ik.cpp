@@ -16,7 +16,9 @@
 // min_clearance. Most targets' first solution does, so distances are not part of the problem
 // until a solution collides; from then on every pair closer than min_clearance + margin adds a
 // residual row (margin - d) / tol_p with the gradient of d from the witness points' Jacobians,
-// a one-sided penalty that pushes the links apart and is zero once they are clear.
+// a one-sided penalty that pushes the links apart and is zero once they are clear
+// (ClearanceMethod::kRepair). With kConstraints, Ipopt solves again from a colliding solution
+// with d_k(x) >= min_clearance as general inequality constraints for the pairs near it.
 #include "pileplan/grounding/bimanual_ik.h"
 
 #include <coin/IpDenseVector.hpp>
@@ -66,6 +68,9 @@ IkTarget IkTarget::position_axis(const Eigen::Vector3d& p, const Eigen::Vector3d
 }
 
 namespace {
+
+// kConstraints: Ipopt runs per colliding solution (each may add pairs to the set).
+constexpr int kConstrainedRuns = 3;
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d m;
@@ -272,8 +277,23 @@ class BimanualIkSolver::Impl {
 
   // Projected Levenberg-Marquardt (Marquardt's diagonal scaling) from x: the seed of Ipopt.
   Eigen::VectorXd levenberg_marquardt(Eigen::VectorXd x) const;
-  // One Ipopt solve from x0; returns the (clamped) solution and adds Ipopt's iterations.
-  Eigen::VectorXd ipopt(const Eigen::VectorXd& x0, int& iterations, std::string& status);
+  // A link pair by name (b may be an obstacle), as RobotClearance reports it.
+  using PairKey = std::pair<std::string, std::string>;
+  // One Ipopt solve from x0; returns the (clamped) solution and adds Ipopt's iterations. With
+  // `constraints`, those pairs' distances are inequality constraints of the problem.
+  Eigen::VectorXd ipopt(const Eigen::VectorXd& x0, int& iterations, std::string& status,
+                        const std::vector<PairKey>* constraints = nullptr);
+  void set_ipopt_options(Ipopt::IpoptApplication& app, bool constrained) const;
+
+  // kConstraints: pairs closer than this at the start of a constrained run become its
+  // constraints (a margin, so that a pair the solve brings closer is usually in the set) ...
+  double constraint_activation() const { return opt_.min_clearance + 0.02; }
+  // ... each kept this far apart (a little more than min_clearance: Ipopt meets inequality
+  // constraints only to its constr_viol_tol) ...
+  double constraint_bound() const { return opt_.min_clearance + 0.001; }
+  // ... and measured up to this distance; a constrained pair further apart counts as this far
+  // (gradient 0), which leaves the constraint inactive where it is not near its bound.
+  double constraint_cap() const { return opt_.min_clearance + 0.05; }
 
   IkResult solve(const IkTarget& l, const IkTarget& r, const Eigen::VectorXd& initial);
 
@@ -289,18 +309,31 @@ class BimanualIkSolver::Impl {
   std::vector<std::string> hand_links_[2];     // left, right
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
   Ipopt::SmartPtr<Ipopt::TNLP> nlp_;  // an IkNlp, reused by every solve
+  // kConstraints: the constrained runs have their own application (their number of
+  // constraints changes from run to run, so they cannot reuse the unconstrained structure).
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_c_;
+  Ipopt::SmartPtr<Ipopt::TNLP> nlp_c_;
   bool optimized_once_ = false;
 };
 
 namespace {
 
-// The TNLP over the free joints; no general constraints (m = 0), bounds only.
+// The TNLP over the free joints: bounds only (m = 0), or, for a constrained run of
+// ClearanceMethod::kConstraints, the distances of a fixed set of link pairs as inequality
+// constraints d_k(x) >= bound.
 class IkNlp : public Ipopt::TNLP {
  public:
   using Index = Ipopt::Index;
   using Number = Ipopt::Number;
+  using PairKey = BimanualIkSolver::Impl::PairKey;
 
   explicit IkNlp(BimanualIkSolver::Impl& p) : p_(p) {}
+
+  void set_constraints(std::vector<PairKey> pairs, double bound, double cap) {
+    pairs_ = std::move(pairs);
+    bound_ = bound;
+    cap_ = cap;
+  }
 
   // Prepares a new solve from x0 (the object is reused: Ipopt's ReOptimizeTNLP keeps its
   // symbolic factorisation and algorithm objects between solves of the same structure).
@@ -308,6 +341,7 @@ class IkNlp : public Ipopt::TNLP {
     x0_ = x0;
     x_ = x0;
     valid_ = false;
+    valid_g_ = false;
     iterations_ = 0;
     stopped_ = false;
   }
@@ -315,17 +349,22 @@ class IkNlp : public Ipopt::TNLP {
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
     n = p_.n_;
-    m = 0;
-    nnz_jac_g = 0;
+    m = static_cast<Index>(pairs_.size());
+    nnz_jac_g = m * n;  // dense rows: every joint moves the links of most pairs
     nnz_h_lag = n * (n + 1) / 2;
     index_style = C_STYLE;
     return true;
   }
 
-  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index, Number*, Number*) override {
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
     for (Index i = 0; i < n; ++i) {
       x_l[i] = std::isfinite(p_.lo_[i]) ? p_.lo_[i] : -1e19;  // Ipopt's "no bound"
       x_u[i] = std::isfinite(p_.hi_[i]) ? p_.hi_[i] : 1e19;
+    }
+    for (Index k = 0; k < m; ++k) {
+      g_l[k] = bound_;
+      g_u[k] = 2e19;
     }
     return true;
   }
@@ -350,13 +389,35 @@ class IkNlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_g(Index, const Number*, bool, Index, Number*) override { return true; }
-
-  bool eval_jac_g(Index, const Number*, bool, Index, Index, Index*, Index*, Number*) override {
+  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    if (m == 0) return true;
+    if (!update_g(n, x)) return false;
+    Eigen::Map<Eigen::VectorXd>(g, m) = g_;
     return true;
   }
 
-  // Gauss-Newton Hessian of the objective (lower triangle, row-wise); no constraint terms.
+  bool eval_jac_g(Index n, const Number* x, bool, Index m, Index, Index* irow, Index* jcol,
+                  Number* values) override {
+    if (m == 0) return true;
+    if (!values) {
+      for (Index k = 0, e = 0; k < m; ++k)
+        for (Index i = 0; i < n; ++i, ++e) {
+          irow[e] = k;
+          jcol[e] = i;
+        }
+      return true;
+    }
+    if (!update_g(n, x)) return false;
+    for (Index k = 0, e = 0; k < m; ++k)
+      for (Index i = 0; i < n; ++i, ++e) values[e] = jac_g_(k, i);
+    return true;
+  }
+
+  // Gauss-Newton Hessian of the objective (lower triangle, row-wise). The constraints' second
+  // derivatives are left out (their multipliers' terms taken as 0): a distance's Hessian is
+  // not available from FCL and jumps where the witness points change features; the Newton
+  // step is then a Gauss-Newton step on the Lagrangian, and the constraints still hold at
+  // every accepted point up to Ipopt's tolerance.
   bool eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index, const Number*, bool,
               Index, Index* irow, Index* jcol, Number* values) override {
     Index k = 0;
@@ -406,8 +467,10 @@ class IkNlp : public Ipopt::TNLP {
   bool stopped() const { return stopped_; }
 
  private:
-  bool update(Index n, const Number* x, bool new_x) {
-    if (!new_x && valid_) return true;
+  // Values are cached by x itself: Ipopt's new_x says whether x changed since the last call
+  // of any eval_*, which would leave one cache stale when another was filled first.
+  bool update(Index n, const Number* x, bool) {
+    if (valid_ && xe_.size() == n && Eigen::Map<const Eigen::VectorXd>(x, n) == xe_) return true;
     xe_ = Eigen::Map<const Eigen::VectorXd>(x, n);
     if (!xe_.allFinite()) return false;
     p_.residual(xe_, r_, &jac_);
@@ -416,11 +479,36 @@ class IkNlp : public Ipopt::TNLP {
     return r_.allFinite() && jac_.allFinite();
   }
 
+  // The constrained pairs' distances and gradients at x; a pair further apart than cap_ (or
+  // not measured at all) counts as cap_ away, with gradient 0.
+  bool update_g(Index n, const Number* x) {
+    if (valid_g_ && xg_.size() == n && Eigen::Map<const Eigen::VectorXd>(x, n) == xg_) return true;
+    xg_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    if (!xg_.allFinite()) return false;
+    const auto m = static_cast<Eigen::Index>(pairs_.size());
+    g_ = Eigen::VectorXd::Constant(m, cap_);
+    jac_g_ = Eigen::MatrixXd::Zero(m, n);
+    for (const auto& nr : p_.clearance_->near(xg_, cap_))
+      for (Eigen::Index k = 0; k < m; ++k)
+        if (pairs_[static_cast<std::size_t>(k)].first == nr.pair.a &&
+            pairs_[static_cast<std::size_t>(k)].second == nr.pair.b) {
+          g_[k] = nr.pair.distance;
+          jac_g_.row(k) = nr.gradient.transpose();
+        }
+    valid_g_ = true;
+    return g_.allFinite() && jac_g_.allFinite();
+  }
+
   BimanualIkSolver::Impl& p_;
   Eigen::VectorXd x0_, x_, xe_, r_;
   Eigen::MatrixXd jac_;
   double cost_ = 0;
   bool valid_ = false;
+  std::vector<PairKey> pairs_;  // the constraints of this run (none: bounds only)
+  double bound_ = 0, cap_ = 0;
+  Eigen::VectorXd xg_, g_;
+  Eigen::MatrixXd jac_g_;
+  bool valid_g_ = false;
   bool stopped_ = false;
   int iterations_ = 0;
 };
@@ -538,7 +626,16 @@ BimanualIkSolver::Impl::Impl(const RobotModel& model, const BimanualConfig& conf
   }
 
   app_ = IpoptApplicationFactory();
-  auto& o = *app_->Options();
+  set_ipopt_options(*app_, false);
+  if (clearance_ && opt_.clearance_method == ClearanceMethod::kConstraints) {
+    app_c_ = IpoptApplicationFactory();
+    set_ipopt_options(*app_c_, true);
+  }
+}
+
+void BimanualIkSolver::Impl::set_ipopt_options(Ipopt::IpoptApplication& app,
+                                               bool constrained) const {
+  auto& o = *app.Options();
   o.SetIntegerValue("print_level", opt_.verbose ? 5 : 0);
   o.SetStringValue("sb", opt_.verbose ? "no" : "yes");  // Ipopt's banner
   o.SetStringValue("hessian_approximation", "exact");   // the Gauss-Newton Hessian above
@@ -549,7 +646,8 @@ BimanualIkSolver::Impl::Impl(const RobotModel& model, const BimanualConfig& conf
   // Monotone barrier updates need one linear solve per iteration; the adaptive strategy's
   // quality function needs several, and each MUMPS call has a fixed cost that dominates here.
   o.SetStringValue("mu_strategy", "monotone");
-  o.SetIntegerValue("max_soc", 0);  // second-order corrections are for constraints; m = 0
+  // Second-order corrections are for constraints: none without them, Ipopt's default with.
+  if (!constrained) o.SetIntegerValue("max_soc", 0);
   o.SetIntegerValue("mumps_mem_percent", 5);
   o.SetIntegerValue("mumps_permuting_scaling", 0);
   o.SetIntegerValue("mumps_scaling", 0);
@@ -558,7 +656,7 @@ BimanualIkSolver::Impl::Impl(const RobotModel& model, const BimanualConfig& conf
   o.SetNumericValue("bound_frac", 1e-6);
   o.SetNumericValue("mu_init", 1e-4);
   for (const auto& [name, value] : opt_.ipopt_options) {
-    const Ipopt::SmartPtr<const Ipopt::RegisteredOption> reg = app_->RegOptions()->GetOption(name);
+    const Ipopt::SmartPtr<const Ipopt::RegisteredOption> reg = app.RegOptions()->GetOption(name);
     if (!IsValid(reg)) throw Error("IK: '" + name + "' is not an Ipopt option");
     bool ok = false;
     try {
@@ -579,7 +677,7 @@ BimanualIkSolver::Impl::Impl(const RobotModel& model, const BimanualConfig& conf
       throw Error("IK: Ipopt option '" + name + "' does not accept the value '" + value + "'");
   }
   // An empty options file name: never read an ipopt.opt lying in the working directory.
-  if (app_->Initialize(std::string()) != Ipopt::Solve_Succeeded)
+  if (app.Initialize(std::string()) != Ipopt::Solve_Succeeded)
     throw Error("IK: Ipopt rejected its options (check the ipopt_*_options given)");
 }
 
@@ -635,13 +733,23 @@ Eigen::VectorXd BimanualIkSolver::Impl::levenberg_marquardt(Eigen::VectorXd x) c
 }
 
 Eigen::VectorXd BimanualIkSolver::Impl::ipopt(const Eigen::VectorXd& x0, int& iterations,
-                                              std::string& status) {
-  if (!IsValid(nlp_)) nlp_ = new IkNlp(*this);
-  auto* nlp = static_cast<IkNlp*>(GetRawPtr(nlp_));
-  nlp->reset(x0);
-  const Ipopt::ApplicationReturnStatus s =
-      optimized_once_ ? app_->ReOptimizeTNLP(nlp_) : app_->OptimizeTNLP(nlp_);
-  optimized_once_ = true;
+                                              std::string& status,
+                                              const std::vector<PairKey>* constraints) {
+  IkNlp* nlp = nullptr;
+  Ipopt::ApplicationReturnStatus s;
+  if (constraints) {
+    if (!IsValid(nlp_c_)) nlp_c_ = new IkNlp(*this);
+    nlp = static_cast<IkNlp*>(GetRawPtr(nlp_c_));
+    nlp->set_constraints(*constraints, constraint_bound(), constraint_cap());
+    nlp->reset(x0);
+    s = app_c_->OptimizeTNLP(nlp_c_);  // a new structure whenever the set changes
+  } else {
+    if (!IsValid(nlp_)) nlp_ = new IkNlp(*this);
+    nlp = static_cast<IkNlp*>(GetRawPtr(nlp_));
+    nlp->reset(x0);
+    s = optimized_once_ ? app_->ReOptimizeTNLP(nlp_) : app_->OptimizeTNLP(nlp_);
+    optimized_once_ = true;
+  }
   status = nlp->stopped() ? "Feasible_Within_Tolerance" : status_name(s);
   iterations += nlp->iterations();
   // Ipopt relaxes bounds by ~1e-8; the reported joints never leave the limits.
@@ -673,9 +781,10 @@ IkResult BimanualIkSolver::Impl::solve(const IkTarget& l, const IkTarget& r,
   bool collided = false;  // the last Ipopt solve reached both targets, but not clear: at
                           // collided_at
   Eigen::VectorXd collided_at;
-  auto run_ipopt = [&](const Eigen::VectorXd& seed) {
+  auto run_ipopt = [&](const Eigen::VectorXd& seed,
+                       const std::vector<PairKey>* constraints = nullptr) {
     std::string status;
-    const Eigen::VectorXd x = ipopt(seed, best.iterations, status);
+    const Eigen::VectorXd x = ipopt(seed, best.iterations, status, constraints);
     const HandResidual hl = measure(left_, l, x), hr = measure(right_, r, x);
     const bool reached = within(hl) && within(hr);
     const bool ok = reached && clear(x);
@@ -693,6 +802,24 @@ IkResult BimanualIkSolver::Impl::solve(const IkTarget& l, const IkTarget& r,
       best.feasible = ok;
     }
     return ok;
+  };
+  // kConstraints: Ipopt from a reached but colliding solution x with the pairs near it as
+  // constraints. Ipopt needs a fixed set per run; if its answer reaches both targets but is
+  // still too close (a pair that was not in the set, or Ipopt out of iterations), the pairs
+  // near that answer join the set and Ipopt solves again from it, a bounded number of times.
+  auto run_constrained = [&](Eigen::VectorXd x) {
+    std::vector<PairKey> set;
+    for (int run = 0; run < kConstrainedRuns; ++run) {
+      for (const auto& nr : clearance_->near(x, constraint_activation())) {
+        PairKey key{nr.pair.a, nr.pair.b};
+        if (std::find(set.begin(), set.end(), key) == set.end()) set.push_back(std::move(key));
+      }
+      if (run_ipopt(x, &set)) return true;
+      if (!collided) return false;  // the targets are lost: the next random start
+      collided = false;
+      x = collided_at;
+    }
+    return false;
   };
   // Each start: a Levenberg-Marquardt seed. Ipopt solves from seeds that came within
   // ipopt_gate times the tolerances (every seed when seed_iterations is 0); seeds stuck
@@ -726,6 +853,10 @@ IkResult BimanualIkSolver::Impl::solve(const IkTarget& l, const IkTarget& r,
     // The rows are for this repair only; the next random start explores without them.
     if (collided) {
       collided = false;
+      if (opt_.clearance_method == ClearanceMethod::kConstraints) {
+        if (run_constrained(collided_at)) break;
+        continue;
+      }
       clearance_rows_ = true;
       const Eigen::VectorXd repaired = levenberg_marquardt(collided_at);
       const bool ok = run_ipopt(repaired);

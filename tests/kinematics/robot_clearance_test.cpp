@@ -19,6 +19,12 @@
 #include "pileplan/grounding/bimanual_ik.h"
 
 namespace pileplan::grounding {
+
+// gtest's name of a parameter (ADL finds it here, beside the type).
+void PrintTo(ClearanceMethod m, std::ostream* os) {
+  *os << to_string(m);
+}
+
 namespace {
 
 const std::string kUrdf = test::source_path("examples/robots/armar3_upper_body.urdf");
@@ -270,15 +276,31 @@ Eigen::Vector3d link_position(const RobotModel& m, const IkResult& r, const std:
   return c.forward(q).translation();
 }
 
+// Both ways of making a colliding solution clear must pass the same cases.
+class CollisionAwareIkMethod : public ::testing::TestWithParam<ClearanceMethod> {
+ protected:
+  IkOptions options() const {
+    IkOptions o;
+    o.clearance_method = GetParam();
+    return o;
+  }
+};
+
 // Targets from seeded clear configurations; a tall box stands where the reach-only solution
 // has its elbow (but clear of the sampled configuration, so that a clear solution exists).
-// The clearance-aware solver must find a way around it.
-TEST(CollisionAwareIk, TheArmGoesAroundATallBox) {
+// The clearance-aware solver must find a way around it. With no random restarts the first
+// start's solution is the reach-only one (both start from the rest posture), so the repair or
+// the constrained solve alone must move the elbow off the box.
+struct TallBoxTally {
+  int cases = 0, solved = 0;
+};
+TallBoxTally tall_box_cases(const IkOptions& options) {
   Armar a;
   IkOptions reach_only;
   reach_only.avoid_collisions = false;
+  reach_only.max_restarts = options.max_restarts;
   BimanualIkSolver plain(a.model, a.config, reach_only);
-  BimanualIkSolver aware(a.model, a.config);
+  BimanualIkSolver aware(a.model, a.config, options);
   std::mt19937 g(3);
   int cases = 0, solved = 0;
   for (int k = 0; k < 40; ++k) {
@@ -301,20 +323,36 @@ TEST(CollisionAwareIk, TheArmGoesAroundATallBox) {
     if (aware.clearance()->closest(x).distance < 0.01) continue;
     ++cases;
     const IkResult r1 = aware.solve(left, right);
-    ASSERT_TRUE(r1.clearance_checked);
+    EXPECT_TRUE(r1.clearance_checked);
     if (r1.feasible) {
       ++solved;
       EXPECT_GE(r1.clearance.distance, 0.01);
       EXPECT_GE(aware.clearance()->closest(r1.joint_values).distance, 0.01);
+      EXPECT_LE(r1.left.position, options.position_tolerance);
+      EXPECT_LE(r1.right.position, options.position_tolerance);
+      EXPECT_LE(r1.left.orientation, options.orientation_tolerance);
     }
   }
-  ASSERT_GE(cases, 5);
-  EXPECT_GE(solved, cases - 1) << "of " << cases;
+  return {cases, solved};
 }
 
-TEST(CollisionAwareIk, AHandTargetInsideAnObstacleIsInfeasibleAndSaysWhy) {
+TEST_P(CollisionAwareIkMethod, TheArmGoesAroundATallBox) {
+  const TallBoxTally t = tall_box_cases(options());
+  ASSERT_GE(t.cases, 5);
+  EXPECT_GE(t.solved, t.cases - 1) << "of " << t.cases;
+}
+
+TEST_P(CollisionAwareIkMethod, TheFirstStartsSolutionIsMadeClearWithoutRestarts) {
+  IkOptions o = options();
+  o.max_restarts = 0;
+  const TallBoxTally t = tall_box_cases(o);
+  ASSERT_GE(t.cases, 5);
+  EXPECT_GE(2 * t.solved, t.cases) << "of " << t.cases;
+}
+
+TEST_P(CollisionAwareIkMethod, AHandTargetInsideAnObstacleIsInfeasibleAndSaysWhy) {
   Armar a;
-  IkOptions o;
+  IkOptions o = options();
   o.max_restarts = 3;
   BimanualIkSolver s(a.model, a.config, o);
   const Eigen::Vector3d p(0.5, 0.2, 1.0);
@@ -325,6 +363,19 @@ TEST(CollisionAwareIk, AHandTargetInsideAnObstacleIsInfeasibleAndSaysWhy) {
   EXPECT_TRUE(r.clearance_checked);
   EXPECT_LT(r.clearance.distance, 0.01);
   EXPECT_EQ(r.clearance.b, "crate");
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, CollisionAwareIkMethod,
+                         ::testing::Values(ClearanceMethod::kRepair, ClearanceMethod::kConstraints),
+                         [](const ::testing::TestParamInfo<ClearanceMethod>& i) {
+                           return std::string(to_string(i.param));
+                         });
+
+TEST(IkClearanceMethod, NamesRoundTripAndABadNameThrows) {
+  for (ClearanceMethod m : {ClearanceMethod::kRepair, ClearanceMethod::kConstraints})
+    EXPECT_EQ(clearance_method_from_string(to_string(m)), m);
+  EXPECT_STREQ(to_string(ClearanceMethod::kConstraints), "constraints");
+  EXPECT_THROW(clearance_method_from_string("penalty"), Error);
 }
 
 TEST(CollisionAwareIk, NoLinkShapesMeansNoClearanceCheck) {

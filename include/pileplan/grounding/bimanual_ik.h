@@ -25,6 +25,16 @@ enum class HipMode {
 const char* to_string(HipMode m);
 HipMode hip_mode_from_string(const std::string& s);  // "yaw" | "full"; throws pileplan::Error
 
+// How a solution that reaches both targets but comes too close is made clear
+// (docs/kinematics.md, "Collision-aware IK").
+enum class ClearanceMethod {
+  kRepair,       // penalty rows for the close pairs in the least-squares problem, then restarts
+  kConstraints,  // Ipopt again from it, with d(x) >= min_clearance as inequality constraints
+};
+const char* to_string(ClearanceMethod m);
+// "repair" | "constraints"; throws pileplan::Error
+ClearanceMethod clearance_method_from_string(const std::string& s);
+
 // Names in the URDF's own vocabulary: which links are the hands and the base, which joints
 // form the hip. Read from a JSON file (format in docs/kinematics.md) or filled in by hand.
 struct BimanualConfig {
@@ -84,8 +94,9 @@ struct IkOptions {
   // paper's reach-only check.
   bool avoid_collisions = true;
   double min_clearance = 0.01;  // m
-  std::uint64_t seed = 1;       // of the random restarts; same seed, same result
-  bool verbose = false;         // let Ipopt print its banner and iteration log
+  ClearanceMethod clearance_method = ClearanceMethod::kRepair;
+  std::uint64_t seed = 1;  // of the random restarts; same seed, same result
+  bool verbose = false;    // let Ipopt print its banner and iteration log
   // Ipopt options (name -> value as text, typed by Ipopt's own option registry), applied
   // after pileplan's settings and so overriding them; names as in Ipopt's documentation.
   std::map<std::string, std::string> ipopt_options;
