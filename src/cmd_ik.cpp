@@ -90,6 +90,7 @@ nlohmann::ordered_json hand_json(const IkTarget& target, const grounding::HandRe
 void register_ik(CLI::App& app, CommandTable& table) {
   struct Options {
     std::string robot, config, left, right, hip = "yaw", format = "text";
+    std::string clearance_method = grounding::to_string(grounding::IkOptions{}.clearance_method);
     std::string base, left_ee, right_ee, hip_joints, scene;
     std::vector<double> robot_pose{0, 0, 0, 0};
     bool no_collision = false;
@@ -137,6 +138,11 @@ void register_ik(CLI::App& app, CommandTable& table) {
                   "metres kept between links, and from the scene's objects")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  sub->add_option("--clearance-method", o->clearance_method,
+                  "how a colliding solution is made clear: repair (penalty rows, restarts) or "
+                  "constraints (Ipopt with the distances as constraints)")
+      ->check(CLI::IsMember({"repair", "constraints"}))
+      ->capture_default_str();
   sub->add_flag("--no-collision", o->no_collision,
                 "reach only, as in the paper: no clearance between links or from the scene");
 
@@ -166,6 +172,7 @@ void register_ik(CLI::App& app, CommandTable& table) {
       config.hip_yaw = names[2];
     }
     o->ik.hip = hip_mode_from_string(o->hip);
+    o->ik.clearance_method = clearance_method_from_string(o->clearance_method);
     for (const auto& kv : o->ipopt) {
       const auto eq = kv.find('=');
       if (eq == std::string::npos || eq == 0)

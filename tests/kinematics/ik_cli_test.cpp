@@ -118,5 +118,30 @@ TEST(IkCli, SceneObjectsAreObstaclesAndTheClearanceIsPrinted) {
   EXPECT_NE(bad.err.find("/nonexistent.json"), std::string::npos) << bad.err;
 }
 
+// --clearance-method picks how a colliding solution is made clear; both keep the crate's
+// verdict, and a value that is neither is a command-line error.
+TEST(IkCli, ClearanceMethodIsAcceptedAndABadOneIsACommandLineError) {
+  const std::string scene = ::testing::TempDir() + "pileplan_ik_crate_method.json";
+  std::ofstream(scene)
+      << R"({"objects": [{"id": "crate", "shape": "box", "extents": [0.2, 0.2, 0.2],
+    "position": [0.45, 0.3, 1.0], "static": true}]})";
+  const std::string targets = " --left '0.45 0.3 1.0' " + kRight + " --max-restarts 3";
+  for (const std::string method : {"repair", "constraints"}) {
+    const CliResult clear =
+        run_cli("ik " + kRobot + targets + " --clearance-method " + method, "ik_m_" + method);
+    EXPECT_EQ(clear.exit_code, 0) << method << ": " << clear.err;
+    const CliResult blocked = run_cli("ik " + kRobot + targets + " --scene " + scene +
+                                          " --format json --clearance-method " + method,
+                                      "ik_mb_" + method);
+    EXPECT_EQ(blocked.exit_code, 6) << method << ": " << blocked.err;
+    EXPECT_NE(blocked.out.find("\"crate\""), std::string::npos) << blocked.out;
+  }
+  const CliResult bad =
+      run_cli("ik " + kRobot + targets + " --clearance-method penalty", "ik_m_bad");
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--clearance-method"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("penalty"), std::string::npos) << bad.err;
+}
+
 }  // namespace
 }  // namespace pileplan::test
