@@ -22,8 +22,10 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_nr_jl.hpp>
 #include <kdl/chainiksolvervel_pinv.hpp>
+#include <map>
 #include <numbers>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "pileplan/grounding/bimanual_ik.h"
@@ -106,6 +108,9 @@ void report(benchmark::State& state, std::vector<double> ms, std::vector<double>
   state.counters["p90_ms"] = ms[p90];
   state.counters["median_cpu_ms"] = cpu[cpu.size() / 2];
   state.counters["p90_cpu_ms"] = cpu[p90];
+  double total_cpu = 0;
+  for (double c : cpu) total_cpu += c;
+  state.counters["mean_cpu_ms"] = total_cpu / n;
   state.counters["mean_restarts"] = restarts / n;
   state.counters["mean_ipopt_iter"] = iterations / n;
 }
@@ -119,17 +124,28 @@ std::vector<ClearanceObstacle> pile_obstacles() {
   return out;
 }
 
+// Whether a clear solution exists, by the judge's 300-restart search, per (DOF, seed
+// iterations, obstacles) and sample: rows that differ only in the clearance method share it,
+// so that they are judged on the same pairs by the same search (and it runs once).
+std::map<std::tuple<std::int64_t, std::int64_t, std::int64_t, std::size_t>, bool>& judged() {
+  static std::map<std::tuple<std::int64_t, std::int64_t, std::int64_t, std::size_t>, bool> m;
+  return m;
+}
+
 // Args: DOF (15 or 17), Levenberg-Marquardt seed iterations (0: Ipopt alone), clearance (0:
-// off, the paper's reach-only check; 1: on), obstacles (0: none; 1: table and pile).
+// off, the paper's reach-only check; 1: on), obstacles (0: none; 1: table and pile), clearance
+// method (0: repair, 1: constraints).
 void BM_PileplanBimanualIk(benchmark::State& state) {
   IkOptions o;
   o.hip = state.range(0) == 17 ? HipMode::kFull : HipMode::kYaw;
   if (state.range(1) >= 0) o.seed_iterations = static_cast<int>(state.range(1));
   o.avoid_collisions = state.range(2) != 0;
+  o.clearance_method = state.range(4) ? ClearanceMethod::kConstraints : ClearanceMethod::kRepair;
   BimanualIkSolver solver(model(), config(), o);
-  // The judge of clearance, the same whether the solver checks it or not.
+  // The judge of clearance, the same whether the solver checks it or not, and for both methods.
   IkOptions judge_options = o;
   judge_options.avoid_collisions = true;
+  judge_options.clearance_method = ClearanceMethod::kRepair;
   judge_options.max_restarts = 300;
   judge_options.seed = 7;
   BimanualIkSolver judge(model(), config(), judge_options);
@@ -142,10 +158,11 @@ void BM_PileplanBimanualIk(benchmark::State& state) {
   };
   const std::vector<Sample> samples = make_samples(solver);
   for (auto _ : state) {
-    std::vector<double> ms, cpu;
+    std::vector<double> ms, cpu, cpu_ok;
     int ok = 0, has_one = 0, ok_of_has_one = 0;
     double restarts = 0, iterations = 0;
-    for (const Sample& smp : samples) {
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const Sample& smp = samples[k];
       const Stopwatch sw;
       const IkResult r = solver.solve(IkTarget::pose(smp.left), IkTarget::pose(smp.right));
       ms.push_back(sw.wall_ms());
@@ -155,10 +172,16 @@ void BM_PileplanBimanualIk(benchmark::State& state) {
                            within(solver.right_pose(r.joint_values), smp.right);
       const bool good = reached && clear(r.joint_values);
       ok += good;
+      if (good) cpu_ok.push_back(cpu.back());
       bool exists = good || clear(smp.x);
       if (!exists) {
-        const IkResult j = judge.solve(IkTarget::pose(smp.left), IkTarget::pose(smp.right));
-        exists = j.feasible && clear(j.joint_values);
+        const auto key = std::tuple{state.range(0), state.range(1), state.range(3), k};
+        auto it = judged().find(key);
+        if (it == judged().end()) {
+          const IkResult j = judge.solve(IkTarget::pose(smp.left), IkTarget::pose(smp.right));
+          it = judged().emplace(key, j.feasible && clear(j.joint_values)).first;
+        }
+        exists = it->second;
       }
       has_one += exists;
       ok_of_has_one += good && exists;
@@ -168,15 +191,25 @@ void BM_PileplanBimanualIk(benchmark::State& state) {
     report(state, ms, cpu, ok, restarts, iterations);
     state.counters["has_one_pct"] = 100.0 * has_one / static_cast<double>(samples.size());
     state.counters["success_of_has_one_pct"] = 100.0 * ok_of_has_one / std::max(1, has_one);
+    // The time of the pairs solved alone (the p90 of all pairs is mostly that of the pairs
+    // without a clear solution, which run through every restart).
+    std::sort(cpu_ok.begin(), cpu_ok.end());
+    if (!cpu_ok.empty()) {
+      state.counters["median_cpu_solved_ms"] = cpu_ok[cpu_ok.size() / 2];
+      state.counters["p90_cpu_solved_ms"] =
+          cpu_ok[static_cast<std::size_t>(0.9 * static_cast<double>(cpu_ok.size()))];
+    }
   }
 }
 BENCHMARK(BM_PileplanBimanualIk)
-    ->ArgNames({"dof", "seed_iter", "clearance", "pile"})
-    ->Args({15, -1, 1, 0})  // the defaults, no obstacles
-    ->Args({15, -1, 1, 1})  // the defaults, table and pile
-    ->Args({15, -1, 0, 1})  // reach only (the paper's check), judged with the pile
-    ->Args({17, -1, 1, 1})
-    ->Args({15, 0, 1, 0})  // Ipopt alone from every start, for comparison
+    ->ArgNames({"dof", "seed_iter", "clearance", "pile", "method"})
+    ->Args({15, -1, 1, 0, 0})  // the defaults, no obstacles
+    ->Args({15, -1, 1, 0, 1})  // the same with the constrained formulation
+    ->Args({15, -1, 1, 1, 0})  // the defaults, table and pile
+    ->Args({15, -1, 1, 1, 1})  // the same with the constrained formulation
+    ->Args({15, -1, 0, 1, 0})  // reach only (the paper's check), judged with the pile
+    ->Args({17, -1, 1, 1, 0})
+    ->Args({15, 0, 1, 0, 0})  // Ipopt alone from every start, for comparison
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 
