@@ -793,7 +793,10 @@ IkResult BimanualIkSolver::Impl::solve(const IkTarget& l, const IkTarget& r,
     // Clear answers first; of those that reach but collide, the one with the fewest pairs too
     // close (what is in the way of a step is then as little as can be seen).
     const double c = residual_cost(x) + (collided ? 1.0 + static_cast<double>(too_close(x)) : 0.0);
-    if (ok || c < best_cost) {
+    // A constrained run that lost the targets is a failed repair of the reached answer it
+    // started from, which stays the closer miss (it says what is in the way).
+    const bool candidate = reached || !constraints;
+    if (ok || (candidate && c < best_cost)) {
       best_cost = c;
       best.joint_values = x;
       best.left = hl;
