@@ -41,6 +41,12 @@ int samples_wanted() {
   return env ? std::max(1, std::atoi(env)) : 1000;
 }
 constexpr std::uint64_t kSeed = 20181;
+// PILEPLAN_IK_BENCH_MAX_RESTARTS overrides the solver's random restarts (not the judge's): 0
+// measures what the repair or the constrained solve alone makes of the first start's answer.
+int max_restarts(int fallback) {
+  const char* env = std::getenv("PILEPLAN_IK_BENCH_MAX_RESTARTS");
+  return env ? std::max(0, std::atoi(env)) : fallback;
+}
 
 const RobotModel& model() {
   static const RobotModel m =
@@ -141,7 +147,9 @@ void BM_PileplanBimanualIk(benchmark::State& state) {
   if (state.range(1) >= 0) o.seed_iterations = static_cast<int>(state.range(1));
   o.avoid_collisions = state.range(2) != 0;
   o.clearance_method = state.range(4) ? ClearanceMethod::kConstraints : ClearanceMethod::kRepair;
-  BimanualIkSolver solver(model(), config(), o);
+  IkOptions solver_options = o;
+  solver_options.max_restarts = max_restarts(o.max_restarts);
+  BimanualIkSolver solver(model(), config(), solver_options);
   // The judge of clearance, the same whether the solver checks it or not, and for both methods.
   IkOptions judge_options = o;
   judge_options.avoid_collisions = true;
