@@ -26,10 +26,11 @@ const char* to_string(HipMode m);
 HipMode hip_mode_from_string(const std::string& s);  // "yaw" | "full"; throws pileplan::Error
 
 // How a solution that reaches both targets but comes too close is made clear
-// (docs/kinematics.md, "Collision-aware IK").
+// (docs/kinematics.md, "Collision-aware IK", which has the measurement behind the default).
 enum class ClearanceMethod {
   kRepair,       // penalty rows for the close pairs in the least-squares problem, then restarts
-  kConstraints,  // Ipopt again from it, with d(x) >= min_clearance as inequality constraints
+  kConstraints,  // Ipopt again from it, with d(x) >= min_clearance as inequality constraints;
+                 // the default
 };
 const char* to_string(ClearanceMethod m);
 // "repair" | "constraints"; throws pileplan::Error
@@ -94,7 +95,7 @@ struct IkOptions {
   // paper's reach-only check.
   bool avoid_collisions = true;
   double min_clearance = 0.01;  // m
-  ClearanceMethod clearance_method = ClearanceMethod::kRepair;
+  ClearanceMethod clearance_method = ClearanceMethod::kConstraints;
   std::uint64_t seed = 1;  // of the random restarts; same seed, same result
   bool verbose = false;    // let Ipopt print its banner and iteration log
   // Ipopt options (name -> value as text, typed by Ipopt's own option registry), applied
