@@ -26,11 +26,14 @@ Word* LandmarkCountHeuristic::reached(StateId id) {
   return reached_.data() + static_cast<std::size_t>(id) * words_;
 }
 
-void LandmarkCountHeuristic::reached_initial(StateId id, const Word* s) {
-  Word* r = reached(id);
-  std::fill(r, r + words_, 0);
+void LandmarkCountHeuristic::holding(const Word* s, Word* out) const {
+  std::fill(out, out + words_, 0);
   for (FactId i = 0; i < graph_.landmarks.size(); ++i)
-    if (prop_holds(s, graph_.landmarks[i].prop)) set_fact(r, i);
+    if (prop_holds(s, graph_.landmarks[i].prop)) set_fact(out, i);
+}
+
+void LandmarkCountHeuristic::reached_initial(StateId id, const Word* s) {
+  holding(s, reached(id));
 }
 
 void LandmarkCountHeuristic::reached_by(StateId parent, OpId, StateId child, const Word* s) {
@@ -49,9 +52,7 @@ void LandmarkCountHeuristic::reached_by(StateId parent, OpId, StateId child, con
 }
 
 std::int64_t LandmarkCountHeuristic::evaluate(const Word* s, std::vector<OpId>* preferred) {
-  std::fill(scratch_.begin(), scratch_.end(), 0);
-  for (FactId i = 0; i < graph_.landmarks.size(); ++i)
-    if (prop_holds(s, graph_.landmarks[i].prop)) set_fact(scratch_.data(), i);
+  holding(s, scratch_.data());
   return count(scratch_.data(), s, preferred);
 }
 

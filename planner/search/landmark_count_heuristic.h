@@ -28,6 +28,8 @@ class LandmarkCountHeuristic : public RelaxationHeuristic {
 
  private:
   Word* reached(StateId id);
+  // The landmarks that hold in s, as a reached set: what the initial state starts with.
+  void holding(const Word* s, Word* out) const;
   std::int64_t count(const Word* reached, const Word* s, std::vector<OpId>* preferred);
 
   LandmarkGraph graph_;

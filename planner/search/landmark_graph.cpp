@@ -9,12 +9,6 @@
 
 namespace pileplan::planner::search {
 
-std::size_t LandmarkGraph::orderings() const {
-  std::size_t n = 0;
-  for (const Landmark& l : landmarks) n += l.before.size();
-  return n;
-}
-
 LandmarkGraph zhu_givan_landmarks(std::size_t num_props,
                                   const std::vector<RelaxationHeuristic::RelaxedOperator>& ops,
                                   const std::vector<FactId>& facts,

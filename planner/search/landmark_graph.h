@@ -28,7 +28,6 @@ struct Landmark {
 struct LandmarkGraph {
   std::vector<Landmark> landmarks;  // ordered by proposition
   bool relaxed_solvable = true;     // false: a goal is unreachable even in the relaxation
-  std::size_t orderings() const;    // natural ones, greedy-necessary ones included
 };
 
 // `ops` over `facts` (each operator's preconditions and adds as ranges into it) with

@@ -52,12 +52,18 @@ const Loaded* load(const std::string& domain, const std::string& problem) {
   return slot.get();
 }
 
-void ff_initial(benchmark::State& state, const std::string& domain, const std::string& problem) {
+// The task, or nullptr with the benchmark marked skipped when its file is missing.
+const Loaded* load_or_skip(benchmark::State& state, const std::string& domain,
+                           const std::string& problem) {
   const Loaded* l = load(domain, problem);
-  if (!l) {
+  if (!l)
     state.SkipWithError(("no " + domain + "/" + problem + " (build the tests first)").c_str());
-    return;
-  }
+  return l;
+}
+
+void ff_initial(benchmark::State& state, const std::string& domain, const std::string& problem) {
+  const Loaded* l = load_or_skip(state, domain, problem);
+  if (!l) return;
   pp::search::FFHeuristic ff(*l->search, pp::search::CostType::kOne);
   const auto init = l->search->initial_state();
   std::vector<pp::search::OpId> preferred;
@@ -74,11 +80,8 @@ void ff_initial(benchmark::State& state, const std::string& domain, const std::s
 // Landmark generation (Zhu-Givan label propagation) for the whole task, and one landmark-count
 // evaluation of the initial state with preferred operators.
 void landmarks(benchmark::State& state, const std::string& domain, const std::string& problem) {
-  const Loaded* l = load(domain, problem);
-  if (!l) {
-    state.SkipWithError(("no " + domain + "/" + problem + " (build the tests first)").c_str());
-    return;
-  }
+  const Loaded* l = load_or_skip(state, domain, problem);
+  if (!l) return;
   std::size_t n = 0;
   for (auto _ : state) {
     pp::search::LandmarkCountHeuristic h(*l->search, pp::search::CostType::kOne);
@@ -90,11 +93,8 @@ void landmarks(benchmark::State& state, const std::string& domain, const std::st
 
 void lmcount_initial(benchmark::State& state, const std::string& domain,
                      const std::string& problem) {
-  const Loaded* l = load(domain, problem);
-  if (!l) {
-    state.SkipWithError(("no " + domain + "/" + problem + " (build the tests first)").c_str());
-    return;
-  }
+  const Loaded* l = load_or_skip(state, domain, problem);
+  if (!l) return;
   pp::search::LandmarkCountHeuristic lm(*l->search, pp::search::CostType::kOne);
   const auto init = l->search->initial_state();
   std::vector<pp::search::OpId> preferred;
@@ -109,11 +109,8 @@ void lmcount_initial(benchmark::State& state, const std::string& domain,
 
 void successor_generator(benchmark::State& state, const std::string& domain,
                          const std::string& problem) {
-  const Loaded* l = load(domain, problem);
-  if (!l) {
-    state.SkipWithError(("no " + domain + "/" + problem + " (build the tests first)").c_str());
-    return;
-  }
+  const Loaded* l = load_or_skip(state, domain, problem);
+  if (!l) return;
   for (auto _ : state) {
     pp::search::SuccessorGenerator g(*l->search);
     benchmark::DoNotOptimize(g.num_nodes());
