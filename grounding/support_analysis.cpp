@@ -90,15 +90,16 @@ void detect_uncertain_support(const Scene& scene, const SupportParams& params,
 
 SupportGraph planning_graph(const SupportResult& result) {
   SupportGraph g = result.graph;
-  for (const SupportEdge& e : result.held_falls)
-    if (!g.has_edge(e.from, e.to)) g.add_edge(e);
+  for (const auto* extra : {&result.held_falls, &result.grounded})
+    for (const SupportEdge& e : *extra)
+      if (!g.has_edge(e.from, e.to)) g.add_edge(e);
   return g;
 }
 
 SupportResult analyse_support(const Scene& scene, const SupportParams& params) {
   params.validate();
   validate_scene(scene);  // FCL and CGAL misbehave far outside a scene's numeric range
-  SupportResult result{SupportGraph(ids(scene)), {}, {}, {}};
+  SupportResult result{SupportGraph(ids(scene)), {}, {}, {}, {}};
   if (params.strategy == SupportStrategy::kEquilibrium) {
     EquilibriumSupportParams ep = params.equilibrium;
     ep.patches.margin = params.contact_margin;
@@ -107,6 +108,7 @@ SupportResult analyse_support(const Scene& scene, const SupportParams& params) {
     result.graph = std::move(eq.graph);
     result.unstable = eq.unstable;
     result.held_falls = std::move(eq.held_falls);
+    result.grounded = std::move(eq.grounded);
     for (const ContactPatch& p : eq.patches) {
       ContactPair pair{p.a, p.b, p.points, Eigen::Vector3d::Zero(), p.normal, 90};
       for (const auto& q : p.points) pair.plane_point += q / static_cast<double>(p.points.size());

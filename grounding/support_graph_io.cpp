@@ -17,7 +17,8 @@ namespace pileplan::grounding {
 
 std::string support_graph_to_json(const SupportGraph& g, const SupportParams* params,
                                   const std::vector<std::string>* unstable,
-                                  const std::vector<SupportEdge>* held_falls) {
+                                  const std::vector<SupportEdge>* held_falls,
+                                  const std::vector<SupportEdge>* grounded) {
   nlohmann::ordered_json doc;
   doc["objects"] = nlohmann::ordered_json::array();
   for (int v = 0; v < g.num_vertices(); ++v) doc["objects"].push_back(g.name(v));
@@ -43,14 +44,20 @@ std::string support_graph_to_json(const SupportGraph& g, const SupportParams* pa
     doc["held_falls"] = nlohmann::ordered_json::array();
     for (const auto& e : *held_falls) doc["held_falls"].push_back(edge_json(e));
   }
+  if (grounded) {
+    doc["grounded"] = nlohmann::ordered_json::array();
+    for (const auto& e : *grounded) doc["grounded"].push_back(edge_json(e));
+  }
   return doc.dump(2) + "\n";
 }
 
-SupportGraph parse_support_graph_json(const std::string& json_text, const std::string& source) {
+SupportGraph parse_support_graph_json(const std::string& json_text, const std::string& source,
+                                      EdgesBeside* beside) {
   JsonReader r{source};
   const auto doc = r.parse(json_text);
   r.require_object(doc, "(document)");
-  r.allow_keys(doc, "(document)", {"objects", "parameters", "edges", "unstable", "held_falls"});
+  r.allow_keys(doc, "(document)",
+               {"objects", "parameters", "edges", "unstable", "held_falls", "grounded"});
   SupportGraph g;
   const auto& objs = r.at(doc, "objects", "(document)");
   if (!objs.is_array()) r.fail("objects", "must be an array of ids");
@@ -60,28 +67,52 @@ SupportGraph parse_support_graph_json(const std::string& json_text, const std::s
     if (g.find(id) >= 0) r.fail(f, "duplicate id \"" + id + "\"");
     g.add_vertex(id);
   }
-  const auto& edges = r.at(doc, "edges", "(document)");
-  if (!edges.is_array()) r.fail("edges", "must be an array");
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    const std::string f = "edges[" + std::to_string(i) + "]";
-    r.require_object(edges[i], f);
-    r.allow_keys(edges[i], f, {"from", "to", "label", "support_ratio", "reason"});
+  auto edge_at = [&](const nlohmann::json& j, const std::string& f) {
+    r.require_object(j, f);
+    r.allow_keys(j, f, {"from", "to", "label", "support_ratio", "reason"});
     SupportEdge e;
-    const std::string from = r.string(r.at(edges[i], "from", f), f + ".from");
-    const std::string to = r.string(r.at(edges[i], "to", f), f + ".to");
+    const std::string from = r.string(r.at(j, "from", f), f + ".from");
+    const std::string to = r.string(r.at(j, "to", f), f + ".to");
     e.from = g.find(from);
     e.to = g.find(to);
     if (e.from < 0) r.fail(f + ".from", "\"" + from + "\" is not in \"objects\"");
     if (e.to < 0) r.fail(f + ".to", "\"" + to + "\" is not in \"objects\"");
-    const std::string label = r.string(r.at(edges[i], "label", f), f + ".label");
+    const std::string label = r.string(r.at(j, "label", f), f + ".label");
     const auto l = support_label_from_string(label);
     if (!l) r.fail(f + ".label", "must be certain, unknown or uncertain");
     e.label = *l;
-    if (edges[i].contains("support_ratio"))
-      e.support_ratio = r.number(edges[i].at("support_ratio"), f + ".support_ratio");
-    if (edges[i].contains("reason")) e.reason = r.string(edges[i].at("reason"), f + ".reason");
-    if (!g.add_edge(e)) r.fail(f, "duplicate edge " + from + " -> " + to);
+    if (j.contains("support_ratio"))
+      e.support_ratio = r.number(j.at("support_ratio"), f + ".support_ratio");
+    if (j.contains("reason")) e.reason = r.string(j.at("reason"), f + ".reason");
+    return e;
+  };
+  const auto& edges = r.at(doc, "edges", "(document)");
+  if (!edges.is_array()) r.fail("edges", "must be an array");
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const std::string f = "edges[" + std::to_string(i) + "]";
+    const SupportEdge e = edge_at(edges[i], f);
+    if (!g.add_edge(e)) r.fail(f, "duplicate edge " + g.name(e.from) + " -> " + g.name(e.to));
   }
+  // eq's edges beside the graph are read (and checked) always, kept when asked for.
+  EdgesBeside read;
+  for (auto [key, list] :
+       {std::pair{"held_falls", &read.held_falls}, {"grounded", &read.grounded}}) {
+    if (!doc.contains(key)) continue;
+    const auto& extra = doc.at(key);
+    if (!extra.is_array()) r.fail(key, "must be an array");
+    for (std::size_t i = 0; i < extra.size(); ++i)
+      list->push_back(edge_at(extra[i], std::string(key) + "[" + std::to_string(i) + "]"));
+  }
+  if (beside) *beside = std::move(read);
+  return g;
+}
+
+SupportGraph load_planning_graph(const std::string& path) {
+  EdgesBeside beside;
+  SupportGraph g = parse_support_graph_json(read_text_file(path), path, &beside);
+  for (const auto* list : {&beside.held_falls, &beside.grounded})
+    for (const SupportEdge& e : *list)
+      if (!g.has_edge(e.from, e.to)) g.add_edge(e);
   return g;
 }
 

@@ -98,7 +98,7 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
   // The support graph: from the analysis, or given (e.g. corrected by pileplan correct).
   const grounding::SupportGraph graph =
       o.graph.empty() ? grounding::planning_graph(grounding::analyse_support(scene, o.support))
-                      : grounding::load_support_graph(o.graph);
+                      : grounding::load_planning_graph(o.graph);
   const double analysis = seconds_since(t0);
   if (o.clear) {
     // Some piles cannot be cleared whatever the search does; say which objects and why at

@@ -33,13 +33,16 @@ void register_support(CLI::App& app, CommandTable& table) {
     const bool eq = o->params.strategy == SupportStrategy::kEquilibrium;
     if (o->format == "json") {
       text = support_graph_to_json(r.graph, &o->params, eq ? &unstable : nullptr,
-                                   eq ? &r.held_falls : nullptr);
+                                   eq ? &r.held_falls : nullptr, eq ? &r.grounded : nullptr);
     } else if (o->format == "dot") {
       text = support_graph_to_dot(r.graph);
     } else if (o->format == "text") {
       text = support_graph_to_text(r.graph);
       for (const SupportEdge& e : r.held_falls)
         text += "a safe lift would still drop: " + r.graph.name(e.from) + " -> " +
+                r.graph.name(e.to) + "  (" + e.reason + ")\n";
+      for (const SupportEdge& e : r.grounded)
+        text += "rests on a surface only through others: " + r.graph.name(e.from) + " -> " +
                 r.graph.name(e.to) + "  (" + e.reason + ")\n";
       if (!unstable.empty()) {
         text += "cannot be at rest in the analysis:";

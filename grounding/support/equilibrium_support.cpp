@@ -126,10 +126,12 @@ struct Pile {
   std::vector<std::vector<int>> neighbours;  // movable neighbours of each object, sorted
   std::vector<int> movable;
   // What the removal test takes away: movable objects, and static ones that something touches
-  // (a stand that a board leans on supports it as much as a box would).
+  // (a stand that a board leans on supports it as much as a box would) but that nothing rests
+  // on. A surface is not taken away, as in the removal truth: everything on it would fall.
   std::vector<int> removable;
 
-  Pile(const Scene& s, const std::vector<ContactPatch>& p) : scene(s), patches(p) {
+  Pile(const Scene& s, const std::vector<ContactPatch>& p, const std::set<int>& surfaces)
+      : scene(s), patches(p) {
     neighbours.resize(s.objects.size());
     for (const auto& patch : p) {
       const auto a = static_cast<std::size_t>(patch.a), b = static_cast<std::size_t>(patch.b);
@@ -141,7 +143,8 @@ struct Pile {
       neighbours[i].erase(std::unique(neighbours[i].begin(), neighbours[i].end()),
                           neighbours[i].end());
       if (!s.objects[i].is_static) movable.push_back(static_cast<int>(i));
-      if (!s.objects[i].is_static || !neighbours[i].empty())
+      if (!s.objects[i].is_static ||
+          (!neighbours[i].empty() && !surfaces.count(static_cast<int>(i))))
         removable.push_back(static_cast<int>(i));
     }
   }
@@ -373,7 +376,17 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
   for (const auto& o : scene.objects) names.push_back(o.id);
   out.graph = SupportGraph(names);
   out.patches = find_contact_patches(scene, params.patches);
-  const Pile pile(scene, out.patches);
+  // Static surfaces support what rests on them: a contact whose normal points up into it.
+  std::set<std::pair<int, int>> surface;
+  for (const ContactPatch& p : out.patches) {
+    const bool sa = scene.objects[static_cast<std::size_t>(p.a)].is_static;
+    const bool sb = scene.objects[static_cast<std::size_t>(p.b)].is_static;
+    if (sa && !sb && p.normal.z() > 0.5) surface.insert({p.a, p.b});
+    if (sb && !sa && -p.normal.z() > 0.5) surface.insert({p.b, p.a});
+  }
+  std::set<int> surfaces;
+  for (const auto& e : surface) surfaces.insert(e.first);
+  const Pile pile(scene, out.patches, surfaces);
 
   // Masses per case: nominal, and scaled by 1 ± p from the lowest object to the highest.
   std::vector<double> nominal(static_cast<std::size_t>(n), 0);
@@ -474,18 +487,9 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
                                                                    : Verdict::kStays);
     }
 
-  // Static surfaces support what rests on them: a contact whose normal points up into it.
-  std::vector<std::pair<int, int>> edges;
+  std::vector<std::pair<int, int>> edges(surface.begin(), surface.end());
   std::vector<std::pair<int, int>> touching;
-  std::set<std::pair<int, int>> surface;
-  for (const ContactPatch& p : out.patches) {
-    touching.emplace_back(p.a, p.b);
-    const bool sa = scene.objects[static_cast<std::size_t>(p.a)].is_static;
-    const bool sb = scene.objects[static_cast<std::size_t>(p.b)].is_static;
-    if (sa && !sb && p.normal.z() > 0.5) surface.insert({p.a, p.b});
-    if (sb && !sa && -p.normal.z() > 0.5) surface.insert({p.b, p.a});
-  }
-  edges.assign(surface.begin(), surface.end());
+  for (const ContactPatch& p : out.patches) touching.emplace_back(p.a, p.b);
   for (const auto& [e, v] : holds) edges.push_back(e);
   const auto reduced = reduce_support_clusters(n, edges, touching);
   const std::set<std::pair<int, int>> kept(reduced.begin(), reduced.end());
@@ -568,6 +572,51 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
                     names[static_cast<std::size_t>(x)];
       out.reasons.push_back({{x, y}, edge.reason});
       out.graph.add_edge(edge);
+    }
+  }
+  // What rests on a surface only through others gets it as a supporter for planning (a lift
+  // needs one), beside the graph: nothing in the pile holds it up alone. The surfaces of each
+  // group of touching movable objects, found once.
+  {
+    std::vector<int> group(static_cast<std::size_t>(n), -1);
+    std::vector<std::set<int>> group_surfaces;
+    for (int start : pile.movable) {
+      if (group[static_cast<std::size_t>(start)] >= 0) continue;
+      const int g = static_cast<int>(group_surfaces.size());
+      group_surfaces.emplace_back();
+      std::vector<int> stack{start};
+      group[static_cast<std::size_t>(start)] = g;
+      while (!stack.empty()) {
+        const int v = stack.back();
+        stack.pop_back();
+        for (int w : pile.neighbours[static_cast<std::size_t>(v)])
+          if (group[static_cast<std::size_t>(w)] < 0) {
+            group[static_cast<std::size_t>(w)] = g;
+            stack.push_back(w);
+          }
+      }
+    }
+    std::vector<std::vector<int>> below(static_cast<std::size_t>(n));  // what pushes y up
+    for (const ContactPatch& p : out.patches) {
+      const auto a = static_cast<std::size_t>(p.a), b = static_cast<std::size_t>(p.b);
+      if (surfaces.count(p.a) && group[b] >= 0) group_surfaces[std::size_t(group[b])].insert(p.a);
+      if (surfaces.count(p.b) && group[a] >= 0) group_surfaces[std::size_t(group[a])].insert(p.b);
+      if (p.normal.z() > 0.1) below[b].push_back(p.a);
+      if (-p.normal.z() > 0.1) below[a].push_back(p.b);
+    }
+    for (int y : pile.movable) {
+      if (!out.graph.supporters(y).empty()) continue;
+      std::string through;
+      for (int w : below[static_cast<std::size_t>(y)])
+        through += (through.empty() ? "" : ", ") + names[static_cast<std::size_t>(w)];
+      for (int x : group_surfaces[static_cast<std::size_t>(group[static_cast<std::size_t>(y)])]) {
+        SupportEdge edge{x, y, SupportLabel::kCertain, {}};
+        edge.reason = names[static_cast<std::size_t>(y)] + " rests on " +
+                      names[static_cast<std::size_t>(x)] + " through " +
+                      (through.empty() ? std::string("others") : through) +
+                      ", none of which it needs alone";
+        out.grounded.push_back(std::move(edge));
+      }
     }
   }
   std::sort(out.reasons.begin(), out.reasons.end());

@@ -85,8 +85,8 @@ void init_monitoring(py::module_& m) {
          const std::string& securing_hand, bool fell) {
         const auto c = grounding::correct_support_graph(
             g.graph, grounding::SafeStepRecord{target, secured, securing_hand}, fell);
-        return py::make_tuple(PySupportGraph{c.resulting, std::nullopt, {}, {}},
-                              PySupportGraph{c.corrected_initial, std::nullopt, {}, {}});
+        return py::make_tuple(PySupportGraph{c.resulting, std::nullopt, {}, {}, {}},
+                              PySupportGraph{c.corrected_initial, std::nullopt, {}, {}, {}});
       },
       py::arg("graph"), py::arg("target"), py::arg("secured"), py::arg("securing_hand"),
       py::arg("fell"));

@@ -373,7 +373,7 @@ void init_planning(py::module_& m) {
         q.problem = problem;
         q.goal = goal;
         q.clear = clear;
-        if (graph) q.graph = graph->graph;
+        if (graph) q.graph = graph->planning_graph();
         q.support = support_params(strategy, ud, kw);
         // As the CLI: a scene search stops at half of the machine's memory unless told.
         if (!memory_limit) memory_limit = planner::default_memory_limit_mb();

@@ -12,6 +12,7 @@
 #include "pileplan/grounding/evaluation.h"
 #include "pileplan/grounding/scene.h"
 #include "pileplan/grounding/support_graph_io.h"
+#include "pileplan/planner/pddl.h"
 
 namespace pileplan::python {
 
@@ -99,9 +100,21 @@ std::vector<std::string> names_of(const SupportGraph& g, const std::vector<int>&
   return out;
 }
 
+}  // namespace
+
+grounding::SupportGraph PySupportGraph::planning_graph() const {
+  grounding::SupportGraph g = graph;
+  for (const auto* list : {&held_falls, &grounded})
+    for (const grounding::SupportEdge& e : *list)
+      if (!g.has_edge(e.from, e.to)) g.add_edge(e);
+  return g;
+}
+
+namespace {
+
 PySupportGraph analyse(const grounding::Scene& scene, const SupportParams& params) {
   const grounding::SupportResult r = grounding::analyse_support(scene, params);
-  PySupportGraph g{r.graph, params, {}, r.held_falls};
+  PySupportGraph g{r.graph, params, {}, r.held_falls, r.grounded};
   for (int i : r.unstable) g.unstable.push_back(scene.objects[static_cast<std::size_t>(i)].id);
   return g;
 }
@@ -186,6 +199,24 @@ void init_support(py::module_& m) {
           "all edges, sorted by (source, target) in scene order")
       .def_readonly("unstable", &PySupportGraph::unstable,
                     "eq: objects that cannot be at rest even with the whole pile there")
+      .def_property_readonly(
+          "held_falls",
+          [](const PySupportGraph& g) {
+            std::vector<PyEdge> out;
+            for (const auto& e : g.held_falls) out.push_back(to_py(g.graph, e));
+            return out;
+          },
+          "eq: edges beside the graph, what a safe lift would still drop (plan_scene plans "
+          "with them)")
+      .def_property_readonly(
+          "grounded",
+          [](const PySupportGraph& g) {
+            std::vector<PyEdge> out;
+            for (const auto& e : g.grounded) out.push_back(to_py(g.graph, e));
+            return out;
+          },
+          "eq: edges beside the graph, what a surface holds up only through others (plan_scene "
+          "plans with them)")
       .def(
           "supporters",
           [](const PySupportGraph& g, const std::string& id) {
@@ -231,9 +262,9 @@ void init_support(py::module_& m) {
       .def(
           "to_json",
           [](const PySupportGraph& g) {
-            return grounding::support_graph_to_json(g.graph, g.params ? &*g.params : nullptr,
-                                                    g.equilibrium() ? &g.unstable : nullptr,
-                                                    g.equilibrium() ? &g.held_falls : nullptr);
+            return grounding::support_graph_to_json(
+                g.graph, g.params ? &*g.params : nullptr, g.equilibrium() ? &g.unstable : nullptr,
+                g.equilibrium() ? &g.held_falls : nullptr, g.equilibrium() ? &g.grounded : nullptr);
           },
           "the text of `pileplan support --format json`")
       .def(
@@ -244,13 +275,18 @@ void init_support(py::module_& m) {
            [](const PySupportGraph& g) { return grounding::support_graph_to_text(g.graph); })
       .def("transitive_reduction",
            [](const PySupportGraph& g) {
-             return PySupportGraph{g.graph.transitive_reduction(), std::nullopt, {}, {}};
+             return PySupportGraph{g.graph.transitive_reduction(), std::nullopt, {}, {}, {}};
            })
       .def_static(
           "from_json",
           [](const std::string& text, const std::string& source) {
-            return PySupportGraph{
-                grounding::parse_support_graph_json(text, source), std::nullopt, {}, {}};
+            grounding::EdgesBeside beside;
+            SupportGraph g = grounding::parse_support_graph_json(text, source, &beside);
+            return PySupportGraph{std::move(g),
+                                  std::nullopt,
+                                  {},
+                                  std::move(beside.held_falls),
+                                  std::move(beside.grounded)};
           },
           py::arg("text"), py::arg("source") = "<string>")
       .def("__repr__", [](const PySupportGraph& g) {
@@ -261,7 +297,14 @@ void init_support(py::module_& m) {
   m.def(
       "load_support_graph",
       [](const std::string& path) {
-        return PySupportGraph{grounding::load_support_graph(path), std::nullopt, {}, {}};
+        grounding::EdgesBeside beside;
+        SupportGraph g =
+            grounding::parse_support_graph_json(planner::read_text_file(path), path, &beside);
+        return PySupportGraph{std::move(g),
+                              std::nullopt,
+                              {},
+                              std::move(beside.held_falls),
+                              std::move(beside.grounded)};
       },
       py::arg("path"), "Reads a support graph file (JSON of `pileplan support`).");
 

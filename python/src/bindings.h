@@ -37,6 +37,10 @@ struct PySupportGraph {
   std::optional<grounding::SupportParams> params;
   std::vector<std::string> unstable;
   std::vector<grounding::SupportEdge> held_falls;  // eq: what a safe lift would still drop
+  std::vector<grounding::SupportEdge> grounded;    // eq: what a surface holds only through others
+
+  // The graph to plan with (planning_graph of support_analysis.h).
+  grounding::SupportGraph planning_graph() const;
 
   // Made by the eq strategy: its JSON names the objects that cannot be at rest.
   bool equilibrium() const {

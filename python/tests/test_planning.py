@@ -4,7 +4,7 @@ import subprocess
 import pytest
 
 import pileplan
-from conftest import BLOCKS, DOMAIN, FIG1, ROBOT
+from conftest import BLOCKS, DOMAIN, FIG1, ROBOT, ROOT
 
 BLOCKS_DOMAIN = BLOCKS / "domain.pddl"
 PROBLEM = BLOCKS / "probBLOCKS-4-0.pddl"
@@ -152,3 +152,12 @@ def test_plan_scene_places_the_robot_from_the_scene(robot):
     assert pileplan.plan_scene(str(DOMAIN), placed, robot).solved
     assert pileplan.plan_scene(str(DOMAIN), inside, robot, robot_pose=(-0.8, 0, 0, 0)).solved
     assert pileplan.plan_scene(str(DOMAIN), inside, robot, collision=False).solved
+
+
+def test_plan_scene_with_an_eq_graph_plans_with_the_edges_beside_it(robot):
+    # The block across three has no supporter in eq's graph; its `grounded` edge gives it one.
+    scene = str(ROOT / "tests" / "data" / "scenes" / "block_across_three.json")
+    graph = pileplan.support_graph(scene, strategy="eq")
+    assert graph.supporters("top") == []
+    p = pileplan.plan_scene(str(DOMAIN), scene, robot, clear=True, graph=graph)
+    assert p.solved and p.steps[0].arguments[0] == "top"

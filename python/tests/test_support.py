@@ -120,6 +120,14 @@ def test_eq_tilt_and_what_a_safe_lift_would_still_drop():
     doc = json.loads(held.to_json())
     assert [(h["from"], h["to"]) for h in doc["held_falls"]] == [("box_6", "box_8")]
     assert held.edge("box_6", "box_8") is None
+    # What rests on the table only through others: beside the graph, and planned with.
+    across = pileplan.support_graph(str(ROOT / "tests" / "data" / "scenes" /
+                                        "block_across_three.json"), strategy="eq")
+    assert across.supporters("top") == []
+    assert [(e.source, e.target, e.label) for e in across.grounded] == [("table", "top", "certain")]
+    assert "through a, b, c" in across.grounded[0].reason
+    again = pileplan.SupportGraph.from_json(across.to_json())
+    assert [(e.source, e.target) for e in again.grounded] == [("table", "top")]
 
 
 def test_load_support_graph(tmp_path):

@@ -237,6 +237,38 @@ TEST(EquilibriumSupport, StackIsCertainAndReduced) {
   EXPECT_FALSE(has(r.graph, "a", "c"));  // transitive, reduced away
   for (const auto& e : edges) EXPECT_EQ(e.label, SupportLabel::kCertain);
   EXPECT_TRUE(r.unstable.empty()) << scene_to_json(s);
+  EXPECT_TRUE(r.grounded.empty());  // every object has a supporter
+}
+
+// A block lying across three (a Jenga layer): none of the three is needed alone, so nothing in
+// the pile supports it — as in the removal truth, which does not take the table away either.
+// Planning still gets a supporter for it: the table, through the three (`grounded`).
+TEST(EquilibriumSupport, WhatRestsOnTheTableOnlyThroughOthersIsGroundedBesideTheGraph) {
+  Scene s;
+  s.objects = {table(), box("a", {0.144, 0.048, 0.03}, {0, -0.048, kTop + 0.015}),
+               box("b", {0.144, 0.048, 0.03}, {0, 0, kTop + 0.015}),
+               box("c", {0.144, 0.048, 0.03}, {0, 0.048, kTop + 0.015}),
+               box("top", {0.048, 0.144, 0.03}, {-0.045, 0.004, kTop + 0.045})};
+  const EquilibriumSupport r = equilibrium_support(s);
+  EXPECT_EQ(r.graph.edges().size(), 3u);
+  for (const char* id : {"a", "b", "c"}) EXPECT_TRUE(has(r.graph, "table", id)) << id;
+  const int top = r.graph.find("top");
+  EXPECT_TRUE(r.graph.supporters(top).empty());
+  ASSERT_EQ(r.grounded.size(), 1u);
+  EXPECT_EQ(r.grounded[0].from, r.graph.find("table"));
+  EXPECT_EQ(r.grounded[0].to, top);
+  EXPECT_EQ(r.grounded[0].label, SupportLabel::kCertain);
+  EXPECT_EQ(r.grounded[0].reason,
+            "top rests on table through a, b, c, none of which it needs alone");
+
+  SupportParams p;
+  p.strategy = SupportStrategy::kEquilibrium;
+  const SupportResult a = analyse_support(s, p);
+  EXPECT_FALSE(a.graph.has_edge(r.graph.find("table"), top));
+  const SupportGraph g = planning_graph(a);
+  EXPECT_TRUE(g.has_edge(r.graph.find("table"), top));
+  EXPECT_TRUE(find_support_deadlocks(s, g).empty());
+  EXPECT_FALSE(find_support_deadlocks(s, a.graph).empty());  // without it: "nothing supports it"
 }
 
 // Fig. 3b: A overhangs C and is held down by B from above: B supports A, which the geometric

@@ -282,6 +282,43 @@ TEST(SupportCli, EquilibriumSaysWhatASafeLiftWouldStillDrop) {
   EXPECT_FALSE(nlohmann::json::parse(rules.out).contains("held_falls"));
 }
 
+// What rests on the table only through others: beside the graph in the JSON and the text, and a
+// graph file read back for planning keeps it (without it, "nothing supports it").
+TEST(SupportCli, EquilibriumGroundsWhatRestsOnTheTableOnlyThroughOthers) {
+  const std::string scene =
+      pileplan::test::source_path("tests/data/scenes/block_across_three.json");
+  const auto j = run_cli("support " + scene + " --strategy eq --format json", "support_grounded");
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  const auto doc = nlohmann::json::parse(j.out);
+  EXPECT_EQ(doc["edges"].size(), 3u) << j.out;
+  ASSERT_EQ(doc["grounded"].size(), 1u) << j.out;
+  EXPECT_EQ(doc["grounded"][0]["from"], "table");
+  EXPECT_EQ(doc["grounded"][0]["to"], "top");
+  const auto t = run_cli("support " + scene + " --strategy eq", "support_grounded_text");
+  EXPECT_NE(t.out.find("rests on a surface only through others: table -> top  (top rests on "
+                       "table through a, b, c, none of which it needs alone)"),
+            std::string::npos)
+      << t.out;
+  const std::string plan = "plan --domain " + pileplan::test::source_path("domains/pile.pddl") +
+                           " --scene " + scene + " --robot " +
+                           pileplan::test::source_path("examples/robots/armar3_upper_body.urdf") +
+                           " --clear --graph ";
+  const auto with = run_cli(plan + write_temp("grounded_graph.json", j.out), "plan_grounded");
+  EXPECT_EQ(with.exit_code, 0) << with.err;
+  auto without = doc;
+  without.erase("grounded");
+  const auto lost =
+      run_cli(plan + write_temp("ungrounded_graph.json", without.dump()), "plan_ungrounded");
+  EXPECT_EQ(lost.exit_code, 10) << lost.err;
+  EXPECT_NE(lost.err.find("top: nothing supports it"), std::string::npos) << lost.err;
+  // A bad edge beside the graph is named like one in it.
+  auto bad = doc;
+  bad["grounded"][0]["to"] = "nowhere";
+  const auto b = run_cli(plan + write_temp("bad_grounded.json", bad.dump()), "plan_bad_grounded");
+  EXPECT_EQ(b.exit_code, 3) << b.err;
+  EXPECT_NE(b.err.find("grounded[0].to"), std::string::npos) << b.err;
+}
+
 // B lies on A, which cannot rest at all, and on D: only with gravity tilted does B fall without
 // D (upright it stays, held by A), so the edge is uncertain and says in which case it holds.
 TEST(SupportCli, WhatOnlyTiltedGravityFindsIsUncertain) {

@@ -55,6 +55,12 @@ struct EquilibriumSupport {
   // y). Not support in the removal test's sense (the reduction drops it for the path through
   // y), so not in `graph`; planning adds it (planning_graph in support_analysis.h). Sorted.
   std::vector<SupportEdge> held_falls;
+  // What a static surface holds up only through others, none of which the object needs alone
+  // (a block lying across three): s -> y (certain, with its reason) for such a y that has no
+  // supporter in `graph`. The removal truth does not take a surface away, so this is not
+  // support in its sense and not in `graph`; planning adds it (a lift needs a supporter).
+  // In the order of the removal test (surface, then object index).
+  std::vector<SupportEdge> grounded;
 };
 
 EquilibriumSupport equilibrium_support(const Scene& scene,

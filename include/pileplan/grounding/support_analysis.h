@@ -58,12 +58,15 @@ struct SupportResult {
   std::vector<int> unstable;
   // eq only: what a safe lift would still drop (EquilibriumSupport::held_falls), sorted.
   std::vector<SupportEdge> held_falls;
+  // eq only: what a surface holds up only through others (EquilibriumSupport::grounded).
+  std::vector<SupportEdge> grounded;
 };
 
 SupportResult analyse_support(const Scene& scene, const SupportParams& params = {});
 
 // The graph to plan with: the support graph and, for eq, the edges of what a safe lift would
-// still drop, so that such a lift is not planned while that object is there.
+// still drop, so that such a lift is not planned while that object is there, and of what rests
+// on a surface only through others, so that it has a supporter to be lifted from.
 SupportGraph planning_graph(const SupportResult& result);
 
 }  // namespace pileplan::grounding
