@@ -138,6 +138,27 @@ bool side_contact(const Object& o, const Eigen::Vector3d& n) {
          std::abs(o.orientation.toRotationMatrix().col(2).dot(n)) < std::cos(std::numbers::pi / 4);
 }
 
+// Where a cylinder that stands tilted against the contact normal touches with its end: the
+// point of its rim furthest along `towards` (the other object). Nothing for a side contact, or
+// for an end that lies flat (tilted less than `flat_cap_deg`: the whole cap touches).
+std::optional<Eigen::Vector3d> rim_point(const Object& o, const Eigen::Vector3d& towards,
+                                         double flat_cap_deg) {
+  if (o.shape != ShapeType::kCylinder) return std::nullopt;
+  Eigen::Vector3d ax = o.orientation.toRotationMatrix().col(2);
+  if (ax.dot(towards) < 0) ax = -ax;
+  const double c = ax.dot(towards);
+  if (c < std::cos(std::numbers::pi / 4) || c > std::cos(flat_cap_deg * std::numbers::pi / 180))
+    return std::nullopt;
+  const Eigen::Vector3d q = (towards - c * ax).normalized();
+  return Eigen::Vector3d(o.position + ax * (0.5 * o.height) + q * o.radius);
+}
+
+bool inside(const std::vector<Point2>& ccw, const Point2& p) {
+  for (std::size_t i = 0; i < ccw.size(); ++i)
+    if (cross2(ccw[i], ccw[(i + 1) % ccw.size()], p) < -1e-12) return false;
+  return true;
+}
+
 }  // namespace
 
 std::vector<ContactPatch> find_contact_patches(const Scene& scene,
@@ -250,6 +271,17 @@ std::vector<ContactPatch> find_contact_patches(const Scene& scene,
       const Point2 d = side_a ? da : db;
       if (line.empty() && d.norm() > 1e-6) line = spine(hull, d.normalized());
       if (!line.empty()) shape2d = widen(line, params.rolling_resistance);
+    } else if (hull.size() >= 3) {
+      // A tilted cylinder on its rim touches in one point, not along the prism's faces near
+      // it: they span a chord of the rim and would give it a base it does not have (a leaning
+      // cylinder that rolls off sideways would rest). Where that point is not over the other's
+      // face (a rim on an edge) the overlap stands.
+      std::optional<Eigen::Vector3d> rim = rim_point(oa, n, params.flat_cap_deg);
+      if (!rim) rim = rim_point(ob, -n, params.flat_cap_deg);
+      if (rim) {
+        const Point2 p(u.dot(*rim), w.dot(*rim));
+        if (inside(hull, p)) shape2d = widen({p}, params.rolling_resistance);
+      }
     }
     // Sliver corners from as_polygon collapse to one point.
     std::vector<Point2> kept;

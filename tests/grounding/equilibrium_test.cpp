@@ -158,6 +158,56 @@ TEST(ContactPatches, LyingCylinderTouchesAlongASegmentAndASphereInAPoint) {
   }
 }
 
+// A cylinder tilted on its rim touches the table in the rim's lowest point (widened by the
+// rolling resistance), not along the prism faces near it; alone it cannot rest (it would drop
+// onto its cap), while one standing on its cap, or tilted less than flat_cap_deg, can.
+TEST(ContactPatches, ATiltedCylinderStandsOnOnePointOfItsRim) {
+  auto standing = [](double deg) {
+    Object cyl;
+    cyl.id = "can";
+    cyl.shape = ShapeType::kCylinder;
+    cyl.radius = 0.04;
+    cyl.height = 0.2;
+    cyl.orientation = about_x(deg);
+    // The rim's lowest point, by sampling the rim (independent of the code under test).
+    const Eigen::Matrix3d r = cyl.orientation.toRotationMatrix();
+    Eigen::Vector3d low(0, 0, 1e9);
+    for (int k = 0; k < 3600; ++k) {
+      const double a = 2 * std::numbers::pi * k / 3600;
+      const Eigen::Vector3d p = r * Eigen::Vector3d(0.04 * std::cos(a), 0.04 * std::sin(a), -0.1);
+      if (p.z() < low.z()) low = p;
+    }
+    cyl.position = {0, 0, kTop - low.z()};
+    Scene s;
+    s.objects = {table(), cyl};
+    return std::pair{s, Eigen::Vector3d(low + cyl.position)};
+  };
+  auto rests = [](const Scene& s) {
+    const auto patches = find_contact_patches(s);
+    EquilibriumProblem pr;
+    pr.scene = &s;
+    pr.patches = &patches;
+    for (const auto& o : s.objects) pr.masses.push_back(o.mass_or(500));
+    pr.roles.assign(s.objects.size(), EquilibriumProblem::Role::kSolved);
+    EquilibriumParams ep;
+    ep.friction = 0.9;
+    return solve_equilibrium(pr, ep).cannot_rest.empty();
+  };
+  for (double deg : {5.0, 20.0, 35.0}) {
+    SCOPED_TRACE(deg);
+    const auto [s, rim] = standing(deg);
+    const auto patches = find_contact_patches(s);
+    const ContactPatch* p = patch_between(patches, 0, 1);
+    ASSERT_NE(p, nullptr);
+    ASSERT_EQ(p->points.size(), 4u);
+    for (const auto& q : p->points) EXPECT_LT((q - rim).norm(), 0.0029) << q.transpose();
+    EXPECT_NEAR(patch_area(*p), 0.004 * 0.004, 1e-8);
+    EXPECT_FALSE(rests(s));
+  }
+  EXPECT_TRUE(rests(standing(0).first));
+  EXPECT_TRUE(rests(standing(2).first));  // within flat_cap_deg: the cap touches
+}
+
 // Rolling resistance e holds a lying cylinder of radius r on a slope up to tan θ = e / r, and no
 // friction holds it beyond: without it the least tilt rolls it.
 TEST(StaticEquilibrium, RollingResistanceHoldsALyingCylinderOnAGentleSlope) {

@@ -33,6 +33,9 @@ struct ContactPatchParams {
   // its normal force (Bullet's rolling friction is the same length). Without it a lying cylinder
   // or a ball is only neutrally balanced, and the least tilt of a contact normal rolls it.
   double rolling_resistance = 0.002;
+  // A cylinder's end touches with its whole cap when it is tilted less than this [deg] against
+  // the contact normal; beyond, it stands on its rim: one point (widened as above).
+  double flat_cap_deg = 3;
   bool broad_phase = true;
 };
 
