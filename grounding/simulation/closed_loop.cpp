@@ -188,7 +188,9 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
       if (!dead.empty()) {
         ids = dead.front().objects;
         why = dead.front().reason;
-      } else {
+      } else if (t.unchecked_steps == 0) {
+        // Only a fully checked task says which safe lifts there are: with deferred checks, the
+        // steps no plan needed were left out unchecked, feasible or not.
         ids = lift_deadlock(scene_now, graph_now, t);
         why = "each may hold up the next, and no safe lift secures it";
       }

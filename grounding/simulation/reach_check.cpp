@@ -4,13 +4,25 @@
 
 namespace pileplan::grounding {
 
+namespace {
+
+// The plan kept `min_clearance` (a margin for what perception and the world's creep do between
+// planning and acting); at the step, in the world as it is then, half of it is kept: objects
+// settle by millimetres after every step, and a plan's 11 mm became 4 mm.
+IkOptions execution_options(IkOptions ik) {
+  ik.min_clearance *= 0.5;
+  return ik;
+}
+
+}  // namespace
+
 ReachCheck::ReachCheck(const RobotModel& robot, const BimanualConfig& config, const IkOptions& ik,
                        const Eigen::Isometry3d& base_in_world, const ManipulationParams& params,
                        bool pile_obstacles)
     : base_(base_in_world),
       params_(params),
       pile_obstacles_(pile_obstacles),
-      solver_(std::make_unique<BimanualIkSolver>(robot, config, ik)) {
+      solver_(std::make_unique<BimanualIkSolver>(robot, config, execution_options(ik))) {
   params_.validate();
 }
 
@@ -18,7 +30,8 @@ ReachCheck::~ReachCheck() = default;
 
 std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& target,
                                                    Approach approach, const Object* secured,
-                                                   const Scene* world) {
+                                                   const Scene* world,
+                                                   const std::map<std::string, double>& planned) {
   std::vector<ClearanceObstacle> obstacles;
   if (world && solver_->clearance()) {
     const Eigen::Isometry3d to_base = base_.inverse();
@@ -49,7 +62,18 @@ std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& ta
         acting == Hand::kLeft ? solver_->right_pose(rest) : solver_->left_pose(rest);
     b = IkTarget::position_only(idle.translation());
   }
-  const IkResult r = acting == Hand::kLeft ? solver_->solve(a, b) : solver_->solve(b, a);
+  const IkTarget& left = acting == Hand::kLeft ? a : b;
+  const IkTarget& right = acting == Hand::kLeft ? b : a;
+  IkResult r = solver_->solve(left, right);
+  if (!r.feasible && !planned.empty()) {
+    Eigen::VectorXd start = solver_->rest_posture();
+    const auto& names = solver_->variable_names();
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (auto it = planned.find(names[i]); it != planned.end())
+        start[static_cast<Eigen::Index>(i)] = it->second;
+    IkResult seeded = solver_->solve(left, right, start);
+    if (seeded.feasible) return std::nullopt;
+  }
   if (r.feasible) return std::nullopt;
   std::string why = std::string("no IK solution for the ") + to_string(acting) +
                     " hand at the pre-pose of " + target.id;

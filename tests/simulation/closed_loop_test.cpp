@@ -195,5 +195,32 @@ TEST(ClosedLoop, TheExecutorsReachCheckKeepsClearOfTheWorldNow) {
   EXPECT_EQ(ok.outcome, LoopOutcome::kPlanExecuted) << ok.message;
 }
 
+// At the step the check keeps half the planning clearance: objects creep by millimetres between
+// planning and acting. The arm passes over a wall 27.75 cm high 5-10 mm clear of it: reachable
+// with the planning clearance 1 cm (5 mm kept), not with 2 cm (1 cm kept).
+TEST(ClosedLoop, TheExecutorsReachCheckKeepsHalfThePlanningClearance) {
+  const Scene s = parse_scene(R"({"objects": [
+    {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
+    {"id": "low", "shape": "box", "extents": [0.06, 0.06, 0.06], "position": [0.62, -0.2, 0.83]},
+    {"id": "wall", "shape": "box", "extents": [0.04, 0.6, 0.2775], "position": [0.52, -0.2, 0.93875]}
+  ]})",
+                              "low wall");
+  ScenePlanStep lift;
+  lift.action = "lift";
+  lift.arguments = {"low", "table", "right"};
+  const Fixture& f = fixture();
+  const Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  IkOptions ik;
+  ik.hip = HipMode::kFull;
+  ik.min_clearance = 0.01;
+  ReachCheck half(f.robot, f.config, ik, base, {}, true);
+  EXPECT_EQ(execute_plan(s, {lift}, base, {}, &half).outcome, LoopOutcome::kPlanExecuted);
+  ik.min_clearance = 0.02;
+  ReachCheck full(f.robot, f.config, ik, base, {}, true);
+  const ClosedLoopResult r = execute_plan(s, {lift}, base, {}, &full);
+  EXPECT_EQ(r.outcome, LoopOutcome::kUnreachable);
+  EXPECT_NE(r.message.find("wall"), std::string::npos) << r.message;
+}
+
 }  // namespace
 }  // namespace pileplan::grounding
