@@ -46,7 +46,7 @@ void add_support_options(CLI::App* sub, grounding::SupportParams& p, bool with_s
                     "a10s: they give unknown support both ways; eq: static equilibrium "
                     "(removal test; --ud and --alpha-max do not apply)")
         ->transform(CLI::CheckedTransformer(names, CLI::ignore_case))
-        ->default_str("a10n");
+        ->default_str(grounding::to_string(p.strategy));
     sub->add_flag("--ud,!--no-ud", p.uncertainty_detection,
                   "uncertainty detection: add potential top-down support (default on)");
   }

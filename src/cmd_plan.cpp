@@ -349,6 +349,9 @@ void register_plan(CLI::App& app, CommandTable& table) {
   sub->add_option("--format", o->format, "plan output of scene tasks")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();
+  // Scene planning analyses with static equilibrium unless told: in the closed loop it drops
+  // half as many objects as α10N+UD for as many piles cleared (README, "Clearing piles").
+  o->support.strategy = grounding::SupportStrategy::kEquilibrium;
   add_support_options(sub, o->support);
   std::string examples;
   for (const auto& e : planner::search_config_examples()) examples += " " + e;

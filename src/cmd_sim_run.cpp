@@ -177,6 +177,7 @@ void register_sim_run(CLI::App& sim, CommandTable& table) {
         sub->add_option("--goal", o->goal, "PDDL goal over scene ids, e.g. \"(away box_4)\"");
     auto* clear = sub->add_flag("--clear", o->clear, "put every movable object away (default)");
     goal->excludes(clear);
+    o->support.strategy = grounding::SupportStrategy::kEquilibrium;  // as plan --scene
     add_support_options(sub, o->support);
     sub->add_option("--max-replans", o->max_replans, "stop after this many replans (exit 15)")
         ->capture_default_str()

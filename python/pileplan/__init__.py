@@ -177,7 +177,7 @@ def _robot(robot: Union[Robot, PathOrText]) -> Robot:
 def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, Any]],
                robot: Union[Robot, PathOrText], clear: Optional[bool] = None,
                goal: Optional[str] = None, problem: Optional[PathOrText] = None,
-               graph: Optional[SupportGraph] = None, strategy: str = "a10n", ud: bool = True,
+               graph: Optional[SupportGraph] = None, strategy: str = "eq", ud: bool = True,
                search: str = _pileplan.DEFAULT_SEARCH, time_limit: Optional[float] = None,
                memory_limit: Optional[int] = None,
                robot_pose: Optional[Sequence[float]] = None, hip: str = "full",
@@ -197,7 +197,9 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
     plain steps unchecked (the CLI's --min-clearance, --no-pile-clearance, --no-reach-check,
     --no-collision). Steps are checked when a plan uses them (docs/safe-plans.md).
     memory_limit [MB]: by default half of the machine's memory (as the CLI), 0 for none.
-    support: the keyword arguments of :func:`support_graph`.
+    strategy: the support analysis, static equilibrium by default (as the CLI's plan --scene;
+    support_graph's default is the paper's a10n). support: the keyword arguments of
+    :func:`support_graph`.
     """
     if goal is not None and clear:
         raise Error("plan_scene: give clear=True or a goal, not both")
@@ -257,7 +259,7 @@ def correct(graph: SupportGraph, verdict: Union[FallVerdict, bool], target: str,
 
 def run_closed_loop(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, Any]],
                     robot: Union[Robot, PathOrText], goal: Optional[str] = None,
-                    strategy: str = "a10n", ud: bool = True,
+                    strategy: str = "eq", ud: bool = True,
                     search: str = _pileplan.DEFAULT_SEARCH,
                     max_replans: int = _pileplan.DEFAULT_MAX_REPLANS,
                     time_limit: Optional[float] = None,
@@ -265,7 +267,7 @@ def run_closed_loop(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[
                     **support: float) -> dict:
     """Plan, execute in the physics simulation, replan, as ``pileplan sim run``.
 
-    Clears the pile unless a goal is given. Returns the report of ``sim run --format json``
+    Clears the pile unless a goal is given; strategy eq by default, as the CLI. Returns the report of ``sim run --format json``
     (outcome, steps, unintended_falls, cleared, ...) as a dict.
     """
     return _json.loads(_pileplan._run_closed_loop(

@@ -153,8 +153,9 @@ TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {
 // A is rejected naming the post, and B (which may hold A) cannot be lifted: no plan. The
 // paper's reach-only check (--no-collision) plans through the post.
 TEST(SafePlanCli, ASecurePoseThroughANeighbourIsRejectedWithTheReason) {
-  const std::string base =
-      plan_args(source_path("tests/data/scenes/fig4_post_in_front.json")) + " --clear";
+  // α10N+UD: its uncertain edge B -> A is what a safe step secures against.
+  const std::string base = plan_args(source_path("tests/data/scenes/fig4_post_in_front.json")) +
+                           " --clear --strategy a10n";
   const auto strict = pileplan::test::run_cli(base, "safe_cli_post");
   EXPECT_EQ(strict.exit_code, 10) << strict.err;
   EXPECT_NE(strict.err.find("with the left hand securing a rejected: no collision-free bimanual "
@@ -310,12 +311,39 @@ TEST(SafePlanCli, AProblemFileAddsObjectsFactsAndGoals) {
   EXPECT_NE(bad.err.find(extra + ":1:1: error:"), std::string::npos) << bad.err;
 }
 
+// Scene planning analyses support with static equilibrium unless told otherwise: the plan is
+// eq's (box_8, which a safe lift of box_6 would still drop, is put away before box_6 is lifted),
+// not the paper's rules'.
+TEST(SafePlanCli, ScenePlanningAnalysesWithStaticEquilibriumByDefault) {
+  const std::string base =
+      plan_args(source_path("tests/data/scenes/held_and_lifted.json")) + " --clear --format json";
+  const auto def = pileplan::test::run_cli(base, "default_strategy");
+  const auto eq = pileplan::test::run_cli(base + " --strategy eq", "eq_strategy");
+  const auto rules = pileplan::test::run_cli(base + " --strategy a10n", "a10n_strategy");
+  ASSERT_EQ(def.exit_code, 0) << def.err;
+  ASSERT_EQ(rules.exit_code, 0) << rules.err;
+  EXPECT_EQ(def.out, eq.out);
+  EXPECT_NE(def.out, rules.out);
+  int put_away_b8 = -1, lift_b6 = -1, i = 0;
+  const auto plan = nlohmann::json::parse(def.out);
+  for (const auto& s : plan["steps"]) {
+    if (s["action"] == "put-away" && s["arguments"][1] == "box_8") put_away_b8 = i;
+    if (s["action"] == "lift" && s["arguments"][0] == "box_6") lift_b6 = i;
+    ++i;
+  }
+  ASSERT_GE(put_away_b8, 0);
+  ASSERT_GE(lift_b6, 0);
+  EXPECT_LT(put_away_b8, lift_b6);
+}
+
 // The limits hold for scene tasks too: a pile of 400 objects grounds far more than 1 MB of
 // actions, and instantiation stops at the bound with its exit code instead of growing.
 TEST(SafePlanCli, SceneTaskInstantiationStopsAtTheMemoryLimit) {
   const std::string scene = ::testing::TempDir() + "pile_400.json";
   std::ofstream(scene) << pileplan::grounding::scene_to_json(pileplan::test::random_pile(400, 3));
-  const std::string base = plan_args(scene) + " --clear";
+  // The paper's rules: under eq an object of this pile has no supporter, and planning stops
+  // before anything is instantiated.
+  const std::string base = plan_args(scene) + " --clear --strategy a10n";
   const auto r = pileplan::test::run_cli(base + " --memory-limit 1", "scene_memory_limit");
   EXPECT_EQ(r.exit_code, pileplan::kExitMemoryLimit) << r.err;
   EXPECT_NE(r.err.find("instantiating"), std::string::npos) << r.err;
