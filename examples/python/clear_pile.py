@@ -3,7 +3,7 @@
 
     PYTHONPATH=build/python python3 examples/python/clear_pile.py examples/scenes/fig1_coffee_filters.json
 
-Options: --strategy a0|a10n|a10s|eq (default a10n), --robot URDF, --domain PDDL.
+Options: --strategy a0|a10n|a10s|eq (default eq, as plan --scene), --robot URDF, --domain PDDL.
 """
 import argparse
 import pathlib
@@ -17,7 +17,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scene")
-    ap.add_argument("--strategy", default="a10n")
+    ap.add_argument("--strategy", default="eq")
     ap.add_argument("--robot", default=str(ROOT / "examples/robots/armar3_upper_body.urdf"))
     ap.add_argument("--domain", default=str(ROOT / "domains/pile.pddl"))
     args = ap.parse_args()
