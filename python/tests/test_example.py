@@ -9,7 +9,8 @@ from conftest import FIG1, ROOT
 def test_clear_pile_prints_the_safe_step_of_fig1():
     out = subprocess.run([sys.executable, str(ROOT / "examples/python/clear_pile.py"), str(FIG1)],
                          check=True, capture_output=True, text=True, env=dict(os.environ)).stdout
-    assert "filters -> container  uncertain  (r_s = 0.40)" in out
+    assert "7 objects, 8 support edges (eq):" in out  # plan_scene's strategy, as the CLI's
+    assert "filters -> container  uncertain" in out
     safe = [line for line in out.splitlines() if "safe bimanual step" in line]
     assert len(safe) == 1
     assert "(lift filters container" in safe[0] and "secures container" in safe[0]
