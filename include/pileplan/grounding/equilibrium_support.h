@@ -59,7 +59,7 @@ struct EquilibriumSupport {
   // (a block lying across three): s -> y (certain, with its reason) for such a y that has no
   // supporter in `graph`. The removal truth does not take a surface away, so this is not
   // support in its sense and not in `graph`; planning adds it (a lift needs a supporter).
-  // In the order of the removal test (surface, then object index).
+  // Sorted by (to, from).
   std::vector<SupportEdge> grounded;
 };
 
