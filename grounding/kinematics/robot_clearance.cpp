@@ -9,6 +9,7 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
@@ -130,11 +131,28 @@ class RobotClearance::Impl {
 
   // FCL's signed distance and witness points of two posed objects.
   static ClearancePair distance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
-    fcl::DistanceRequestd request(true, true);  // nearest points, signed when overlapping
+    // Overlapping shapes: the depth and witness points from the contact of FCL's collision
+    // test, not from the signed distance's EPA, which asserts — aborts the program — on some
+    // touching cylinder-box pairs (FCL issue #322, "isOutsidePolytopeFace"). The normal points
+    // from a into b; the witness points span the penetration along it, as EPA's do.
+    fcl::CollisionRequestd overlap(1, true);
+    fcl::CollisionResultd contact;
+    if (fcl::collide(&a, &b, overlap, contact) > 0) {
+      const fcl::Contactd& c = contact.getContact(0);
+      const double depth = std::max(c.penetration_depth, 0.0);
+      ClearancePair p;
+      p.distance = -depth;
+      p.point_a = c.pos + 0.5 * depth * c.normal;
+      p.point_b = c.pos - 0.5 * depth * c.normal;
+      return p;
+    }
+    fcl::DistanceRequestd request(true, false);  // nearest points of separated shapes
     fcl::DistanceResultd result;
     fcl::distance(&a, &b, request, result);
     ClearancePair p;
-    p.distance = result.min_distance;
+    // Unsigned, FCL says -1 for shapes its distance finds overlapping where the collision test
+    // did not: they touch.
+    p.distance = std::max(result.min_distance, 0.0);
     p.point_a = result.nearest_points[0];
     p.point_b = result.nearest_points[1];
     return p;

@@ -336,6 +336,18 @@ TEST(SafePlanCli, ScenePlanningAnalysesWithStaticEquilibriumByDefault) {
   EXPECT_LT(put_away_b8, lift_b6);
 }
 
+// A perceived pile with the robot placed so that its platform touches the perceived table: FCL's
+// signed distance of that cylinder-box pair aborted the program (libccd's EPA asserts); now
+// the placement check answers, and the lifts are left out naming the pair.
+TEST(SafePlanCli, ARobotTouchingTheTableIsAnAnswerNotACrash) {
+  const auto r =
+      pileplan::test::run_cli(plan_args(source_path("tests/data/scenes/perceived_learn17.json")) +
+                                  " --clear --robot-pose \"-0.65 0 -0.8 0\"",
+                              "platform_on_table");
+  EXPECT_EQ(r.exit_code, 10) << r.err;
+  EXPECT_NE(r.err.find("platform and table"), std::string::npos) << r.err;
+}
+
 // The limits hold for scene tasks too: a pile of 400 objects grounds far more than 1 MB of
 // actions, and instantiation stops at the bound with its exit code instead of growing.
 TEST(SafePlanCli, SceneTaskInstantiationStopsAtTheMemoryLimit) {
