@@ -130,14 +130,16 @@ class RobotClearance::Impl {
   }
 
   // FCL's signed distance and witness points of two posed objects.
-  static ClearancePair distance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+  // `may_overlap` false: their bounding boxes are apart, so the collision test is skipped.
+  static ClearancePair distance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b,
+                                bool may_overlap = true) {
     // Overlapping shapes: the depth and witness points from the contact of FCL's collision
     // test, not from the signed distance's EPA, which asserts — aborts the program — on some
     // touching cylinder-box pairs (FCL issue #322, "isOutsidePolytopeFace"). The normal points
     // from a into b; the witness points span the penetration along it, as EPA's do.
     fcl::CollisionRequestd overlap(1, true);
     fcl::CollisionResultd contact;
-    if (fcl::collide(&a, &b, overlap, contact) > 0) {
+    if (may_overlap && fcl::collide(&a, &b, overlap, contact) > 0) {
       const fcl::Contactd& c = contact.getContact(0);
       const double depth = std::max(c.penetration_depth, 0.0);
       ClearancePair p;
@@ -173,11 +175,13 @@ class RobotClearance::Impl {
     return out;
   }
 
-  // Whether two posed objects' bounding boxes are further apart than `within`.
-  static bool apart(const fcl::CollisionObjectd& a, const OrientedBox& box_a,
-                    const fcl::CollisionObjectd& b, const OrientedBox& box_b, double within) {
-    within = std::max(within, 0.0);
-    return box_gap(a.getAABB(), b.getAABB()) > within || gap(box_a, box_b) > within;
+  // A lower bound on the distance of two posed objects: how far apart their bounding boxes
+  // (axis-aligned and oriented) are; 0 when both overlap.
+  static double bounds_gap(const fcl::CollisionObjectd& a, const OrientedBox& box_a,
+                           const fcl::CollisionObjectd& b, const OrientedBox& box_b,
+                           double within) {
+    const double aabb = box_gap(a.getAABB(), b.getAABB());
+    return aabb > std::max(within, 0.0) ? aabb : std::max(aabb, gap(box_a, box_b));
   }
 
   // Calls f(pair, link_a, link_b or -1) for every checked pair whose bounding boxes are closer
@@ -187,8 +191,9 @@ class RobotClearance::Impl {
     for (const auto& [i, j] : self_pairs) {
       const Shape& a = shapes[static_cast<std::size_t>(i)];
       const Shape& b = shapes[static_cast<std::size_t>(j)];
-      if (apart(*a.object, a.box, *b.object, b.box, within)) continue;
-      ClearancePair p = distance(*a.object, *b.object);
+      const double lower = bounds_gap(*a.object, a.box, *b.object, b.box, within);
+      if (lower > std::max(within, 0.0)) continue;
+      ClearancePair p = distance(*a.object, *b.object, lower <= 0);
       p.a = links[static_cast<std::size_t>(a.link)].name;
       p.b = links[static_cast<std::size_t>(b.link)].name;
       if (!f(p, a.link, b.link)) return;
@@ -196,8 +201,10 @@ class RobotClearance::Impl {
     for (std::size_t o = 0; o < obstacles.size(); ++o)
       for (const Shape& a : shapes) {
         if (obstacles[o].touching.count(a.link)) continue;
-        if (apart(*a.object, a.box, *obstacles[o].object, obstacles[o].box, within)) continue;
-        ClearancePair p = distance(*a.object, *obstacles[o].object);
+        const double lower =
+            bounds_gap(*a.object, a.box, *obstacles[o].object, obstacles[o].box, within);
+        if (lower > std::max(within, 0.0)) continue;
+        ClearancePair p = distance(*a.object, *obstacles[o].object, lower <= 0);
         p.a = links[static_cast<std::size_t>(a.link)].name;
         p.b = given[o].object.id;
         p.b_is_obstacle = true;

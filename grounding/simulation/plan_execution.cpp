@@ -6,8 +6,6 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
-#include <map>
-#include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "pileplan/error.h"
@@ -18,24 +16,6 @@
 namespace pileplan::grounding {
 
 namespace {
-
-// The joint values the plan's check found for a safe step (its details' "ik"), by joint name;
-// empty when the step carries none (plain steps, a plan from elsewhere).
-std::map<std::string, double> planned_joint_values(const ScenePlanStep& step) {
-  std::map<std::string, double> out;
-  if (step.details.empty()) return out;
-  const auto doc = nlohmann::json::parse(step.details, nullptr, false);
-  if (doc.is_discarded() || !doc.is_object() || !doc.contains("ik")) return out;
-  const auto& ik = doc["ik"];
-  if (!ik.is_object() || !ik.contains("joint_names") || !ik.contains("joint_values")) return out;
-  const auto& names = ik["joint_names"];
-  const auto& values = ik["joint_values"];
-  if (!names.is_array() || !values.is_array() || names.size() != values.size()) return out;
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i].is_string() && values[i].is_number())
-      out[names[i].get<std::string>()] = values[i].get<double>();
-  return out;
-}
 
 std::string lower(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -441,8 +421,7 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   if (w.reach && !(action == Action::kPutAway)) {
     const Scene now = w.world.current_scene();
     if (auto why = w.reach->unreachable(acting, target_now, approach,
-                                        secured_now ? &*secured_now : nullptr, &now,
-                                        planned_joint_values(step)))
+                                        secured_now ? &*secured_now : nullptr, &now))
       throw StepFailure(StepFailure::Kind::kUnreachable, name + ": " + *why);
   }
 

@@ -30,8 +30,7 @@ ReachCheck::~ReachCheck() = default;
 
 std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& target,
                                                    Approach approach, const Object* secured,
-                                                   const Scene* world,
-                                                   const std::map<std::string, double>& planned) {
+                                                   const Scene* world) {
   std::vector<ClearanceObstacle> obstacles;
   if (world && solver_->clearance()) {
     const Eigen::Isometry3d to_base = base_.inverse();
@@ -62,18 +61,7 @@ std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& ta
         acting == Hand::kLeft ? solver_->right_pose(rest) : solver_->left_pose(rest);
     b = IkTarget::position_only(idle.translation());
   }
-  const IkTarget& left = acting == Hand::kLeft ? a : b;
-  const IkTarget& right = acting == Hand::kLeft ? b : a;
-  IkResult r = solver_->solve(left, right);
-  if (!r.feasible && !planned.empty()) {
-    Eigen::VectorXd start = solver_->rest_posture();
-    const auto& names = solver_->variable_names();
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (auto it = planned.find(names[i]); it != planned.end())
-        start[static_cast<Eigen::Index>(i)] = it->second;
-    IkResult seeded = solver_->solve(left, right, start);
-    if (seeded.feasible) return std::nullopt;
-  }
+  const IkResult r = acting == Hand::kLeft ? solver_->solve(a, b) : solver_->solve(b, a);
   if (r.feasible) return std::nullopt;
   std::string why = std::string("no IK solution for the ") + to_string(acting) +
                     " hand at the pre-pose of " + target.id;

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <Eigen/Geometry>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,15 +30,12 @@ class ReachCheck {
   // The acting hand at the pre-pose of `target` (approached as `approach`) and, for a safe
   // step, the other hand at `secured`'s secure pose; without one, the other hand keeps the
   // position it has in the rest posture. `world` (world frame, may be null): the objects to keep
-  // clear of; the acting hand may touch `target`, the other hand `secured`. `planned` (may be
-  // empty): the joint values the plan's own check found for these poses (joint name -> value),
-  // a second start when the first solve fails — IK is local, and the plan's solution, in a world
-  // that has moved little since, is the likeliest one. nullopt when IK finds a solution, else
-  // the reason.
+  // clear of; the acting hand may touch `target`, the other hand `secured`; half the options'
+  // min_clearance is kept (the plan kept all of it; objects creep by millimetres between
+  // planning and the step). nullopt when IK finds a solution, else the reason.
   std::optional<std::string> unreachable(Hand acting, const Object& target, Approach approach,
                                          const Object* secured = nullptr,
-                                         const Scene* world = nullptr,
-                                         const std::map<std::string, double>& planned = {});
+                                         const Scene* world = nullptr);
 
  private:
   Eigen::Isometry3d base_;
