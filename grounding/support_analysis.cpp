@@ -88,12 +88,16 @@ void detect_uncertain_support(const Scene& scene, const SupportParams& params,
 
 }  // namespace
 
-SupportGraph planning_graph(const SupportResult& result) {
-  SupportGraph g = result.graph;
-  for (const auto* extra : {&result.held_falls, &result.grounded})
+SupportGraph planning_graph(SupportGraph graph, const std::vector<SupportEdge>& held_falls,
+                            const std::vector<SupportEdge>& grounded) {
+  for (const auto* extra : {&held_falls, &grounded})
     for (const SupportEdge& e : *extra)
-      if (!g.has_edge(e.from, e.to)) g.add_edge(e);
-  return g;
+      if (!graph.has_edge(e.from, e.to)) graph.add_edge(e);
+  return graph;
+}
+
+SupportGraph planning_graph(const SupportResult& result) {
+  return planning_graph(result.graph, result.held_falls, result.grounded);
 }
 
 SupportResult analyse_support(const Scene& scene, const SupportParams& params) {

@@ -110,10 +110,7 @@ SupportGraph parse_support_graph_json(const std::string& json_text, const std::s
 SupportGraph load_planning_graph(const std::string& path) {
   EdgesBeside beside;
   SupportGraph g = parse_support_graph_json(read_text_file(path), path, &beside);
-  for (const auto* list : {&beside.held_falls, &beside.grounded})
-    for (const SupportEdge& e : *list)
-      if (!g.has_edge(e.from, e.to)) g.add_edge(e);
-  return g;
+  return planning_graph(std::move(g), beside.held_falls, beside.grounded);
 }
 
 SupportGraph load_support_graph(const std::string& path) {

@@ -88,6 +88,12 @@ PyEdge to_py(const SupportGraph& g, const SupportEdge& e) {
   return {g.name(e.from), g.name(e.to), to_string(e.label), e.support_ratio, e.reason};
 }
 
+std::vector<PyEdge> to_py(const SupportGraph& g, const std::vector<SupportEdge>& edges) {
+  std::vector<PyEdge> out;
+  for (const auto& e : edges) out.push_back(to_py(g, e));
+  return out;
+}
+
 int vertex(const SupportGraph& g, const std::string& id) {
   const int v = g.find(id);
   if (v < 0) throw py::key_error("no object \"" + id + "\" in the support graph");
@@ -103,11 +109,7 @@ std::vector<std::string> names_of(const SupportGraph& g, const std::vector<int>&
 }  // namespace
 
 grounding::SupportGraph PySupportGraph::planning_graph() const {
-  grounding::SupportGraph g = graph;
-  for (const auto* list : {&held_falls, &grounded})
-    for (const grounding::SupportEdge& e : *list)
-      if (!g.has_edge(e.from, e.to)) g.add_edge(e);
-  return g;
+  return grounding::planning_graph(graph, held_falls, grounded);
 }
 
 namespace {
@@ -190,31 +192,16 @@ void init_support(py::module_& m) {
                                return v;
                              })
       .def_property_readonly(
-          "edges",
-          [](const PySupportGraph& g) {
-            std::vector<PyEdge> out;
-            for (const auto& e : g.graph.edges()) out.push_back(to_py(g.graph, e));
-            return out;
-          },
+          "edges", [](const PySupportGraph& g) { return to_py(g.graph, g.graph.edges()); },
           "all edges, sorted by (source, target) in scene order")
       .def_readonly("unstable", &PySupportGraph::unstable,
                     "eq: objects that cannot be at rest even with the whole pile there")
       .def_property_readonly(
-          "held_falls",
-          [](const PySupportGraph& g) {
-            std::vector<PyEdge> out;
-            for (const auto& e : g.held_falls) out.push_back(to_py(g.graph, e));
-            return out;
-          },
+          "held_falls", [](const PySupportGraph& g) { return to_py(g.graph, g.held_falls); },
           "eq: edges beside the graph, what a safe lift would still drop (plan_scene plans "
           "with them)")
       .def_property_readonly(
-          "grounded",
-          [](const PySupportGraph& g) {
-            std::vector<PyEdge> out;
-            for (const auto& e : g.grounded) out.push_back(to_py(g.graph, e));
-            return out;
-          },
+          "grounded", [](const PySupportGraph& g) { return to_py(g.graph, g.grounded); },
           "eq: edges beside the graph, what a surface holds up only through others (plan_scene "
           "plans with them)")
       .def(

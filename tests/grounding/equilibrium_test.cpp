@@ -72,6 +72,21 @@ double patch_area(const ContactPatch& p) {
   return 0.5 * std::abs(area);
 }
 
+// Whether every movable object of s can be at rest at friction 0.9, the whole pile solved.
+bool rests(const Scene& s, double rolling = ContactPatchParams{}.rolling_resistance) {
+  ContactPatchParams cp;
+  cp.rolling_resistance = rolling;
+  const auto patches = find_contact_patches(s, cp);
+  EquilibriumProblem pr;
+  pr.scene = &s;
+  pr.patches = &patches;
+  for (const auto& o : s.objects) pr.masses.push_back(o.mass_or(500));
+  pr.roles.assign(s.objects.size(), EquilibriumProblem::Role::kSolved);
+  EquilibriumParams ep;
+  ep.friction = 0.9;
+  return solve_equilibrium(pr, ep).cannot_rest.empty();
+}
+
 const ContactPatch* patch_between(const std::vector<ContactPatch>& ps, int a, int b) {
   for (const auto& p : ps)
     if (p.a == std::min(a, b) && p.b == std::max(a, b)) return &p;
@@ -182,17 +197,6 @@ TEST(ContactPatches, ATiltedCylinderStandsOnOnePointOfItsRim) {
     s.objects = {table(), cyl};
     return std::pair{s, Eigen::Vector3d(low + cyl.position)};
   };
-  auto rests = [](const Scene& s) {
-    const auto patches = find_contact_patches(s);
-    EquilibriumProblem pr;
-    pr.scene = &s;
-    pr.patches = &patches;
-    for (const auto& o : s.objects) pr.masses.push_back(o.mass_or(500));
-    pr.roles.assign(s.objects.size(), EquilibriumProblem::Role::kSolved);
-    EquilibriumParams ep;
-    ep.friction = 0.9;
-    return solve_equilibrium(pr, ep).cannot_rest.empty();
-  };
   for (double deg : {5.0, 20.0, 35.0}) {
     SCOPED_TRACE(deg);
     const auto [s, rim] = standing(deg);
@@ -227,19 +231,6 @@ TEST(StaticEquilibrium, RollingResistanceHoldsALyingCylinderOnAGentleSlope) {
     cyl.position = board.position + tilt * Eigen::Vector3d(0, 0, 0.01 + 0.03);
     s.objects = {table(), board, cyl};
     return s;
-  };
-  auto rests = [](const Scene& s, double rolling) {
-    ContactPatchParams cp;
-    cp.rolling_resistance = rolling;
-    const auto patches = find_contact_patches(s, cp);
-    EquilibriumProblem pr;
-    pr.scene = &s;
-    pr.patches = &patches;
-    for (const auto& o : s.objects) pr.masses.push_back(o.mass_or(500));
-    pr.roles.assign(s.objects.size(), EquilibriumProblem::Role::kSolved);
-    EquilibriumParams ep;
-    ep.friction = 0.9;
-    return solve_equilibrium(pr, ep).cannot_rest.empty();
   };
   // e / r = 0.002 / 0.03: 3.8 degrees
   EXPECT_TRUE(rests(on_board(2), 0.002));

@@ -92,13 +92,19 @@ TEST(IkCli, BadInputIsAnInputError) {
   EXPECT_NE(r.err.find("bogus_option"), std::string::npos) << r.err;
 }
 
-// A crate around the left target: with the scene the target is unreachable without touching
-// it (exit 6, the crate named); with --no-collision the paper's reach-only check accepts it.
-TEST(IkCli, SceneObjectsAreObstaclesAndTheClearanceIsPrinted) {
-  const std::string scene = ::testing::TempDir() + "pileplan_ik_crate.json";
+// A scene file with a crate (static) around the left target (0.45, 0.3, 1.0).
+std::string crate_scene(const std::string& name) {
+  const std::string scene = ::testing::TempDir() + name;
   std::ofstream(scene)
       << R"({"objects": [{"id": "crate", "shape": "box", "extents": [0.2, 0.2, 0.2],
     "position": [0.45, 0.3, 1.0], "static": true}]})";
+  return scene;
+}
+
+// A crate around the left target: with the scene the target is unreachable without touching
+// it (exit 6, the crate named); with --no-collision the paper's reach-only check accepts it.
+TEST(IkCli, SceneObjectsAreObstaclesAndTheClearanceIsPrinted) {
+  const std::string scene = crate_scene("pileplan_ik_crate.json");
   const std::string targets = " --left '0.45 0.3 1.0' " + kRight + " --max-restarts 3";
   const CliResult clear = run_cli("ik " + kRobot + targets, "ik_clear");
   EXPECT_EQ(clear.exit_code, 0) << clear.err;
@@ -121,10 +127,7 @@ TEST(IkCli, SceneObjectsAreObstaclesAndTheClearanceIsPrinted) {
 // --clearance-method picks how a colliding solution is made clear; both keep the crate's
 // verdict, and a value that is neither is a command-line error.
 TEST(IkCli, ClearanceMethodIsAcceptedAndABadOneIsACommandLineError) {
-  const std::string scene = ::testing::TempDir() + "pileplan_ik_crate_method.json";
-  std::ofstream(scene)
-      << R"({"objects": [{"id": "crate", "shape": "box", "extents": [0.2, 0.2, 0.2],
-    "position": [0.45, 0.3, 1.0], "static": true}]})";
+  const std::string scene = crate_scene("pileplan_ik_crate_method.json");
   const std::string targets = " --left '0.45 0.3 1.0' " + kRight + " --max-restarts 3";
   for (const std::string method : {"repair", "constraints"}) {
     const CliResult clear =

@@ -167,19 +167,29 @@ TEST(ClosedLoop, WhatThePlannedHandCannotReachTheOtherHandLifts) {
 namespace pileplan::grounding {
 namespace {
 
+// Lifting `low` off the table in front of the robot, with `obstacle` (a box's JSON) beside it.
+Scene low_box_and(const std::string& obstacle) {
+  return parse_scene(R"({"objects": [
+    {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
+    {"id": "low", "shape": "box", "extents": [0.06, 0.06, 0.06], "position": [0.62, -0.2, 0.83]},
+    )" + obstacle + "]}",
+                     "low box");
+}
+
+ScenePlanStep lift_low() {
+  ScenePlanStep lift;
+  lift.action = "lift";
+  lift.arguments = {"low", "table", "right"};
+  return lift;
+}
+
 // The executor's reach check keeps clear of the world as it is now: a wall between the robot
 // and a small box stops a lift of the box, naming the wall; without the pile's objects as
 // obstacles (the paper's reach), the lift runs.
 TEST(ClosedLoop, TheExecutorsReachCheckKeepsClearOfTheWorldNow) {
-  const Scene s = parse_scene(R"({"objects": [
-    {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
-    {"id": "low", "shape": "box", "extents": [0.06, 0.06, 0.06], "position": [0.62, -0.2, 0.83]},
-    {"id": "wall", "shape": "box", "extents": [0.04, 0.6, 0.4], "position": [0.52, -0.2, 1.0]}
-  ]})",
-                              "wall");
-  ScenePlanStep lift;
-  lift.action = "lift";
-  lift.arguments = {"low", "table", "right"};
+  const Scene s = low_box_and(
+      R"({"id": "wall", "shape": "box", "extents": [0.04, 0.6, 0.4], "position": [0.52, -0.2, 1.0]})");
+  const ScenePlanStep lift = lift_low();
   const Fixture& f = fixture();
   IkOptions ik;
   ik.hip = HipMode::kFull;
@@ -199,15 +209,9 @@ TEST(ClosedLoop, TheExecutorsReachCheckKeepsClearOfTheWorldNow) {
 // planning and acting. The arm passes over a wall 27.75 cm high 5-10 mm clear of it: reachable
 // with the planning clearance 1 cm (5 mm kept), not with 2 cm (1 cm kept).
 TEST(ClosedLoop, TheExecutorsReachCheckKeepsHalfThePlanningClearance) {
-  const Scene s = parse_scene(R"({"objects": [
-    {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
-    {"id": "low", "shape": "box", "extents": [0.06, 0.06, 0.06], "position": [0.62, -0.2, 0.83]},
-    {"id": "wall", "shape": "box", "extents": [0.04, 0.6, 0.2775], "position": [0.52, -0.2, 0.93875]}
-  ]})",
-                              "low wall");
-  ScenePlanStep lift;
-  lift.action = "lift";
-  lift.arguments = {"low", "table", "right"};
+  const Scene s = low_box_and(
+      R"({"id": "wall", "shape": "box", "extents": [0.04, 0.6, 0.2775], "position": [0.52, -0.2, 0.93875]})");
+  const ScenePlanStep lift = lift_low();
   const Fixture& f = fixture();
   const Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   IkOptions ik;

@@ -68,5 +68,9 @@ SupportResult analyse_support(const Scene& scene, const SupportParams& params = 
 // still drop, so that such a lift is not planned while that object is there, and of what rests
 // on a surface only through others, so that it has a supporter to be lifted from.
 SupportGraph planning_graph(const SupportResult& result);
+// The same from a graph and eq's edges beside it (a graph file's, Python's): each edge of
+// `held_falls` and `grounded` that the graph does not have is added.
+SupportGraph planning_graph(SupportGraph graph, const std::vector<SupportEdge>& held_falls,
+                            const std::vector<SupportEdge>& grounded);
 
 }  // namespace pileplan::grounding
