@@ -282,17 +282,67 @@ const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach appr
   return step_cache_.emplace(key, std::move(s)).first->second;
 }
 
+const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting) {
+  const auto key = std::make_tuple(target.id, static_cast<int>(acting));
+  if (auto it = carry_cache_.find(key); it != carry_cache_.end()) return it->second;
+  Carried c;
+  // Up from where a lift takes the object (a hand that caught it while securing takes it
+  // from above too before it carries it off).
+  c.pose = carry_pose(target_pose(target, Approach::kFromAbove, base_, options_.manipulation),
+                      options_.manipulation);
+  const Eigen::VectorXd& rest = solver_->rest_posture();
+  const IkTarget idle = IkTarget::position_only(
+      (acting == Hand::kLeft ? solver_->right_pose(rest) : solver_->left_pose(rest)).translation());
+  const IkTarget a = to_ik_target(c.pose, base_);
+  // The object rides in the hand: it is no obstacle (nor is what it held up, gone before).
+  c.ik = solve_around({acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a}},
+                      obstacles(&target, acting, nullptr), {target.id}, c.blockers)
+             .front();
+  return carry_cache_.emplace(key, std::move(c)).first->second;
+}
+
+planner::StepAnnotation PilePlugin::check_carry(const planner::StepQuery& q, const Object& target,
+                                                Hand acting) {
+  planner::StepAnnotation a;
+  a.applicable = true;
+  const Carried& c = carry(target, acting);
+  if (!c.ik.feasible) {
+    a.applicable = false;
+    const bool reached = hands_reached(c.ik, solver_->options());
+    a.reason = std::string(reached ? "no collision-free IK solution: " : "no IK solution: ") +
+               to_string(acting) + " hand at the carry pose of " + q.action + " " + target.id +
+               (reached ? " (closest: " + closest_text(c.ik) + ")" : " (" + c.ik.status + ")");
+    return a;
+  }
+  nlohmann::ordered_json d;
+  d["acting_hand"] = to_string(acting);
+  d["target"] = target.id;
+  d["carry_pose"] = pose_json(c.pose);
+  d["clearance"] = {{"carry_pose", clearance_json(c.ik)}};
+  d["needs_away"] = c.blockers;
+  a.details = d.dump();
+  for (const auto& b : c.blockers) a.needs.push_back({options_.away_predicate, {lower(b)}});
+  if (!c.blockers.empty()) a.reason = "the hand passes where " + join_ids(c.blockers) + " now is";
+  return a;
+}
+
 planner::StepAnnotation PilePlugin::check_step(const planner::StepQuery& q) {
   planner::StepAnnotation a;
   a.applicable = true;
-  const auto it = options_.approach_by_action.find(q.action);
-  const Object* target = q.args.empty() ? nullptr : object(q.args[0]);
   const bool hand_known =
       q.acting_hand == options_.left_hand || q.acting_hand == options_.right_hand;
-  if (!options_.check_plain_steps || it == options_.approach_by_action.end() || !target ||
-      target->is_static || !hand_known)
-    return a;  // nothing the plugin knows how to reach
+  if (!options_.check_plain_steps || !hand_known) return a;
   const Hand acting = q.acting_hand == options_.left_hand ? Hand::kLeft : Hand::kRight;
+  if (options_.carry_actions.count(q.action)) {
+    // The object is the argument that names a movable scene object (put-away: ?h ?a).
+    for (const auto& arg : q.args)
+      if (const Object* o = object(arg); o && !o->is_static) return check_carry(q, *o, acting);
+    return a;
+  }
+  const auto it = options_.approach_by_action.find(q.action);
+  const Object* target = q.args.empty() ? nullptr : object(q.args[0]);
+  if (it == options_.approach_by_action.end() || !target || target->is_static)
+    return a;  // nothing the plugin knows how to reach
   const Reached& s = reach(*target, it->second, acting);
   for (const auto& [what, r] : {std::pair{"pre-pose", &s.pre}, std::pair{"target pose", &s.at}}) {
     if (r->feasible) continue;

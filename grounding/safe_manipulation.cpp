@@ -25,6 +25,7 @@ void ManipulationParams::validate() const {
   if (!std::isfinite(hand_standoff) || hand_standoff < 0) bad("hand_standoff", "must be >= 0");
   if (!std::isfinite(secure_height) || secure_height < 0 || secure_height > 1)
     bad("secure_height", "must be between 0 and 1");
+  if (!std::isfinite(carry_height) || carry_height < 0) bad("carry_height", "must be >= 0");
 }
 
 HandAssignment choose_hands(const Eigen::Isometry3d& base_in_world, const Object& target) {
@@ -122,6 +123,13 @@ HandTarget pre_pose(const HandTarget& target, const ManipulationParams& params) 
   params.validate();
   HandTarget p = target;
   p.position -= params.approach_distance * target.approach;
+  return p;
+}
+
+HandTarget carry_pose(const HandTarget& target, const ManipulationParams& params) {
+  params.validate();
+  HandTarget p = target;
+  p.position.z() += params.carry_height;  // up in the world, whatever the robot's pose
   return p;
 }
 

@@ -140,7 +140,8 @@ void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot, CLI::Opt
                      "keep the clearance from the pile's objects too, not only from the table "
                      "(default)"));
   need(sub->add_flag("--check-reach,!--no-reach-check", o.check_reach,
-                     "check plain lifts and pushes by IK too, pre-pose and target pose (default)"));
+                     "check plain lifts and pushes by IK too, pre-pose and target pose, and "
+                     "put-away steps at the carry pose (default)"));
   need(sub->add_flag("--check-every-step", o.check_every_step,
                      "check every step while the task is built, not only those a plan uses"));
 }

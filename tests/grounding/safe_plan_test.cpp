@@ -186,10 +186,24 @@ TEST(SafePlanCli, CheckReachKeepsTheStackClearable) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["steps"].size(), 6u);
-  for (const auto& s : j["steps"])
+  // Every step reports its clearance: lifts at the pre-pose and target pose, put-away steps at
+  // the carry pose 30 cm above where the hand took the object.
+  for (const auto& s : j["steps"]) {
+    const auto& c = s["details"]["clearance"];
     if (s["action"] == "lift") {
-      EXPECT_TRUE(s["details"].contains("clearance")) << s;
+      EXPECT_GE(c["pre_pose"]["distance"].get<double>(), 0.01) << s;
+      EXPECT_GE(c["target_pose"]["distance"].get<double>(), 0.01) << s;
+    } else {
+      ASSERT_EQ(s["action"], "put-away");
+      EXPECT_GE(c["carry_pose"]["distance"].get<double>(), 0.01) << s;
+      const std::string object = s["arguments"][1];
+      for (const auto& l : j["steps"]) {
+        if (l["action"] != "lift" || l["arguments"][0] != object) continue;
+        EXPECT_NEAR(s["details"]["carry_pose"]["position"][2].get<double>(),
+                    l["details"]["target_pose"]["position"][2].get<double>() + 0.30, 1e-9);
+      }
     }
+  }
   const auto stats =
       nlohmann::json::parse(std::ifstream(::testing::TempDir() + "reach_stats.json"));
   const auto checked = stats["time"]["checked_steps"].get<int>();
@@ -232,6 +246,26 @@ TEST(SafePlanCli, WhatIsInTheArmsWayIsPutAwayFirst) {
   const auto paper = pileplan::test::run_cli(base + " --no-collision", "wall2");
   ASSERT_EQ(paper.exit_code, 0) << paper.err;
   EXPECT_EQ(nlohmann::json::parse(paper.out)["steps"].size(), 2u) << paper.out;
+}
+
+// The hand reaches the box under a lamp, but cannot carry it up out of the pile: put-away is
+// left out with the reason, and the box cannot be cleared; without the reach check it can.
+TEST(SafePlanCli, AnObjectThatCannotBeCarriedOutIsNotPutAway) {
+  const std::string base =
+      plan_args(source_path("tests/data/scenes/lamp_above_box.json")) + " --goal '(away low)'";
+  const auto checked = pileplan::test::run_cli(base, "lamp1");
+  EXPECT_EQ(checked.exit_code, 10) << checked.err;
+  EXPECT_NE(checked.err.find("(put-away right low) left out: no collision-free IK solution: right "
+                             "hand at the carry pose of put-away low (closest: hand_r_base and "
+                             "lamp"),
+            std::string::npos)
+      << checked.err;
+  EXPECT_EQ(checked.err.find("(lift low table"), std::string::npos) << checked.err;  // reachable
+  const auto unchecked = pileplan::test::run_cli(base + " --no-reach-check --format json", "lamp2");
+  ASSERT_EQ(unchecked.exit_code, 0) << unchecked.err;
+  const auto steps = nlohmann::json::parse(unchecked.out)["steps"];
+  ASSERT_EQ(steps.size(), 2u);
+  EXPECT_EQ(steps[1]["action"], "put-away");
 }
 
 // A scene made elsewhere has its table at the origin, where the robot's base is by default:

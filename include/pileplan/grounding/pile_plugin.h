@@ -29,6 +29,9 @@ struct PilePluginOptions {
   std::map<std::string, Approach> approach_by_action = {{"lift", Approach::kFromAbove},
                                                         {"push", Approach::kFromFront}};
   Approach default_approach = Approach::kFromAbove;
+  // Actions that carry an object the hand holds out of the pile: checked with the hand at the
+  // carry pose (the object's lift target pose raised by manipulation.carry_height).
+  std::set<std::string> carry_actions = {"put-away"};
   ManipulationParams manipulation;
   // ChooseHands: the hand on the target's side acts; the mirrored assignment is used only when
   // that one is infeasible.
@@ -65,11 +68,15 @@ class PilePlugin : public planner::GroundingPlugin {
   // reaches both its pre-pose and its target pose, the other hand at its rest position, with
   // the clearance kept. The scene is the one given, but for what the target holds up (gone by
   // the time it can be lifted): objects other steps remove first are still in the way, so the
-  // answer holds in every state where the step can run. Other actions (put-away: where the object
-  // goes is not modelled) are applicable without a check.
+  // answer holds in every state where the step can run. A carry action (put-away): feasible
+  // when the hand holding its object reaches the carry pose above where it took it, the other
+  // hand at rest (where the object goes beyond is not modelled). Other actions are applicable
+  // without a check.
   planner::StepAnnotation check_step(const planner::StepQuery& query) override;
 
-  std::size_t ik_solves() const { return ik_cache_.size() + 2 * step_cache_.size(); }
+  std::size_t ik_solves() const {
+    return ik_cache_.size() + 2 * step_cache_.size() + carry_cache_.size();
+  }
 
  private:
   struct Solved {
@@ -92,6 +99,14 @@ class PilePlugin : public planner::GroundingPlugin {
                                      const std::set<std::string>& keep,
                                      std::vector<std::string>& blockers);
   const Reached& reach(const Object& target, Approach approach, Hand acting);
+  struct Carried {
+    HandTarget pose;                    // the carry pose
+    IkResult ik;                        // the holding hand there, the other at rest
+    std::vector<std::string> blockers;  // movable objects in the way: put away first
+  };
+  const Carried& carry(const Object& target, Hand acting);
+  planner::StepAnnotation check_carry(const planner::StepQuery& query, const Object& target,
+                                      Hand acting);
   // The scene's objects in the base frame, but those `acted_on` holds up (they are gone before
   // the step); the hands' links may touch `acted_on` (the acting hand) and `secured` (the other
   // hand).
@@ -110,6 +125,7 @@ class PilePlugin : public planner::GroundingPlugin {
   std::unique_ptr<BimanualIkSolver> quick_;  // solver_'s options with at most 4 restarts
   std::map<std::tuple<std::string, std::string, int, int>, Solved> ik_cache_;
   std::map<std::tuple<std::string, int, int>, Reached> step_cache_;
+  std::map<std::tuple<std::string, int>, Carried> carry_cache_;
 };
 
 }  // namespace pileplan::grounding

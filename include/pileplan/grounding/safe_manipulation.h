@@ -28,6 +28,9 @@ struct ManipulationParams {
   // Secure pose height between the secured object's bottom (0) and top (1): below the top, so
   // the hand catches the object as it tips or slides towards the robot.
   double secure_height = 0.5;
+  // put-away: the hand carries the object this far straight up from where it took it, out of
+  // the pile (the simulation's way out goes as high) [m].
+  double carry_height = 0.30;
 
   void validate() const;  // throws pileplan::Error naming the parameter
 };
@@ -62,6 +65,8 @@ HandTarget target_pose(const Object& target, Approach approach,
 // The target pose moved back against its approach direction by `approach_distance`.
 HandTarget pre_pose(const HandTarget& target, const ManipulationParams& params = {});
 
+// The target pose raised by `carry_height`: where the hand has carried its object out of the pile.
+HandTarget carry_pose(const HandTarget& target, const ManipulationParams& params = {});
 // A hand target in the robot's base frame as an IK target (position plus approach axis).
 IkTarget to_ik_target(const HandTarget& target, const Eigen::Isometry3d& base_in_world);
 
