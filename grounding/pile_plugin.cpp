@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -43,6 +44,8 @@ PilePlugin::PilePlugin(const Scene& scene, const SupportGraph& graph, const Robo
       solver_(std::make_unique<BimanualIkSolver>(robot, config, ik)),
       quick_(std::make_unique<BimanualIkSolver>(robot, config, quick_options(ik))) {
   options_.manipulation.validate();
+  if (options_.max_detour_blockers < 0)
+    throw Error(SourceLocation{"", 0, 0, "max_detour_blockers"}, "must be >= 0");
   // Vertices are scene objects, or hands (a corrected graph G_new has the securing hand).
   for (int v = 0; v < graph_.num_vertices(); ++v) {
     const std::string n = lower(graph_.name(v));
@@ -186,7 +189,9 @@ std::vector<IkResult> PilePlugin::solve_around(
     std::vector<std::string>& blockers) {
   // Each pose after the first starts where the one before ended: the hand moves on from the
   // pre-pose along its approach. `seeds` (when given) start each pose instead.
-  auto solve_all = [&](BimanualIkSolver& solver, const std::vector<IkResult>* seeds) {
+  // `enough`, when given, ends a run early once the poses so far say all it needs to know.
+  auto solve_all = [&](BimanualIkSolver& solver, const std::vector<IkResult>* seeds,
+                       const std::function<bool(const std::vector<IkResult>&)>& enough = {}) {
     std::vector<IkResult> results;
     for (const auto& [l, r] : targets) {
       const std::size_t i = results.size();
@@ -197,6 +202,7 @@ std::vector<IkResult> PilePlugin::solve_around(
       // on when seeded, to see what is in the way at every pose.
       if (!results.back().feasible && (!seeds || !hands_reached(results.back(), solver.options())))
         break;
+      if (enough && enough(results)) break;
     }
     return results;
   };
@@ -207,8 +213,10 @@ std::vector<IkResult> PilePlugin::solve_around(
   // The movable objects that results reaching every pose come too close to; none when they
   // miss a pose or come too close to a link or to something that stays.
   const RobotClearance* clearance = solver_->clearance();  // null: reach only
-  auto in_way_of = [&](const std::vector<IkResult>& rs) -> std::optional<std::set<std::string>> {
-    if (rs.size() != targets.size()) return std::nullopt;
+  // Of the first poses only when `partial`.
+  auto in_way_of = [&](const std::vector<IkResult>& rs,
+                       bool partial = false) -> std::optional<std::set<std::string>> {
+    if (!partial && rs.size() != targets.size()) return std::nullopt;
     std::set<std::string> ids;
     for (const IkResult& r : rs) {
       if (!hands_reached(r, solver_->options())) return std::nullopt;
@@ -240,23 +248,35 @@ std::vector<IkResult> PilePlugin::solve_around(
   // Another way around them, from that solution and a few restarts. Else the objects in the
   // way of the closest miss (the fewest) or of the solution around the fixed ones must be put
   // away first; that solution holds once they are.
+  auto put_away_first = [&](std::vector<IkResult>& chosen, const std::set<std::string>& away) {
+    blockers.assign(away.begin(), away.end());
+    std::vector<ClearanceObstacle> staying;
+    for (const auto& c : obstacles)
+      if (!away.count(c.object.id)) staying.push_back(c);
+    solver_->set_obstacles(std::move(staying));
+    for (IkResult& r : chosen) {
+      r.feasible = true;  // once the objects in the way are gone
+      r.clearance = clearance->closest(r.joint_values);
+    }
+    return chosen;
+  };
+  // Through more objects than that, a way around is rarely found, and failing to find one
+  // costs the most (every restart runs out of iterations).
+  if (static_cast<int>(in_way.size()) > options_.max_detour_blockers)
+    return put_away_first(around_fixed, in_way);
   quick_->set_obstacles(obstacles);
-  std::vector<IkResult> around_all = solve_all(*quick_, &around_fixed);
+  // Only a way around (every pose clear) or a closest miss with fewer objects in the way
+  // changes the answer: once the poses so far miss with as many, the rest need not be solved.
+  const auto no_fewer = [&](const std::vector<IkResult>& rs) {
+    const auto ids = in_way_of(rs, true);
+    return !ids || ids->size() >= in_way.size();
+  };
+  std::vector<IkResult> around_all = solve_all(*quick_, &around_fixed, no_fewer);
   if (all_feasible(around_all)) return around_all;
   const auto fewer = in_way_of(around_all);
   std::vector<IkResult>& chosen =
       fewer && fewer->size() < in_way.size() ? around_all : around_fixed;
-  const std::set<std::string>& away = &chosen == &around_all ? *fewer : in_way;
-  blockers.assign(away.begin(), away.end());
-  std::vector<ClearanceObstacle> staying;
-  for (const auto& c : obstacles)
-    if (!away.count(c.object.id)) staying.push_back(c);
-  solver_->set_obstacles(std::move(staying));
-  for (IkResult& r : chosen) {
-    r.feasible = true;  // once the objects in the way are gone
-    r.clearance = clearance->closest(r.joint_values);
-  }
-  return chosen;
+  return put_away_first(chosen, &chosen == &around_all ? *fewer : in_way);
 }
 
 const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach approach, Hand acting) {

@@ -9,6 +9,7 @@
 #include "../common/random_pile.h"
 #include "../common/run_cli.h"
 #include "../common/test_paths.h"
+#include "pileplan/error.h"
 #include "pileplan/exit_codes.h"
 #include "pileplan/grounding/pile_plugin.h"
 #include "pileplan/grounding/robot_model.h"
@@ -117,6 +118,38 @@ TEST(SafePlan, UnknownEdgesOfA10SAreUncertainFacts) {
   const ScenePlan s = plan_scene("row_of_boxes", "(and)", {}, a10s);
   EXPECT_GT(s.t.uncertain.size(), 0u);
   for (auto f : s.t.uncertain) EXPECT_EQ(s.t.task.fact_names[f].rfind("(supp ", 0), 0u);
+}
+
+// Pushing box_b (on box_a) from the front: IK around what never moves brings the arm within
+// the clearance of box_a, and another way around it is sought and found. With no way around
+// sought, the push would need box_a put away first, the box it stands on.
+TEST(SafePlan, AWayAroundAnObjectInTheArmsWayIsSought) {
+  const Scene scene = load_scene(source_path("examples/scenes/fig3a_stack.json"));
+  const std::string urdf = source_path("examples/robots/armar3_upper_body.urdf");
+  const RobotModel robot = RobotModel::from_urdf_file(urdf);
+  const BimanualConfig config =
+      BimanualConfig::from_json_file(BimanualConfig::default_path_for(urdf));
+  const auto graph = analyse_support(scene, {}).graph;
+  auto push_b = [&](int max_detour_blockers) {
+    PilePluginOptions o;
+    o.max_detour_blockers = max_detour_blockers;
+    IkOptions ik;
+    ik.hip = HipMode::kFull;  // as plan --scene
+    PilePlugin plugin(scene, graph, robot, config, ik, Eigen::Isometry3d::Identity(), o);
+    return plugin.check_step({"push", {"box_b", "box_a", "right"}, "right"});
+  };
+  const planner::StepAnnotation around = push_b(2);
+  EXPECT_TRUE(around.applicable) << around.reason;
+  EXPECT_TRUE(around.needs.empty()) << around.reason;
+  const auto details = nlohmann::json::parse(around.details);
+  EXPECT_GE(details["clearance"]["pre_pose"]["distance"].get<double>(), 0.01);
+  EXPECT_GE(details["clearance"]["target_pose"]["distance"].get<double>(), 0.01);
+  const planner::StepAnnotation through = push_b(0);
+  EXPECT_TRUE(through.applicable) << through.reason;
+  ASSERT_EQ(through.needs.size(), 1u) << through.reason;
+  EXPECT_EQ(through.needs[0].args, std::vector<std::string>{"box_a"});
+  EXPECT_EQ(through.reason, "the hand passes where box_a now is");
+  EXPECT_THROW(push_b(-1), Error);
 }
 
 TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {

@@ -43,6 +43,11 @@ struct PilePluginOptions {
   // ones (the table) and between the links; an object in the way becomes a condition of the
   // step: (away X) first (docs/safe-plans.md, "Clearance").
   bool pile_obstacles = true;
+  // When the IK solution around what never moves comes too close to more movable objects than
+  // this, no other way around them is sought: they are the objects to put away first. (A way
+  // around 3 or more was found for 7 % of such checks on 15-object piles, at the cost of about
+  // half of all IK time; docs/safe-plans.md, "Clearance".)
+  int max_detour_blockers = 2;
 };
 
 class PilePlugin : public planner::GroundingPlugin {
