@@ -144,6 +144,7 @@ std::vector<ClearanceObstacle> PilePlugin::obstacles(const Object* acted_on, Han
   std::vector<ClearanceObstacle> out;
   for (const auto& o : scene_.objects) {
     if (gone.count(lower(o.id)) || (!o.is_static && !options_.pile_obstacles)) continue;
+    if (options_.carried.count(o.id) && &o != acted_on) continue;  // out of the pile, in a hand
     ClearanceObstacle c;
     c.object = in_frame(o, to_base);
     if (&o == acted_on) c.touching_links = acting_links;
@@ -356,7 +357,8 @@ planner::StepAnnotation PilePlugin::check_step(const planner::StepQuery& q) {
   if (options_.carry_actions.count(q.action)) {
     // The object is the argument that names a movable scene object (put-away: ?h ?a).
     for (const auto& arg : q.args)
-      if (const Object* o = object(arg); o && !o->is_static) return check_carry(q, *o, acting);
+      if (const Object* o = object(arg); o && !o->is_static)
+        return options_.carried.count(o->id) ? a : check_carry(q, *o, acting);
     return a;
   }
   const auto it = options_.approach_by_action.find(q.action);

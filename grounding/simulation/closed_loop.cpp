@@ -170,6 +170,7 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
         std::min(po.search.time_limit_seconds, std::max(0.0, time_left()));
     po.cache = &cache;
     po.plugin.manipulation = o.execution.manipulation;
+    po.plugin.carried = x.carried();  // lifted: out of the pile already
     po.extra_problem_text = x.planning_problem();
     po.extra_problem_file = "(execution state)";
     po.limits.time_limit_seconds = std::max(0.0, time_left());

@@ -278,6 +278,14 @@ SupportGraph PlanExecutor::support_graph() const {
   return g;
 }
 
+std::set<std::string> PlanExecutor::carried() const {
+  const Impl& w = *impl_;
+  std::set<std::string> out;
+  for (const auto& st : w.hands)
+    if (st.object >= 0 && !st.caught) out.insert(w.obj(st.object).id);
+  return out;
+}
+
 std::string PlanExecutor::planning_problem() const {
   const Impl& w = *impl_;
   std::string objects, init;

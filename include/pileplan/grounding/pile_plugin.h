@@ -32,6 +32,10 @@ struct PilePluginOptions {
   // Actions that carry an object the hand holds out of the pile: checked with the hand at the
   // carry pose (the object's lift target pose raised by manipulation.carry_height).
   std::set<std::string> carry_actions = {"put-away"};
+  // Scene ids of objects a hand has carried out of the pile already (lifted in a step executed
+  // before this plan): a carry action on them is not checked again, and they are no obstacles
+  // of other steps (the scene has them where they were last seen, not in the hand).
+  std::set<std::string> carried;
   ManipulationParams manipulation;
   // ChooseHands: the hand on the target's side acts; the mirrored assignment is used only when
   // that one is infeasible.

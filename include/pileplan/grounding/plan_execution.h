@@ -148,6 +148,8 @@ class PlanExecutor {
   Scene planning_scene() const;
   SupportGraph support_graph() const;
   std::string planning_problem() const;
+  // Scene ids of the objects in a hand after a lift: carried out of the pile already.
+  std::set<std::string> carried() const;
 
   // Every movable object is away or off the surfaces: none is left on the pile or in a hand.
   bool cleared() const;
