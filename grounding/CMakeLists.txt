@@ -13,6 +13,7 @@ add_library(pileplan_grounding
   graph_correction.cpp
   safe_manipulation.cpp
   pile_plugin.cpp
+  robot_placement.cpp
   scene_planning.cpp
   depth_camera.cpp
   pcd_io.cpp

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "pileplan/error.h"
+#include "pileplan/grounding/robot_placement.h"
 #include "pileplan/grounding/scene_frames.h"
 
 namespace pileplan::grounding {
@@ -62,6 +63,21 @@ PilePlugin::PilePlugin(const Scene& scene, const SupportGraph& graph, const Robo
 }
 
 void PilePlugin::check_robot_placement() {
+  // Standing on a floor-level slab is fine; standing on the table the pile rests on is a scene
+  // whose frame is not the robot's (perception puts the table's top at z = 0).
+  for (const auto& e : graph_.edges()) {
+    const Object* s = object(lower(graph_.name(e.from)));
+    const Object* o = object(lower(graph_.name(e.to)));
+    if (!s || !o || !s->is_static || o->is_static || !on_top_of(*s, base_.translation(), 0.02))
+      continue;
+    const Eigen::Vector3d t = base_.translation();
+    std::ostringstream m;
+    m << "the robot's base, at (" << t.x() << ", " << t.y() << ", " << t.z() << "), is on top of \""
+      << s->id << "\", which " << o->id << " rests on: give the robot's pose in the scene "
+      << "(--robot-pose, or the scene file's robot_pose) or stand it at the table "
+      << "(--place-robot)";
+    throw Error(SourceLocation{"", 0, 0, "robot_pose"}, m.str());
+  }
   if (!solver_->clearance()) return;
   // The furniture (static objects) against the robot in its rest posture: a robot whose
   // platform or torso is inside the table plans nothing a real robot could do.
@@ -78,7 +94,8 @@ void PilePlugin::check_robot_placement() {
     m << "the robot, its base at (" << t.x() << ", " << t.y() << ", " << t.z() << ") yaw " << yaw
       << " rad, overlaps the static object \"" << p.b << "\" (" << p.a << " is "
       << std::lround(-p.distance * 1e3) << " mm inside it): give the robot's pose in the scene "
-      << "(--robot-pose, or the scene file's robot_pose)";
+      << "(--robot-pose, or the scene file's robot_pose) or stand it at the table "
+      << "(--place-robot)";
     throw Error(SourceLocation{"", 0, 0, "robot_pose"}, m.str());
   }
 }

@@ -1,11 +1,14 @@
 #include "cli_util.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 #include "pileplan/error.h"
+#include "pileplan/grounding/robot_placement.h"
 #include "pileplan/grounding/safe_manipulation.h"
 #include "pileplan/grounding/scene_frames.h"
 
@@ -127,6 +130,11 @@ void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot, CLI::Opt
                       ->expected(4)
                       ->delimiter(' ');
   need(o.pose_option);
+  need(sub->add_flag("--place-robot", o.place,
+                     "stand the robot at the scene's table: at the edge facing the camera (else "
+                     "the origin), in line with the pile, as close as its shapes allow, the "
+                     "table top at the config's work_height above the base")
+           ->excludes(o.pose_option));
   sub->add_option("--hip", o.hip, "hip joints free in safe-step IK: full (3) or yaw")
       ->check(CLI::IsMember({"full", "yaw"}))
       ->capture_default_str();
@@ -155,14 +163,25 @@ LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene) {
       grounding::robot_pose(o.pose[0], o.pose[1], o.pose[2], o.pose[3]),
       true,
       true,
-      true};
+      true,
+      {}};
   r.ik.hip = grounding::hip_mode_from_string(o.hip);
   r.ik.avoid_collisions = !o.no_collision;
   r.ik.min_clearance = o.min_clearance;
   r.pile_obstacles = o.pile_clearance && !o.no_collision;
   r.check_plain_steps = o.check_reach && !o.no_collision;
   r.defer_checks = !o.check_every_step;
-  if (scene && scene->robot_pose && !(o.pose_option && o.pose_option->count() > 0)) {
+  if (o.place) {
+    if (!scene) throw Error(SourceLocation{"", 0, 0, "--place-robot"}, "needs a scene");
+    const grounding::RobotPlacement p = grounding::place_robot(*scene, r.model, r.config, r.ik);
+    r.base = p.base;
+    const Eigen::Vector3d t = p.base.translation();
+    const double yaw = std::atan2(p.base.linear()(1, 0), p.base.linear()(0, 0));
+    std::ostringstream m;
+    m << "robot placed at " << t.x() << " " << t.y() << " " << t.z() << " yaw " << yaw << ", "
+      << p.edge_distance << " m from the edge of " << p.table << " that faces the " << p.faced_from;
+    r.placement = m.str();
+  } else if (scene && scene->robot_pose && !(o.pose_option && o.pose_option->count() > 0)) {
     r.base = grounding::to_isometry(*scene->robot_pose);
   }
   return r;

@@ -31,6 +31,7 @@ struct RobotOptions {
   bool check_reach = true;               // check plain lifts and pushes by IK too
   bool check_every_step = false;         // check every step while the task is built
   CLI::Option* pose_option = nullptr;    // --robot-pose, to tell whether it was given
+  bool place = false;                    // --place-robot: at the scene's table (place_robot)
 };
 // Registers --robot (when `with_robot`), --config, --robot-pose and --hip; all but --hip need
 // `needs` when it is given.
@@ -44,9 +45,11 @@ struct LoadedRobot {
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  // in the scene's world frame
   // The pile plugin's checks as the options ask (--no-collision: none of them, as the paper).
   bool pile_obstacles = true, check_plain_steps = true, defer_checks = true;
+  std::string placement;  // --place-robot: where the robot was placed, for people
 };
 // Reads the URDF and its config (beside it unless --config); throws pileplan::Error. The base
-// is --robot-pose, else the scene's robot_pose (when `scene` has one), else the origin.
+// is --robot-pose, else placed at the scene's table (--place-robot), else the scene's
+// robot_pose (when `scene` has one), else the origin.
 LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene = nullptr);
 
 // Registers --short-window, --long-window, --threshold and --gravity (fall detection).

@@ -112,6 +112,7 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
     }
   }
   const LoadedRobot robot = load_robot(o.robot, &scene);
+  if (!robot.placement.empty()) std::cerr << "; " << robot.placement << "\n";
   grounding::ScenePlanningOptions so;
   so.ik = robot.ik;
   so.base_in_world = robot.base;

@@ -129,7 +129,8 @@ int run_execute(const SimRunOptions& o) {
 int run_loop(const SimRunOptions& o) {
   const planner::Domain domain = planner::load_domain(o.domain);
   const grounding::Scene scene = grounding::load_scene(o.scene);
-  const LoadedRobot robot = load_robot(o.robot);
+  const LoadedRobot robot = load_robot(o.robot, &scene);  // the scene's robot_pose too
+  if (!robot.placement.empty()) std::cerr << "; " << robot.placement << "\n";
   grounding::ClosedLoopOptions lo;
   lo.execution.support = o.support;
   lo.planning.ik = robot.ik;

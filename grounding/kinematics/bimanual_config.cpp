@@ -1,4 +1,5 @@
 // Reading the bimanual config (hands, hip joints, base frame) from JSON, strictly.
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "../json_util.h"
@@ -36,9 +37,10 @@ BimanualConfig BimanualConfig::from_json_string(const std::string& text,
   const JsonReader r(source);
   const nlohmann::json j = r.parse(text);
   r.require_object(j, "");
-  r.allow_keys(j, "",
-               {"base_frame", "left_end_effector", "right_end_effector", "hip",
-                "left_approach_axis", "right_approach_axis", "rest_posture", "collision_ignore"});
+  r.allow_keys(
+      j, "",
+      {"base_frame", "left_end_effector", "right_end_effector", "hip", "left_approach_axis",
+       "right_approach_axis", "rest_posture", "collision_ignore", "work_height"});
   BimanualConfig c;
   c.base_frame = r.string(r.at(j, "base_frame", ""), "base_frame");
   c.left_end_effector = r.string(r.at(j, "left_end_effector", ""), "left_end_effector");
@@ -77,6 +79,11 @@ BimanualConfig BimanualConfig::from_json_string(const std::string& text,
       c.collision_ignore.emplace_back(r.string(list[k][0], field + "[0]"),
                                       r.string(list[k][1], field + "[1]"));
     }
+  }
+  if (j.contains("work_height")) {
+    c.work_height = r.number(j["work_height"], "work_height");
+    if (!(c.work_height > 0) || !std::isfinite(c.work_height))
+      r.fail("work_height", "must be a height above the base > 0 (metres)");
   }
   return c;
 }

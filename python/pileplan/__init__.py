@@ -180,7 +180,7 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
                graph: Optional[SupportGraph] = None, strategy: str = "eq", ud: bool = True,
                search: str = _pileplan.DEFAULT_SEARCH, time_limit: Optional[float] = None,
                memory_limit: Optional[int] = None,
-               robot_pose: Optional[Sequence[float]] = None, hip: str = "full",
+               robot_pose: Union[Sequence[float], str, None] = None, hip: str = "full",
                collision: bool = True, min_clearance: float = 0.01,
                pile_clearance: bool = True, check_reach: bool = True,
                **support: float) -> ScenePlan:
@@ -190,8 +190,10 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
     PDDL goal over scene ids such as ``"(away box_4)"``; problem (path or text) adds objects,
     facts and goals. graph: plan with this support graph instead of analysing the scene.
     Steps that might make an object fall are safe bimanual steps (``step.safe``), each
-    checked by bimanual IK. robot_pose: the robot base in the scene (x, y, z, yaw); by default
-    the scene's robot_pose, else the origin. min_clearance [m] between the links and from the
+    checked by bimanual IK. robot_pose: the robot base in the scene (x, y, z, yaw), or
+    ``"table"`` to stand it at the scene's table (the CLI's --place-robot: at the edge facing
+    the camera, else the origin; ``stats["robot_placed_at"]`` says where); by default the
+    scene's robot_pose, else the origin. min_clearance [m] between the links and from the
     scene's objects; pile_clearance=False: from the table only; check_reach=False: plain lifts
     and pushes not checked by IK; collision=False: the paper's check, IK for reach only and
     plain steps unchecked (the CLI's --min-clearance, --no-pile-clearance, --no-reach-check,
@@ -207,11 +209,16 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
         clear = goal is None and problem is None
     if not clear and goal is None and problem is None:
         raise Error("plan_scene: needs clear=True, a goal or a problem with a goal")
+    place = isinstance(robot_pose, str)
+    if place and robot_pose != "table":
+        raise Error(f"plan_scene: robot_pose: expected (x, y, z, yaw) or \"table\", "
+                    f"not {robot_pose!r}")
     return _pileplan._plan_scene(
         _text_or_path(domain), _scene(scene), _robot(robot), goal or "", bool(clear),
         _text_or_path(problem) if problem is not None else "", graph, strategy, ud, search,
-        time_limit, memory_limit, list(robot_pose) if robot_pose is not None else None, hip,
-        bool(collision), float(min_clearance), bool(pile_clearance), bool(check_reach),
+        time_limit, memory_limit,
+        list(robot_pose) if robot_pose is not None and not place else None, hip,
+        bool(collision), float(min_clearance), bool(pile_clearance), bool(check_reach), place,
         **support)
 
 

@@ -8,6 +8,7 @@
 
 #include "bindings.h"
 #include "pileplan/error.h"
+#include "pileplan/grounding/robot_placement.h"
 #include "pileplan/grounding/safe_manipulation.h"
 #include "pileplan/grounding/scene.h"
 #include "pileplan/grounding/scene_frames.h"
@@ -148,6 +149,7 @@ struct SceneRequest {
   planner::SearchOptions search;
   std::size_t memory_limit_mb = 0;
   std::optional<std::vector<double>> robot_pose;  // none: the scene's robot_pose, else the origin
+  bool place_robot = false;                       // at the scene's table (place_robot)
   std::string hip = "full";
   bool collision = true;
   double min_clearance = 0.01;
@@ -184,7 +186,14 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
   so.plugin.pile_obstacles = q.collision && q.pile_clearance;
   so.plugin.check_plain_steps = q.collision && q.check_reach;
   so.search = q.search;
-  if (q.robot_pose) {
+  if (q.place_robot) {
+    const grounding::RobotPlacement p =
+        grounding::place_robot(scene, robot.model, robot.config, so.ik);
+    so.base_in_world = p.base;
+    stats["robot_placed_at"] = {p.base.translation().x(), p.base.translation().y(),
+                                p.base.translation().z(),
+                                std::atan2(p.base.linear()(1, 0), p.base.linear()(0, 0))};
+  } else if (q.robot_pose) {
     const auto& p = *q.robot_pose;
     so.base_in_world = grounding::robot_pose(p[0], p[1], p[2], p[3]);
   } else if (scene.robot_pose) {
@@ -367,7 +376,7 @@ void init_planning(py::module_& m) {
          const std::string& search, std::optional<double> time_limit,
          std::optional<std::size_t> memory_limit, std::optional<std::vector<double>> robot_pose,
          const std::string& hip, bool collision, double min_clearance, bool pile_clearance,
-         bool check_reach, const py::kwargs& kw) {
+         bool check_reach, bool place_robot, const py::kwargs& kw) {
         SceneRequest q;
         q.domain = domain;
         q.problem = problem;
@@ -385,6 +394,7 @@ void init_planning(py::module_& m) {
         if (!(min_clearance >= 0) || !std::isfinite(min_clearance))
           argument_error("min_clearance", "expected a distance >= 0 [m]");
         q.robot_pose = robot_pose;
+        q.place_robot = place_robot;
         q.collision = collision;
         q.min_clearance = min_clearance;
         q.pile_clearance = pile_clearance;
@@ -398,7 +408,8 @@ void init_planning(py::module_& m) {
       py::arg("problem"), py::arg("graph").none(true), py::arg("strategy"), py::arg("ud"),
       py::arg("search"), py::arg("time_limit"), py::arg("memory_limit"),
       py::arg("robot_pose").none(true), py::arg("hip"), py::arg("collision"),
-      py::arg("min_clearance"), py::arg("pile_clearance"), py::arg("check_reach"));
+      py::arg("min_clearance"), py::arg("pile_clearance"), py::arg("check_reach"),
+      py::arg("place_robot"));
 }
 
 }  // namespace pileplan::python

@@ -154,6 +154,20 @@ def test_plan_scene_places_the_robot_from_the_scene(robot):
     assert pileplan.plan_scene(str(DOMAIN), inside, robot, collision=False).solved
 
 
+def test_plan_scene_stands_the_robot_at_a_perceived_table(robot):
+    # A perceived scene: the table's top at z = 0, the pile at the origin, the camera at -x.
+    scene = str(ROOT / "tests" / "data" / "scenes" / "perceived_learn17.json")
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.plan_scene(str(DOMAIN), scene, robot)
+    assert 'is on top of "table"' in str(e.value)
+    p = pileplan.plan_scene(str(DOMAIN), scene, robot, robot_pose="table")
+    assert p.solved, p.message
+    x, y, z, yaw = p.stats["robot_placed_at"]
+    assert x < -0.65 and z == pytest.approx(-0.8) and abs(yaw) < 0.1  # facing +x, the pile
+    with pytest.raises(pileplan.Error):
+        pileplan.plan_scene(str(DOMAIN), scene, robot, robot_pose="floor")
+
+
 def test_plan_scene_with_an_eq_graph_plans_with_the_edges_beside_it(robot):
     # The block across three has no supporter in eq's graph; its `grounded` edge gives it one.
     scene = str(ROOT / "tests" / "data" / "scenes" / "block_across_three.json")

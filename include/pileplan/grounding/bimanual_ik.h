@@ -52,6 +52,9 @@ struct BimanualConfig {
   // Link pairs never checked for clearance (like an SRDF's disabled collisions): links that
   // meet only where the real robot's shape is narrower than its collision shapes.
   std::vector<std::pair<std::string, std::string>> collision_ignore;
+  // The height of a table top above the base that the robot works at: where place_robot
+  // (robot_placement.h, --place-robot) stands it at a scene's table [m].
+  double work_height = 0.8;
 
   static BimanualConfig from_json_file(const std::string& path);
   static BimanualConfig from_json_string(const std::string& text, const std::string& source);
