@@ -116,7 +116,8 @@ void add_fall_detector_options(CLI::App* sub, grounding::FallDetectorParams& p,
       ->default_str("0 0 -1");
 }
 
-void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot, CLI::Option* needs) {
+void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot, CLI::Option* needs,
+                       bool with_placement) {
   // --hip has no `needs`: plan took it without --scene before.
   auto need = [&](CLI::Option* opt) {
     if (needs) opt->needs(needs);
@@ -130,11 +131,12 @@ void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot, CLI::Opt
                       ->expected(4)
                       ->delimiter(' ');
   need(o.pose_option);
-  need(sub->add_flag("--place-robot", o.place,
-                     "stand the robot at the scene's table: at the edge facing the camera (else "
-                     "the origin), in line with the pile, as close as its shapes allow, the "
-                     "table top at the config's work_height above the base")
-           ->excludes(o.pose_option));
+  if (with_placement)
+    need(sub->add_flag("--place-robot", o.place,
+                       "stand the robot at the scene's table: at the edge facing the camera (else "
+                       "the origin), in line with the pile, as close as its shapes allow, the "
+                       "table top at the config's work_height above the base")
+             ->excludes(o.pose_option));
   sub->add_option("--hip", o.hip, "hip joints free in safe-step IK: full (3) or yaw")
       ->check(CLI::IsMember({"full", "yaw"}))
       ->capture_default_str();

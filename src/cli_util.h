@@ -33,10 +33,10 @@ struct RobotOptions {
   CLI::Option* pose_option = nullptr;    // --robot-pose, to tell whether it was given
   bool place = false;                    // --place-robot: at the scene's table (place_robot)
 };
-// Registers --robot (when `with_robot`), --config, --robot-pose and --hip; all but --hip need
-// `needs` when it is given.
+// Registers --robot (when `with_robot`), --config, --robot-pose, --place-robot (when
+// `with_placement`: commands with a scene) and --hip; all but --hip need `needs` when given.
 void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot = true,
-                       CLI::Option* needs = nullptr);
+                       CLI::Option* needs = nullptr, bool with_placement = true);
 
 struct LoadedRobot {
   grounding::RobotModel model;

@@ -291,7 +291,7 @@ void register_sim_bench(CLI::App& sim, CommandTable& table) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub->add_option("--domain", o->domain, "PDDL domain file")->capture_default_str();
-  add_robot_options(sub, o->robot);
+  add_robot_options(sub, o->robot, true, nullptr, false);  // generated piles: robot frame
   sub->get_option("--robot")->capture_default_str();
   sub->add_option("--format", o->format, "table format")
       ->check(CLI::IsMember({"text", "markdown", "json"}))

@@ -422,7 +422,8 @@ TEST(SafePlanCli, SceneTaskInstantiationStopsAtTheMemoryLimit) {
   std::ofstream(scene) << pileplan::grounding::scene_to_json(pileplan::test::random_pile(400, 3));
   // The paper's rules: under eq an object of this pile has no supporter, and planning stops
   // before anything is instantiated.
-  const std::string base = plan_args(scene) + " --clear --strategy a10n";
+  // The pile's table has its top at z = 0, where the robot's base is by default.
+  const std::string base = plan_args(scene) + " --clear --strategy a10n --place-robot";
   const auto r = pileplan::test::run_cli(base + " --memory-limit 1", "scene_memory_limit");
   EXPECT_EQ(r.exit_code, pileplan::kExitMemoryLimit) << r.err;
   EXPECT_NE(r.err.find("instantiating"), std::string::npos) << r.err;
