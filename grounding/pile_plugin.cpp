@@ -325,16 +325,21 @@ const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting) 
   if (auto it = carry_cache_.find(key); it != carry_cache_.end()) return it->second;
   Carried c;
   // Up from where a lift takes the object (a hand that caught it while securing takes it
-  // from above too before it carries it off).
-  c.pose = carry_pose(target_pose(target, Approach::kFromAbove, base_, options_.manipulation),
-                      options_.manipulation);
+  // from above too before it carries it off), clear of what stays around it.
+  const std::vector<ClearanceObstacle> staying = obstacles(&target, acting, nullptr);
+  std::vector<Object> around;
+  for (const auto& o : scene_.objects)
+    if (&o != &target && std::any_of(staying.begin(), staying.end(),
+                                     [&](const auto& c) { return c.object.id == o.id; }))
+      around.push_back(o);
+  c.pose = carry_pose(target, around, base_, options_.manipulation);
   const Eigen::VectorXd& rest = solver_->rest_posture();
   const IkTarget idle = IkTarget::position_only(
       (acting == Hand::kLeft ? solver_->right_pose(rest) : solver_->left_pose(rest)).translation());
   const IkTarget a = to_ik_target(c.pose, base_);
   // The object rides in the hand: it is no obstacle (nor is what it held up, gone before).
-  c.ik = solve_around({acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a}},
-                      obstacles(&target, acting, nullptr), {target.id}, c.blockers)
+  c.ik = solve_around({acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a}}, staying,
+                      {target.id}, c.blockers)
              .front();
   return carry_cache_.emplace(key, std::move(c)).first->second;
 }

@@ -26,6 +26,7 @@ void ManipulationParams::validate() const {
   if (!std::isfinite(secure_height) || secure_height < 0 || secure_height > 1)
     bad("secure_height", "must be between 0 and 1");
   if (!std::isfinite(carry_height) || carry_height < 0) bad("carry_height", "must be >= 0");
+  if (!std::isfinite(carry_reach) || carry_reach < 0) bad("carry_reach", "must be >= 0");
 }
 
 HandAssignment choose_hands(const Eigen::Isometry3d& base_in_world, const Object& target) {
@@ -126,10 +127,46 @@ HandTarget pre_pose(const HandTarget& target, const ManipulationParams& params) 
   return p;
 }
 
-HandTarget carry_pose(const HandTarget& target, const ManipulationParams& params) {
+namespace {
+
+// Half the object's extent along the world's x and y axes (its axis-aligned footprint).
+Eigen::Vector2d footprint_half(const Object& o) {
+  const Eigen::Matrix3d r = o.orientation.toRotationMatrix();
+  Eigen::Vector2d h = Eigen::Vector2d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    Eigen::Vector3d half = Eigen::Vector3d::Zero();  // the object's own axis i, half length
+    switch (o.shape) {
+      case ShapeType::kBox:
+        half = 0.5 * o.extents[i] * r.col(i);
+        break;
+      case ShapeType::kCylinder:
+        half = (i == 2 ? 0.5 * o.height : o.radius) * r.col(i);
+        break;
+      case ShapeType::kSphere:
+        half = o.radius * Eigen::Vector3d::Unit(i);
+        break;
+    }
+    h += half.head<2>().cwiseAbs();
+  }
+  return h;
+}
+
+}  // namespace
+
+HandTarget carry_pose(const Object& target, const std::vector<Object>& around,
+                      const Eigen::Isometry3d& base_in_world, const ManipulationParams& params) {
   params.validate();
-  HandTarget p = target;
-  p.position.z() += params.carry_height;  // up in the world, whatever the robot's pose
+  const double bottom = vertical_extent(target).first;
+  const Eigen::Vector2d half = footprint_half(target);
+  double rise = params.approach_distance;
+  for (const auto& o : around) {
+    const Eigen::Vector2d gap =
+        (o.position - target.position).head<2>().cwiseAbs() - half - footprint_half(o);
+    if (gap.maxCoeff() > params.carry_reach) continue;  // apart along x or y
+    rise = std::max(rise, vertical_extent(o).second - bottom + 0.01);
+  }
+  HandTarget p = target_pose(target, Approach::kFromAbove, base_in_world, params);
+  p.position.z() += std::min(rise, params.carry_height);  // up in the world
   return p;
 }
 

@@ -220,7 +220,7 @@ TEST(SafePlanCli, CheckReachKeepsTheStackClearable) {
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["steps"].size(), 6u);
   // Every step reports its clearance: lifts at the pre-pose and target pose, put-away steps at
-  // the carry pose 30 cm above where the hand took the object.
+  // the carry pose, here the pre-pose's height (nothing that stays around a box is higher).
   for (const auto& s : j["steps"]) {
     const auto& c = s["details"]["clearance"];
     if (s["action"] == "lift") {
@@ -233,7 +233,7 @@ TEST(SafePlanCli, CheckReachKeepsTheStackClearable) {
       for (const auto& l : j["steps"]) {
         if (l["action"] != "lift" || l["arguments"][0] != object) continue;
         EXPECT_NEAR(s["details"]["carry_pose"]["position"][2].get<double>(),
-                    l["details"]["target_pose"]["position"][2].get<double>() + 0.30, 1e-9);
+                    l["details"]["pre_pose"]["position"][2].get<double>(), 1e-9);
       }
     }
   }
@@ -299,6 +299,26 @@ TEST(SafePlanCli, AnObjectThatCannotBeCarriedOutIsNotPutAway) {
   const auto steps = nlohmann::json::parse(unchecked.out)["steps"];
   ASSERT_EQ(steps.size(), 2u);
   EXPECT_EQ(steps[1]["action"], "put-away");
+}
+
+// A box beside a taller post is carried up until its bottom clears the post's top; the lamp's
+// box would have to rise 42 cm and rises the 30 cm most (into the lamp: the test above).
+TEST(SafePlanCli, AnObjectIsCarriedUpUntilItClearsItsNeighbours) {
+  const std::string scene = ::testing::TempDir() + "pileplan_post.json";
+  std::ofstream(scene) << R"({"objects": [
+    {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
+    {"id": "low", "shape": "box", "extents": [0.06, 0.06, 0.06], "position": [0.6, -0.2, 0.83]},
+    {"id": "post", "shape": "box", "extents": [0.06, 0.06, 0.25], "position": [0.6, -0.08, 0.925]}]})";
+  const auto r = pileplan::test::run_cli(plan_args(scene) + " --goal '(away low)' --format json",
+                                         "carry_post");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto steps = nlohmann::json::parse(r.out)["steps"];
+  ASSERT_FALSE(steps.empty());
+  const auto& put = steps.back();
+  ASSERT_EQ(put["action"], "put-away") << put;
+  // The lift's target on low's top (0.86 m), raised to 1 cm above the post's top (1.05 m).
+  EXPECT_NEAR(put["details"]["carry_pose"]["position"][2].get<double>(), 0.86 + 0.26, 1e-9);
+  EXPECT_GE(put["details"]["clearance"]["carry_pose"]["distance"].get<double>(), 0.01);
 }
 
 // A scene made elsewhere has its table at the origin, where the robot's base is by default:

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <string>
+#include <vector>
 
 #include "pileplan/grounding/bimanual_ik.h"
 #include "pileplan/grounding/scene.h"
@@ -28,9 +29,12 @@ struct ManipulationParams {
   // Secure pose height between the secured object's bottom (0) and top (1): below the top, so
   // the hand catches the object as it tips or slides towards the robot.
   double secure_height = 0.5;
-  // put-away: the hand carries the object this far straight up from where it took it, out of
-  // the pile (the simulation's way out goes as high) [m].
+  // put-away: the hand carries the object straight up from where it took it until it clears
+  // what stands around it, at least approach_distance and at most this far (the simulation's
+  // way out goes as high) [m].
   double carry_height = 0.30;
+  // ... "around it": objects whose footprint comes within this of the object's [m].
+  double carry_reach = 0.10;
 
   void validate() const;  // throws pileplan::Error naming the parameter
 };
@@ -65,8 +69,13 @@ HandTarget target_pose(const Object& target, Approach approach,
 // The target pose moved back against its approach direction by `approach_distance`.
 HandTarget pre_pose(const HandTarget& target, const ManipulationParams& params = {});
 
-// The target pose raised by `carry_height`: where the hand has carried its object out of the pile.
-HandTarget carry_pose(const HandTarget& target, const ManipulationParams& params = {});
+// Where the hand has carried `target` out of the pile: its from-above target pose raised until
+// the object's bottom is 1 cm above the top of every object of `around` (those that stay while
+// it is carried) whose footprint comes within carry_reach of its own, at least by
+// approach_distance, at most by carry_height.
+HandTarget carry_pose(const Object& target, const std::vector<Object>& around,
+                      const Eigen::Isometry3d& base_in_world,
+                      const ManipulationParams& params = {});
 // A hand target in the robot's base frame as an IK target (position plus approach axis).
 IkTarget to_ik_target(const HandTarget& target, const Eigen::Isometry3d& base_in_world);
 
