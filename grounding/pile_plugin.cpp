@@ -333,10 +333,20 @@ const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting) 
                                      [&](const auto& c) { return c.object.id == o.id; }))
       around.push_back(o);
   c.pose = carry_pose(target, around, base_, options_.manipulation);
+  // Nothing around it higher: the carry pose is the lift's pre-pose, among the same obstacles,
+  // and that answer is the carry's (its objects in the way are the lift's, which go first).
+  const Reached& lift = reach(target, Approach::kFromAbove, acting);
+  if ((lift.pre_pose.position - c.pose.position).norm() < 1e-9 &&
+      (lift.pre_pose.approach - c.pose.approach).norm() < 1e-9) {
+    c.ik = lift.pre;
+    c.blockers = lift.blockers;
+    return carry_cache_.emplace(key, std::move(c)).first->second;
+  }
   const Eigen::VectorXd& rest = solver_->rest_posture();
   const IkTarget idle = IkTarget::position_only(
       (acting == Hand::kLeft ? solver_->right_pose(rest) : solver_->left_pose(rest)).translation());
   const IkTarget a = to_ik_target(c.pose, base_);
+  ++carry_solves_;
   // The object rides in the hand: it is no obstacle (nor is what it held up, gone before).
   c.ik = solve_around({acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a}}, staying,
                       {target.id}, c.blockers)

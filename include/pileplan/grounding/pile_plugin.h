@@ -84,7 +84,7 @@ class PilePlugin : public planner::GroundingPlugin {
   planner::StepAnnotation check_step(const planner::StepQuery& query) override;
 
   std::size_t ik_solves() const {
-    return ik_cache_.size() + 2 * step_cache_.size() + carry_cache_.size();
+    return ik_cache_.size() + 2 * step_cache_.size() + carry_solves_;
   }
 
  private:
@@ -135,6 +135,7 @@ class PilePlugin : public planner::GroundingPlugin {
   std::map<std::tuple<std::string, std::string, int, int>, Solved> ik_cache_;
   std::map<std::tuple<std::string, int, int>, Reached> step_cache_;
   std::map<std::tuple<std::string, int>, Carried> carry_cache_;
+  std::size_t carry_solves_ = 0;  // carries not answered by their lift's pre-pose
 };
 
 }  // namespace pileplan::grounding
