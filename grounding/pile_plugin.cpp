@@ -335,9 +335,12 @@ const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting) 
   c.pose = carry_pose(target, around, base_, options_.manipulation);
   // Nothing around it higher: the carry pose is the lift's pre-pose, among the same obstacles,
   // and that answer is the carry's (its objects in the way are the lift's, which go first).
-  const Reached& lift = reach(target, Approach::kFromAbove, acting);
-  if ((lift.pre_pose.position - c.pose.position).norm() < 1e-9 &&
-      (lift.pre_pose.approach - c.pose.approach).norm() < 1e-9) {
+  const HandTarget lift_pre =
+      pre_pose(target_pose(target, Approach::kFromAbove, base_, options_.manipulation),
+               options_.manipulation);
+  if ((lift_pre.position - c.pose.position).norm() < 1e-9 &&
+      (lift_pre.approach - c.pose.approach).norm() < 1e-9) {
+    const Reached& lift = reach(target, Approach::kFromAbove, acting);
     c.ik = lift.pre;
     c.blockers = lift.blockers;
     return carry_cache_.emplace(key, std::move(c)).first->second;
