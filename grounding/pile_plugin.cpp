@@ -89,7 +89,7 @@ void PilePlugin::check_robot_placement() {
   // Touching is standing on it (a floor-level slab): only an overlap deeper than 1 mm counts.
   if (p.b_is_obstacle && p.distance < -1e-3) {
     const Eigen::Vector3d t = base_.translation();
-    const double yaw = std::atan2(base_.linear()(1, 0), base_.linear()(0, 0));
+    const double yaw = yaw_of(base_);
     std::ostringstream m;
     m << "the robot, its base at (" << t.x() << ", " << t.y() << ", " << t.z() << ") yaw " << yaw
       << " rad, overlaps the static object \"" << p.b << "\" (" << p.a << " is "
@@ -303,10 +303,7 @@ const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach appr
   Reached s;
   s.target_pose = target_pose(target, approach, base_, options_.manipulation);
   s.pre_pose = pre_pose(s.target_pose, options_.manipulation);
-  // The other hand stays where the rest posture has it.
-  const Eigen::VectorXd& rest = solver_->rest_posture();
-  const IkTarget idle = IkTarget::position_only(
-      (acting == Hand::kLeft ? solver_->right_pose(rest) : solver_->left_pose(rest)).translation());
+  const IkTarget idle = idle_hand(acting);
   std::vector<std::pair<IkTarget, IkTarget>> targets;
   for (const HandTarget* pose : {&s.pre_pose, &s.target_pose}) {
     const IkTarget a = to_ik_target(*pose, base_);
@@ -327,11 +324,11 @@ const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting) 
   // Up from where a lift takes the object (a hand that caught it while securing takes it
   // from above too before it carries it off), clear of what stays around it.
   const std::vector<ClearanceObstacle> staying = obstacles(&target, acting, nullptr);
+  std::set<std::string> staying_ids;
+  for (const auto& c : staying) staying_ids.insert(c.object.id);
   std::vector<Object> around;
   for (const auto& o : scene_.objects)
-    if (&o != &target && std::any_of(staying.begin(), staying.end(),
-                                     [&](const auto& c) { return c.object.id == o.id; }))
-      around.push_back(o);
+    if (&o != &target && staying_ids.count(o.id)) around.push_back(o);
   c.pose = carry_pose(target, around, base_, options_.manipulation);
   // Nothing around it higher: the carry pose is the lift's pre-pose, among the same obstacles,
   // and that answer is the carry's (its objects in the way are the lift's, which go first).
@@ -345,16 +342,33 @@ const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting) 
     c.blockers = lift.blockers;
     return carry_cache_.emplace(key, std::move(c)).first->second;
   }
-  const Eigen::VectorXd& rest = solver_->rest_posture();
-  const IkTarget idle = IkTarget::position_only(
-      (acting == Hand::kLeft ? solver_->right_pose(rest) : solver_->left_pose(rest)).translation());
-  const IkTarget a = to_ik_target(c.pose, base_);
+  const IkTarget a = to_ik_target(c.pose, base_), idle = idle_hand(acting);
   ++carry_solves_;
   // The object rides in the hand: it is no obstacle (nor is what it held up, gone before).
   c.ik = solve_around({acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a}}, staying,
                       {target.id}, c.blockers)
              .front();
   return carry_cache_.emplace(key, std::move(c)).first->second;
+}
+
+IkTarget PilePlugin::idle_hand(Hand acting) const {
+  // The other hand stays where the rest posture has it.
+  const Eigen::VectorXd& rest = solver_->rest_posture();
+  return IkTarget::position_only(
+      (acting == Hand::kLeft ? solver_->right_pose(rest) : solver_->left_pose(rest)).translation());
+}
+
+std::string PilePlugin::unreached(const IkResult& r, Hand acting, const std::string& where) const {
+  const bool reached = hands_reached(r, solver_->options());
+  return std::string(reached ? "no collision-free IK solution: " : "no IK solution: ") +
+         to_string(acting) + " hand at the " + where +
+         (reached ? " (closest: " + closest_text(r) + ")" : " (" + r.status + ")");
+}
+
+void PilePlugin::needs_away(planner::StepAnnotation& a, const std::vector<std::string>& blockers,
+                            const std::string& who) const {
+  for (const auto& b : blockers) a.needs.push_back({options_.away_predicate, {lower(b)}});
+  if (!blockers.empty()) a.reason = who + " " + join_ids(blockers) + " now is";
 }
 
 planner::StepAnnotation PilePlugin::check_carry(const planner::StepQuery& q, const Object& target,
@@ -364,10 +378,7 @@ planner::StepAnnotation PilePlugin::check_carry(const planner::StepQuery& q, con
   const Carried& c = carry(target, acting);
   if (!c.ik.feasible) {
     a.applicable = false;
-    const bool reached = hands_reached(c.ik, solver_->options());
-    a.reason = std::string(reached ? "no collision-free IK solution: " : "no IK solution: ") +
-               to_string(acting) + " hand at the carry pose of " + q.action + " " + target.id +
-               (reached ? " (closest: " + closest_text(c.ik) + ")" : " (" + c.ik.status + ")");
+    a.reason = unreached(c.ik, acting, "carry pose of " + q.action + " " + target.id);
     return a;
   }
   nlohmann::ordered_json d;
@@ -377,8 +388,7 @@ planner::StepAnnotation PilePlugin::check_carry(const planner::StepQuery& q, con
   d["clearance"] = {{"carry_pose", clearance_json(c.ik)}};
   d["needs_away"] = c.blockers;
   a.details = d.dump();
-  for (const auto& b : c.blockers) a.needs.push_back({options_.away_predicate, {lower(b)}});
-  if (!c.blockers.empty()) a.reason = "the hand passes where " + join_ids(c.blockers) + " now is";
+  needs_away(a, c.blockers, "the hand passes where");
   return a;
 }
 
@@ -404,10 +414,7 @@ planner::StepAnnotation PilePlugin::check_step(const planner::StepQuery& q) {
   for (const auto& [what, r] : {std::pair{"pre-pose", &s.pre}, std::pair{"target pose", &s.at}}) {
     if (r->feasible) continue;
     a.applicable = false;
-    const bool reached = hands_reached(*r, solver_->options());
-    a.reason = std::string(reached ? "no collision-free IK solution: " : "no IK solution: ") +
-               to_string(acting) + " hand at the " + what + " of " + q.action + " " + target->id +
-               (reached ? " (closest: " + closest_text(*r) + ")" : " (" + r->status + ")");
+    a.reason = unreached(*r, acting, std::string(what) + " of " + q.action + " " + target->id);
     return a;
   }
   nlohmann::ordered_json d;
@@ -419,8 +426,7 @@ planner::StepAnnotation PilePlugin::check_step(const planner::StepQuery& q) {
   d["clearance"] = {{"pre_pose", clearance_json(s.pre)}, {"target_pose", clearance_json(s.at)}};
   d["needs_away"] = s.blockers;
   a.details = d.dump();
-  for (const auto& b : s.blockers) a.needs.push_back({options_.away_predicate, {lower(b)}});
-  if (!s.blockers.empty()) a.reason = "the hand passes where " + join_ids(s.blockers) + " now is";
+  needs_away(a, s.blockers, "the hand passes where");
   return a;
 }
 
@@ -506,9 +512,8 @@ planner::StepAnnotation PilePlugin::check_safe_step(const planner::SafeStepQuery
   ik["clearance"] = clearance_json(s.ik);
   d["ik"] = ik;
   d["needs_away"] = s.blockers;
-  for (const auto& b : s.blockers) a.needs.push_back({options_.away_predicate, {lower(b)}});
   a.details = d.dump();
-  if (!s.blockers.empty()) a.reason = "the hands pass where " + join_ids(s.blockers) + " now is";
+  needs_away(a, s.blockers, "the hands pass where");
   return a;
 }
 

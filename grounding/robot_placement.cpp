@@ -8,65 +8,55 @@
 #include "pileplan/grounding/robot_clearance.h"
 #include "pileplan/grounding/safe_manipulation.h"
 #include "pileplan/grounding/scene_frames.h"
+#include "pileplan/grounding/vertical_extent.h"
 
 namespace pileplan::grounding {
 
 namespace {
 
-constexpr double kStep = 0.01;        // m, how far the base moves back per try
-constexpr double kMaxDistance = 1.5;  // m, from the edge
+constexpr double kStep = 0.01;  // m, how far the base moves back per try
+constexpr int kMaxSteps = 150;  // 1.5 m from the edge
 
 [[noreturn]] void fail(const std::string& m) {
   throw Error(SourceLocation{"", 0, 0, "robot_pose"}, m);
 }
 
-// A box's axes in the world; `up` the one closest to vertical.
-struct BoxFrame {
-  Eigen::Vector3d axis[3];
-  int up = 2;
-  double half[3];
+// A box's two sides about the vertical: the horizontal unit directions of its two axes that
+// are not the one closest to vertical, and its half-width along each.
+struct Footprint {
+  Eigen::Vector3d dir[2];
+  double half[2] = {0, 0};
 };
 
-BoxFrame box_frame(const Object& o) {
-  BoxFrame f;
+Footprint footprint(const Object& o) {
   const Eigen::Matrix3d r = o.orientation.normalized().toRotationMatrix();
-  double best = -1;
+  int up = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::abs(r(2, i)) > std::abs(r(2, up))) up = i;
+  Footprint f;
+  int k = 0;
   for (int i = 0; i < 3; ++i) {
-    f.axis[i] = r.col(i);
-    f.half[i] = 0.5 * o.extents[i];
-    if (std::abs(f.axis[i].z()) > best) {
-      best = std::abs(f.axis[i].z());
-      f.up = i;
-    }
+    if (i == up) continue;
+    Eigen::Vector3d a = r.col(i);
+    a.z() = 0;
+    f.half[k] = 0.5 * o.extents[i] * a.norm();
+    f.dir[k++] = a.norm() < 1e-9 ? Eigen::Vector3d::Zero() : a.normalized();
   }
   return f;
 }
 
-double top_of(const Object& o, const BoxFrame& f) {
-  double z = o.position.z();
-  for (int i = 0; i < 3; ++i) z += f.half[i] * std::abs(f.axis[i].z());
-  return z;  // the highest corner
-}
-
-// Whether p (horizontally) lies within the box's footprint.
-bool over(const Object& o, const BoxFrame& f, const Eigen::Vector3d& p) {
-  for (int i = 0; i < 3; ++i) {
-    if (i == f.up) continue;
-    Eigen::Vector3d a = f.axis[i];
-    a.z() = 0;
-    if (a.norm() < 1e-9) continue;
-    const double len = a.norm();
-    if (std::abs((p - o.position).dot(a / len)) > f.half[i] * len) return false;
-  }
+// Whether p (horizontally) lies within the footprint.
+bool over(const Object& o, const Footprint& f, const Eigen::Vector3d& p) {
+  for (int k = 0; k < 2; ++k)
+    if (std::abs((p - o.position).dot(f.dir[k])) > f.half[k]) return false;
   return true;
 }
 
 }  // namespace
 
 bool on_top_of(const Object& o, const Eigen::Vector3d& point, double tolerance) {
-  if (o.shape != ShapeType::kBox) return false;
-  const BoxFrame f = box_frame(o);
-  return over(o, f, point) && std::abs(point.z() - top_of(o, f)) <= tolerance;
+  return o.shape == ShapeType::kBox && over(o, footprint(o), point) &&
+         std::abs(point.z() - vertical_extent(o).second) <= tolerance;
 }
 
 RobotPlacement place_robot(const Scene& scene, const RobotModel& robot,
@@ -85,19 +75,17 @@ RobotPlacement place_robot(const Scene& scene, const RobotModel& robot,
   double table_area = -1;
   for (const auto& o : scene.objects) {
     if (!o.is_static || o.shape != ShapeType::kBox) continue;
-    const BoxFrame f = box_frame(o);
-    if (top_of(o, f) > centroid.z() || !over(o, f, centroid)) continue;
-    double area = 1;
-    for (int i = 0; i < 3; ++i)
-      if (i != f.up) area *= 2 * f.half[i];
+    const Footprint f = footprint(o);
+    if (vertical_extent(o).second > centroid.z() || !over(o, f, centroid)) continue;
+    const double area = 4 * f.half[0] * f.half[1];
     if (area > table_area) {
       table_area = area;
       table = &o;
     }
   }
   if (!table) fail("placing the robot: no static box lies under the movable objects (the table)");
-  const BoxFrame f = box_frame(*table);
-  const double top = top_of(*table, f);
+  const Footprint f = footprint(*table);
+  const double top = vertical_extent(*table).second;
 
   RobotPlacement out;
   out.table = table->id;
@@ -107,19 +95,14 @@ RobotPlacement place_robot(const Scene& scene, const RobotModel& robot,
   // The side the viewpoint lies furthest beyond: its outward normal n and half-width h.
   Eigen::Vector3d n = Eigen::Vector3d::UnitX();
   double h = 0, beyond = -std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 3; ++i) {
-    if (i == f.up) continue;
-    Eigen::Vector3d a = f.axis[i];
-    a.z() = 0;
-    if (a.norm() < 1e-9) continue;
-    const double half = f.half[i] * a.norm();
-    a.normalize();
+  for (int k = 0; k < 2; ++k) {
+    if (f.dir[k].norm() < 0.5) continue;  // a box on its edge: no side along this axis
     for (const double s : {1.0, -1.0}) {
-      const double d = (view - table->position).dot(s * a) - half;
+      const double d = (view - table->position).dot(s * f.dir[k]) - f.half[k];
       if (d > beyond) {
         beyond = d;
-        n = s * a;
-        h = half;
+        n = s * f.dir[k];
+        h = f.half[k];
       }
     }
   }
@@ -130,7 +113,8 @@ RobotPlacement place_robot(const Scene& scene, const RobotModel& robot,
 
   BimanualIkSolver solver(robot, config, ik);
   const RobotClearance* clearance = solver.clearance();
-  for (double d = 0; d <= kMaxDistance + 1e-9; d += kStep) {
+  for (int step = 0; step <= kMaxSteps; ++step) {
+    const double d = step * kStep;
     const Eigen::Vector3d p = edge + d * n;
     const Eigen::Isometry3d base = robot_pose(p.x(), p.y(), p.z(), yaw);
     if (clearance) {
@@ -144,8 +128,8 @@ RobotPlacement place_robot(const Scene& scene, const RobotModel& robot,
     out.edge_distance = d;
     return out;
   }
-  fail("placing the robot: nowhere within " + std::to_string(kMaxDistance) +
-       " m of the edge of \"" + table->id + "\" does the robot stand clear of the furniture");
+  fail("placing the robot: nowhere within 1.5 m of the edge of \"" + table->id +
+       "\" does the robot stand clear of the furniture");
 }
 
 }  // namespace pileplan::grounding

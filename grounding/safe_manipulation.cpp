@@ -183,4 +183,8 @@ Eigen::Isometry3d robot_pose(double x, double y, double z, double yaw) {
   return t;
 }
 
+double yaw_of(const Eigen::Isometry3d& base_in_world) {
+  return std::atan2(base_in_world.linear()(1, 0), base_in_world.linear()(0, 0));
+}
+
 }  // namespace pileplan::grounding

@@ -178,7 +178,7 @@ LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene) {
     const grounding::RobotPlacement p = grounding::place_robot(*scene, r.model, r.config, r.ik);
     r.base = p.base;
     const Eigen::Vector3d t = p.base.translation();
-    const double yaw = std::atan2(p.base.linear()(1, 0), p.base.linear()(0, 0));
+    const double yaw = grounding::yaw_of(p.base);
     std::ostringstream m;
     m << "robot placed at " << t.x() << " " << t.y() << " " << t.z() << " yaw " << yaw << ", "
       << p.edge_distance << " m from the edge of " << p.table << " that faces the " << p.faced_from;

@@ -60,6 +60,8 @@ struct PlanExecutor::Impl {
   struct HandState {
     int object = -1;
     bool caught = false;
+    // Lifted: the object is out of the pile, in the hand (a caught one stays where it is).
+    bool carries() const { return object >= 0 && !caught; }
   };
 
   Scene scene;
@@ -232,7 +234,7 @@ Scene PlanExecutor::planning_scene() const {
   Scene s = w.world.current_scene();
   for (Hand h : {Hand::kLeft, Hand::kRight}) {
     const auto& st = w.hands[static_cast<int>(h)];
-    if (st.object >= 0 && !st.caught) s.objects.push_back(w.now(st.object));
+    if (st.carries()) s.objects.push_back(w.now(st.object));
   }
   return s;
 }
@@ -282,7 +284,7 @@ std::set<std::string> PlanExecutor::carried() const {
   const Impl& w = *impl_;
   std::set<std::string> out;
   for (const auto& st : w.hands)
-    if (st.object >= 0 && !st.caught) out.insert(w.obj(st.object).id);
+    if (st.carries()) out.insert(w.obj(st.object).id);
   return out;
 }
 
@@ -298,7 +300,7 @@ std::string PlanExecutor::planning_problem() const {
   }
   for (Hand h : {Hand::kLeft, Hand::kRight}) {
     const auto& st = w.hands[static_cast<int>(h)];
-    if (st.object >= 0 && !st.caught)
+    if (st.carries())
       init += " (holding " + std::string(to_string(h)) + " " + lower(w.obj(st.object).id) + ")";
   }
   std::string text = "(define (problem execution-state)\n";

@@ -191,8 +191,7 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
         grounding::place_robot(scene, robot.model, robot.config, so.ik);
     so.base_in_world = p.base;
     stats["robot_placed_at"] = {p.base.translation().x(), p.base.translation().y(),
-                                p.base.translation().z(),
-                                std::atan2(p.base.linear()(1, 0), p.base.linear()(0, 0))};
+                                p.base.translation().z(), grounding::yaw_of(p.base)};
   } else if (q.robot_pose) {
     const auto& p = *q.robot_pose;
     so.base_in_world = grounding::robot_pose(p[0], p[1], p[2], p[3]);

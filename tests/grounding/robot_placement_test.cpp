@@ -10,6 +10,7 @@
 #include "../common/test_paths.h"
 #include "pileplan/error.h"
 #include "pileplan/grounding/robot_clearance.h"
+#include "pileplan/grounding/safe_manipulation.h"
 #include "pileplan/grounding/scene_frames.h"
 
 using namespace pileplan;
@@ -50,10 +51,6 @@ Scene table_scene(double yaw) {
     s.objects.push_back(b);
   }
   return s;
-}
-
-double yaw_of(const Eigen::Isometry3d& b) {
-  return std::atan2(b.linear()(1, 0), b.linear()(0, 0));
 }
 
 double angle_between(double a, double b) {

@@ -114,6 +114,13 @@ class PilePlugin : public planner::GroundingPlugin {
     std::vector<std::string> blockers;  // movable objects in the way: put away first
   };
   const Carried& carry(const Object& target, Hand acting);
+  // The other hand's target while one acts alone: where the rest posture has it.
+  IkTarget idle_hand(Hand acting) const;
+  // Why `r` is no answer: "no [collision-free ]IK solution: left hand at the <where> (…)".
+  std::string unreached(const IkResult& r, Hand acting, const std::string& where) const;
+  // The step needs `blockers` away first: (away X) conditions, and the reason "<who> X now is".
+  void needs_away(planner::StepAnnotation& a, const std::vector<std::string>& blockers,
+                  const std::string& who) const;
   planner::StepAnnotation check_carry(const planner::StepQuery& query, const Object& target,
                                       Hand acting);
   // The scene's objects in the base frame, but those `acted_on` holds up (they are gone before

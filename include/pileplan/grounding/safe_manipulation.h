@@ -81,5 +81,7 @@ IkTarget to_ik_target(const HandTarget& target, const Eigen::Isometry3d& base_in
 
 // The robot's pose in the world from "x y z yaw" (metres, radians about z).
 Eigen::Isometry3d robot_pose(double x, double y, double z, double yaw);
+// The yaw of a robot pose: the heading of its x axis about z [rad].
+double yaw_of(const Eigen::Isometry3d& base_in_world);
 
 }  // namespace pileplan::grounding
