@@ -320,34 +320,45 @@ const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach appr
 const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting) {
   const auto key = std::make_tuple(target.id, static_cast<int>(acting));
   if (auto it = carry_cache_.find(key); it != carry_cache_.end()) return it->second;
-  Carried c;
   // Up from where a lift takes the object (a hand that caught it while securing takes it
-  // from above too before it carries it off), clear of what stays around it.
+  // from above too before it carries it off): carry_height up, clear of the pile; if the arm
+  // cannot get there, only as far as it must to clear what stays around the object.
   const std::vector<ClearanceObstacle> staying = obstacles(&target, acting, nullptr);
-  std::set<std::string> staying_ids;
-  for (const auto& c : staying) staying_ids.insert(c.object.id);
-  std::vector<Object> around;
-  for (const auto& o : scene_.objects)
-    if (&o != &target && staying_ids.count(o.id)) around.push_back(o);
-  c.pose = carry_pose(target, around, base_, options_.manipulation);
-  // Nothing around it higher: the carry pose is the lift's pre-pose, among the same obstacles,
-  // and that answer is the carry's (its objects in the way are the lift's, which go first).
   const HandTarget lift_pre =
       pre_pose(target_pose(target, Approach::kFromAbove, base_, options_.manipulation),
                options_.manipulation);
-  if ((lift_pre.position - c.pose.position).norm() < 1e-9 &&
-      (lift_pre.approach - c.pose.approach).norm() < 1e-9) {
-    const Reached& lift = reach(target, Approach::kFromAbove, acting);
-    c.ik = lift.pre;
-    c.blockers = lift.blockers;
-    return carry_cache_.emplace(key, std::move(c)).first->second;
+  auto solve_at = [&](const HandTarget& pose) {
+    Carried c;
+    c.pose = pose;
+    if ((lift_pre.position - pose.position).norm() < 1e-9 &&
+        (lift_pre.approach - pose.approach).norm() < 1e-9) {
+      // The lift's pre-pose among the same obstacles: the lift's answer (its objects in the
+      // way go before the lift anyway).
+      const Reached& lift = reach(target, Approach::kFromAbove, acting);
+      c.ik = lift.pre;
+      c.blockers = lift.blockers;
+      return c;
+    }
+    const IkTarget a = to_ik_target(pose, base_), idle = idle_hand(acting);
+    ++carry_solves_;
+    // The object rides in the hand: it is no obstacle (nor is what it held up, gone before).
+    c.ik = solve_around({acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a}}, staying,
+                        {target.id}, c.blockers)
+               .front();
+    return c;
+  };
+  HandTarget high = target_pose(target, Approach::kFromAbove, base_, options_.manipulation);
+  high.position.z() += options_.manipulation.carry_height;
+  Carried c = solve_at(high);
+  if (!c.ik.feasible) {
+    std::set<std::string> staying_ids;
+    for (const auto& o : staying) staying_ids.insert(o.object.id);
+    std::vector<Object> around;
+    for (const auto& o : scene_.objects)
+      if (&o != &target && staying_ids.count(o.id)) around.push_back(o);
+    const HandTarget low = carry_pose(target, around, base_, options_.manipulation);
+    if ((low.position - high.position).norm() > 1e-9) c = solve_at(low);
   }
-  const IkTarget a = to_ik_target(c.pose, base_), idle = idle_hand(acting);
-  ++carry_solves_;
-  // The object rides in the hand: it is no obstacle (nor is what it held up, gone before).
-  c.ik = solve_around({acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a}}, staying,
-                      {target.id}, c.blockers)
-             .front();
   return carry_cache_.emplace(key, std::move(c)).first->second;
 }
 

@@ -220,7 +220,7 @@ TEST(SafePlanCli, CheckReachKeepsTheStackClearable) {
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["steps"].size(), 6u);
   // Every step reports its clearance: lifts at the pre-pose and target pose, put-away steps at
-  // the carry pose, here the pre-pose's height (nothing that stays around a box is higher).
+  // the carry pose, 30 cm above where the hand took the object.
   for (const auto& s : j["steps"]) {
     const auto& c = s["details"]["clearance"];
     if (s["action"] == "lift") {
@@ -233,7 +233,7 @@ TEST(SafePlanCli, CheckReachKeepsTheStackClearable) {
       for (const auto& l : j["steps"]) {
         if (l["action"] != "lift" || l["arguments"][0] != object) continue;
         EXPECT_NEAR(s["details"]["carry_pose"]["position"][2].get<double>(),
-                    l["details"]["pre_pose"]["position"][2].get<double>(), 1e-9);
+                    l["details"]["target_pose"]["position"][2].get<double>() + 0.30, 1e-9);
       }
     }
   }
@@ -301,23 +301,25 @@ TEST(SafePlanCli, AnObjectThatCannotBeCarriedOutIsNotPutAway) {
   EXPECT_EQ(steps[1]["action"], "put-away");
 }
 
-// A box beside a taller post is carried up until its bottom clears the post's top; the lamp's
-// box would have to rise 42 cm and rises the 30 cm most (into the lamp: the test above).
-TEST(SafePlanCli, AnObjectIsCarriedUpUntilItClearsItsNeighbours) {
-  const std::string scene = ::testing::TempDir() + "pileplan_post.json";
+// A box on a stand 1.5 m high: 30 cm above it is out of the arm's reach, so the hand carries it
+// only until its bottom clears the post beside it (1 cm above the post's top).
+TEST(SafePlanCli, AnObjectTooHighToCarryFarIsCarriedUntilItClearsItsNeighbours) {
+  const std::string scene = ::testing::TempDir() + "pileplan_stand.json";
   std::ofstream(scene) << R"({"objects": [
     {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
-    {"id": "low", "shape": "box", "extents": [0.06, 0.06, 0.06], "position": [0.6, -0.2, 0.83]},
-    {"id": "post", "shape": "box", "extents": [0.06, 0.06, 0.25], "position": [0.6, -0.08, 0.925]}]})";
-  const auto r = pileplan::test::run_cli(plan_args(scene) + " --goal '(away low)' --format json",
-                                         "carry_post");
+    {"id": "stand", "shape": "box", "extents": [0.1, 0.3, 0.7], "position": [0.66, -0.15, 1.15], "static": true},
+    {"id": "top", "shape": "box", "extents": [0.06, 0.06, 0.06], "position": [0.66, -0.2, 1.53]},
+    {"id": "post", "shape": "box", "extents": [0.06, 0.06, 0.15], "position": [0.66, -0.08, 1.575], "static": true}]})";
+  const auto r = pileplan::test::run_cli(plan_args(scene) + " --goal '(away top)' --format json",
+                                         "carry_stand");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto steps = nlohmann::json::parse(r.out)["steps"];
-  ASSERT_FALSE(steps.empty());
-  const auto& put = steps.back();
+  ASSERT_EQ(steps.size(), 2u) << r.out;
+  const auto& put = steps[1];
   ASSERT_EQ(put["action"], "put-away") << put;
-  // The lift's target on low's top (0.86 m), raised to 1 cm above the post's top (1.05 m).
-  EXPECT_NEAR(put["details"]["carry_pose"]["position"][2].get<double>(), 0.86 + 0.26, 1e-9);
+  // The lift's target on the box's top (1.56 m), raised to 1 cm above the post's top (1.65 m).
+  EXPECT_NEAR(steps[0]["details"]["target_pose"]["position"][2].get<double>(), 1.56, 1e-9);
+  EXPECT_NEAR(put["details"]["carry_pose"]["position"][2].get<double>(), 1.56 + 0.16, 1e-9);
   EXPECT_GE(put["details"]["clearance"]["carry_pose"]["distance"].get<double>(), 0.01);
 }
 

@@ -30,7 +30,8 @@ struct PilePluginOptions {
                                                         {"push", Approach::kFromFront}};
   Approach default_approach = Approach::kFromAbove;
   // Actions that carry an object the hand holds out of the pile: checked with the hand at the
-  // carry pose (the object's lift target pose raised by manipulation.carry_height).
+  // carry pose (the object's lift target pose raised by manipulation.carry_height, else only
+  // until it clears its neighbours: carry_pose).
   std::set<std::string> carry_actions = {"put-away"};
   // Scene ids of objects a hand has carried out of the pile already (lifted in a step executed
   // before this plan): a carry action on them is not checked again, and they are no obstacles

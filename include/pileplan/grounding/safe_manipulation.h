@@ -29,9 +29,9 @@ struct ManipulationParams {
   // Secure pose height between the secured object's bottom (0) and top (1): below the top, so
   // the hand catches the object as it tips or slides towards the robot.
   double secure_height = 0.5;
-  // put-away: the hand carries the object straight up from where it took it until it clears
-  // what stands around it, at least approach_distance and at most this far (the simulation's
-  // way out goes as high) [m].
+  // put-away: the hand carries the object this far straight up from where it took it (the
+  // simulation's way out goes as high); where the arm cannot get that high, only until it
+  // clears what stands around it, at least approach_distance [m].
   double carry_height = 0.30;
   // ... "around it": objects whose footprint comes within this of the object's [m].
   double carry_reach = 0.10;
