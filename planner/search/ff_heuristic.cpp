@@ -30,10 +30,10 @@ std::int64_t FFHeuristic::evaluate(const Word* s, std::vector<OpId>* preferred) 
     for (std::uint32_t k = u.pre_begin; k < u.pre_end; ++k) stack_.push_back(facts_[k]);
     if (op_mark_[u.op] != epoch_) {
       op_mark_[u.op] = epoch_;
-      h += adjusted_cost(task_->cost(u.op), costs_);
+      h += u.base_cost;  // the operator's adjusted cost
       relaxed_plan_.push_back(u.op);
-      // Checked on the real operator: negative preconditions were relaxed away.
-      if (preferred && task_->applicable(s, u.op)) preferred->push_back(u.op);
+      // The operator's own precondition: a conditional effect's relaxed operator has more.
+      if (preferred && applicable_in_explored(u.op)) preferred->push_back(u.op);
     }
   }
   return h;

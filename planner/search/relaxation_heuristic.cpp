@@ -55,6 +55,8 @@ RelaxationHeuristic::RelaxationHeuristic(const SearchTask& task, CostType costs)
     const Operator& op = ops[i];
     std::vector<FactId> base, adds;
     for (const Literal& l : op.precondition) base.push_back(static_cast<FactId>(prop(l)));
+    op_pre_begin_.push_back(static_cast<std::uint32_t>(op_pre_.size()));
+    op_pre_.insert(op_pre_.end(), base.begin(), base.end());
     for (const Effect& e : op.effects) {
       // An add adds the fact; a delete adds the fact's complement, where it has one.
       const std::int64_t p = prop(e.literal);
@@ -69,17 +71,66 @@ RelaxationHeuristic::RelaxationHeuristic(const SearchTask& task, CostType costs)
     }
     add(i, base, std::move(adds));
   }
-  // Compressed "precondition of" lists, in relaxed-operator order.
+  op_pre_begin_.push_back(static_cast<std::uint32_t>(op_pre_.size()));
+  // Groups of relaxed operators with equal preconditions and cost, numbered in the order of
+  // their first member (a stable sort keeps the members in relaxed-operator order).
+  std::vector<std::uint32_t> order(relaxed_.size());
+  for (std::uint32_t u = 0; u < order.size(); ++u) order[u] = u;
+  auto pre_less = [&](std::uint32_t a, std::uint32_t b) {
+    const RelaxedOperator& x = relaxed_[a];
+    const RelaxedOperator& y = relaxed_[b];
+    if (x.base_cost != y.base_cost) return x.base_cost < y.base_cost;
+    return std::lexicographical_compare(facts_.begin() + x.pre_begin, facts_.begin() + x.pre_end,
+                                        facts_.begin() + y.pre_begin, facts_.begin() + y.pre_end);
+  };
+  std::stable_sort(order.begin(), order.end(), pre_less);
+  std::vector<std::uint32_t> group_of(relaxed_.size());
+  std::vector<std::uint32_t> first_member;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (i == 0 || pre_less(order[i - 1], order[i])) first_member.push_back(order[i]);
+    group_of[order[i]] = static_cast<std::uint32_t>(first_member.size() - 1);
+  }
+  // Renumber by first member, so that groups come in the relaxed operators' order.
+  std::vector<std::uint32_t> rank(first_member.size());
+  {
+    std::vector<std::uint32_t> by_first(first_member.size());
+    for (std::uint32_t g = 0; g < by_first.size(); ++g) by_first[g] = g;
+    std::sort(by_first.begin(), by_first.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return first_member[a] < first_member[b]; });
+    for (std::uint32_t r = 0; r < by_first.size(); ++r) rank[by_first[r]] = r;
+  }
+  for (std::uint32_t& g : group_of) g = rank[g];
+  std::vector<std::vector<std::uint32_t>> members(first_member.size());
+  for (std::uint32_t u = 0; u < relaxed_.size(); ++u) members[group_of[u]].push_back(u);
+  groups_.resize(members.size());
+  std::vector<std::uint32_t> added(n, UINT32_MAX);  // group that already adds a proposition
+  for (std::uint32_t g = 0; g < members.size(); ++g) {
+    const RelaxedOperator& first = relaxed_[members[g].front()];
+    Group& grp = groups_[g];
+    grp.num_pre = static_cast<std::int32_t>(first.pre_end - first.pre_begin);
+    grp.base_cost = first.base_cost;
+    grp.eff_begin = static_cast<std::uint32_t>(group_eff_.size());
+    for (std::uint32_t u : members[g])
+      for (std::uint32_t k = relaxed_[u].eff_begin; k < relaxed_[u].eff_end; ++k)
+        if (added[facts_[k]] != g) {
+          added[facts_[k]] = g;
+          group_eff_.push_back({facts_[k], u});
+        }
+    grp.eff_end = static_cast<std::uint32_t>(group_eff_.size());
+  }
+  // Compressed "precondition of" lists, in group order.
   pre_of_begin_.assign(n + 1, 0);
-  for (const RelaxedOperator& r : relaxed_)
+  for (std::uint32_t g = 0; g < groups_.size(); ++g) {
+    const RelaxedOperator& r = relaxed_[members[g].front()];
     for (std::uint32_t k = r.pre_begin; k < r.pre_end; ++k) ++pre_of_begin_[facts_[k] + 1];
+  }
   for (std::size_t f = 0; f < n; ++f) pre_of_begin_[f + 1] += pre_of_begin_[f];
   pre_of_.resize(pre_of_begin_.back());
   std::vector<std::uint32_t> fill(pre_of_begin_.begin(), pre_of_begin_.end() - 1);
-  for (std::uint32_t u = 0; u < relaxed_.size(); ++u) {
-    if (relaxed_[u].pre_begin == relaxed_[u].pre_end) no_pre_.push_back(u);
-    for (std::uint32_t k = relaxed_[u].pre_begin; k < relaxed_[u].pre_end; ++k)
-      pre_of_[fill[facts_[k]]++] = u;
+  for (std::uint32_t g = 0; g < groups_.size(); ++g) {
+    const RelaxedOperator& r = relaxed_[members[g].front()];
+    if (r.pre_begin == r.pre_end) no_pre_.push_back(g);
+    for (std::uint32_t k = r.pre_begin; k < r.pre_end; ++k) pre_of_[fill[facts_[k]]++] = g;
   }
   is_goal_.assign(n, 0);
   for (const Literal& l : task.task().goal) {
@@ -91,11 +142,13 @@ RelaxationHeuristic::RelaxationHeuristic(const SearchTask& task, CostType costs)
   }
   prop_cost_.assign(n, kInfinity);
   supporter_.assign(n, -1);
-  op_start_.resize(relaxed_.size());
-  for (std::size_t u = 0; u < relaxed_.size(); ++u)
-    op_start_[u].unsatisfied =
-        static_cast<std::int32_t>(relaxed_[u].pre_end - relaxed_[u].pre_begin);
+  op_start_.resize(groups_.size());
+  for (std::size_t g = 0; g < groups_.size(); ++g) op_start_[g].unsatisfied = groups_[g].num_pre;
   op_state_ = op_start_;
+  std::uint32_t longest = 0;
+  for (std::size_t f = 0; f < n; ++f)
+    longest = std::max(longest, pre_of_begin_[f + 1] - pre_of_begin_[f]);
+  ready_.resize(longest);
 }
 
 std::int64_t RelaxationHeuristic::explore(const Word* s, Aggregation agg) {
@@ -122,32 +175,37 @@ std::int64_t RelaxationHeuristic::explore(const Word* s, Aggregation agg) {
     prop_cost_[n + k] = 0;
     queue_.push(0, static_cast<FactId>(n + k));
   }
-  auto reach = [&](std::uint32_t u, std::int64_t cost) {
-    for (std::uint32_t k = relaxed_[u].eff_begin; k < relaxed_[u].eff_end; ++k) {
-      const FactId e = facts_[k];
+  auto reach = [&](std::uint32_t g, std::int64_t cost) {
+    for (std::uint32_t k = groups_[g].eff_begin; k < groups_[g].eff_end; ++k) {
+      const FactId e = group_eff_[k].prop;
       if (cost < prop_cost_[e]) {
         prop_cost_[e] = cost;
-        supporter_[e] = static_cast<std::int32_t>(u);
+        supporter_[e] = static_cast<std::int32_t>(group_eff_[k].relaxed);
         queue_.push(cost, e);
       }
     }
   };
-  for (std::uint32_t u : no_pre_) reach(u, relaxed_[u].base_cost);
+  for (std::uint32_t g : no_pre_) reach(g, groups_[g].base_cost);
 
   std::size_t goals_left = goal_facts_.size();
   while (!queue_.empty() && goals_left > 0) {
     const auto [c, f] = queue_.pop();
     if (c > prop_cost_[f]) continue;  // stale entry
     if (is_goal_[f] && --goals_left == 0) break;
+    // Collected without a branch: whether a counter reaches zero is hard to predict.
+    std::uint32_t num_ready = 0;
     for (std::uint32_t k = pre_of_begin_[f]; k < pre_of_begin_[f + 1]; ++k) {
-      const std::uint32_t u = pre_of_[k];
-      OpState& o = op_state_[u];
+      const std::uint32_t g = pre_of_[k];
+      OpState& o = op_state_[g];
       if (agg == Aggregation::kSum)
         o.cost += c;
       else
         o.cost = std::max(o.cost, c);
-      if (--o.unsatisfied == 0) reach(u, o.cost + relaxed_[u].base_cost);
+      ready_[num_ready] = g;
+      num_ready += --o.unsatisfied == 0;
     }
+    for (std::uint32_t r = 0; r < num_ready; ++r)
+      reach(ready_[r], op_state_[ready_[r]].cost + groups_[ready_[r]].base_cost);
   }
   std::int64_t total = 0;
   for (FactId g : goal_facts_) {

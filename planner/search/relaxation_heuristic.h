@@ -48,6 +48,15 @@ class RelaxationHeuristic : public Heuristic {
 
   bool in_state(FactId f) const { return prop_cost_[f] == 0 && supporter_[f] < 0; }
 
+  // Whether task operator `op` is applicable in the state of the last explore(): its
+  // precondition's propositions, read from the exploration's arrays (hot in the cache, where
+  // the task's own operator records are not).
+  bool applicable_in_explored(OpId op) const {
+    for (std::uint32_t k = op_pre_begin_[op]; k < op_pre_begin_[op + 1]; ++k)
+      if (!in_state(op_pre_[k])) return false;
+    return true;
+  }
+
   const SearchTask* task_;
   CostType costs_;
   std::vector<RelaxedOperator> relaxed_;
@@ -61,17 +70,37 @@ class RelaxationHeuristic : public Heuristic {
   std::vector<std::int32_t> supporter_;  // relaxed operator that gave prop_cost_, -1 if none
 
  private:
-  std::vector<std::uint32_t> pre_of_begin_;  // fact -> relaxed operators with it as precondition
+  // The exploration runs over groups of relaxed operators with the same preconditions and
+  // cost (grounding makes many: a move's static "connected" preconditions are gone, so every
+  // move from one place shares "at place"), each with one counter and the union of its
+  // members' effects. That visits each (precondition, group) pair once instead of once per
+  // operator. Effects keep the member that adds them first, so supporter_ still names a
+  // relaxed operator.
+  struct Group {
+    std::uint32_t eff_begin = 0, eff_end = 0;  // into group_eff_
+    std::int32_t num_pre = 0;
+    std::int64_t base_cost = 0;
+  };
+  struct GroupEffect {
+    FactId prop;
+    std::uint32_t relaxed;  // the member relaxed operator that adds it
+  };
+  std::vector<Group> groups_;
+  std::vector<GroupEffect> group_eff_;
+  std::vector<std::uint32_t> pre_of_begin_;  // proposition -> groups with it as precondition
   std::vector<std::uint32_t> pre_of_;
-  std::vector<std::uint32_t> no_pre_;  // relaxed operators without preconditions
+  std::vector<std::uint32_t> no_pre_;        // groups without preconditions
+  std::vector<std::uint32_t> op_pre_begin_;  // task operator -> its precondition's propositions
+  std::vector<FactId> op_pre_;
   std::vector<std::uint8_t> is_goal_;
-  // Per relaxed operator, side by side so that a visit touches one cache line: the cost so far
-  // and the preconditions still unreached. Reset from op_start_ by one copy per evaluation.
+  // Per group, side by side so that a visit touches one cache line: the cost so far and the
+  // preconditions still unreached. Reset from op_start_ by one copy per evaluation.
   struct OpState {
     std::int64_t cost = 0;
     std::int32_t unsatisfied = 0;
   };
   std::vector<OpState> op_state_, op_start_;
+  std::vector<std::uint32_t> ready_;  // groups whose last precondition the current pop reached
   BucketQueue<FactId> queue_;
 };
 

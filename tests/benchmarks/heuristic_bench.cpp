@@ -126,7 +126,10 @@ BENCHMARK_CAPTURE(ff_initial, satellite_p10, "satellite", "p10-pfile10.pddl")
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(ff_initial, visitall_problem30, "visitall-sat11-strips", "problem30.pddl")
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(ff_initial, visitall_problem50, "visitall-sat11-strips", "problem50.pddl")
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(ff_initial, depot_p10, "depot", "p10.pddl")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(ff_initial, depot_p22, "depot", "p22.pddl")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(successor_generator, satellite_p33, "satellite", "p33-HC-pfile13.pddl")
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
