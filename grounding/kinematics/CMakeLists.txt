@@ -11,6 +11,13 @@ target_sources(pileplan_grounding PRIVATE
   robot_clearance.cpp
   bimanual_config.cpp
   bimanual_ik.cpp
+  ipopt_timers.cpp
 )
+# Ipopt's timers read the monotonic clock instead of getrusage (ipopt_timers.cpp says why).
+option(PILEPLAN_IPOPT_WALL_TIMERS "Ipopt's CPU timers read the wall clock (no system calls)" ON)
+if(PILEPLAN_IPOPT_WALL_TIMERS)
+  set_source_files_properties(ipopt_timers.cpp TARGET_DIRECTORY pileplan_grounding
+    PROPERTIES COMPILE_DEFINITIONS PILEPLAN_IPOPT_WALL_TIMERS)
+endif()
 target_link_libraries(pileplan_grounding PRIVATE
   urdfdom::urdfdom_model PkgConfig::IPOPT)

@@ -2,10 +2,13 @@
 // joint limits, configuration errors.
 #include "pileplan/grounding/bimanual_ik.h"
 
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <numbers>
 #include <random>
+#include <thread>
 
 #include "../common/test_paths.h"
 #include "pileplan/error.h"
@@ -331,3 +334,26 @@ TEST(BimanualConfig, ReadsStrictJson) {
 
 }  // namespace
 }  // namespace pileplan::grounding
+
+// Ipopt's calls to its CPU timer bind to pileplan's, which reads the wall clock: a sleep
+// advances it (it would not advance Ipopt's own, a getrusage reading), and system time is 0.
+TEST(IpoptTimers, IpoptsCpuTimerIsTheWallClockWithoutSystemCalls) {
+  if (!pileplan::grounding::ipopt_wall_timers())
+    GTEST_SKIP() << "built with -DPILEPLAN_IPOPT_WALL_TIMERS=OFF";
+  using Timer = double (*)();
+  void* ipopt = dlopen("libipopt.so.1", RTLD_NOW | RTLD_NOLOAD);
+  ASSERT_NE(ipopt, nullptr) << "the test links Ipopt through the IK solver";
+  const auto own = reinterpret_cast<Timer>(dlsym(ipopt, "_ZN5Ipopt7CpuTimeEv"));
+  const auto bound = reinterpret_cast<Timer>(dlsym(RTLD_DEFAULT, "_ZN5Ipopt7CpuTimeEv"));
+  const auto sys = reinterpret_cast<Timer>(dlsym(RTLD_DEFAULT, "_ZN5Ipopt7SysTimeEv"));
+  ASSERT_NE(own, nullptr);
+  ASSERT_NE(bound, nullptr);
+  ASSERT_NE(sys, nullptr);
+  EXPECT_NE(own, bound);
+  const double wall = bound(), cpu = own();
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  EXPECT_GE(bound() - wall, 0.05);
+  EXPECT_LT(own() - cpu, 0.03);
+  EXPECT_EQ(sys(), 0.0);
+  dlclose(ipopt);
+}

@@ -131,6 +131,10 @@ struct IkResult {
 // Solves both hands at once. The variables are the free hip joints, then the left arm's
 // joints, then the right arm's (each in chain order from the base). Not thread-safe: use one
 // solver per thread.
+// Whether Ipopt's CPU timers read the monotonic clock instead of getrusage in this build
+// (CMake option PILEPLAN_IPOPT_WALL_TIMERS; docs/kinematics.md, "Ipopt's timers").
+bool ipopt_wall_timers();
+
 class BimanualIkSolver {
  public:
   // Throws pileplan::Error if a name of the config is not in the model, or a hand's chain
