@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdint>
 #include <numbers>
 #include <random>
 #include <thread>
@@ -337,7 +338,7 @@ TEST(BimanualConfig, ReadsStrictJson) {
 
 // Ipopt's calls to its CPU timer bind to pileplan's, which reads the wall clock: a sleep
 // advances it (it would not advance Ipopt's own, a getrusage reading), and system time is 0.
-TEST(IpoptTimers, IpoptsCpuTimerIsTheWallClockWithoutSystemCalls) {
+TEST(IpoptOverheads, IpoptsCpuTimerIsTheWallClockWithoutSystemCalls) {
   if (!pileplan::grounding::ipopt_wall_timers())
     GTEST_SKIP() << "built with -DPILEPLAN_IPOPT_WALL_TIMERS=OFF";
   using Timer = double (*)();
@@ -356,4 +357,25 @@ TEST(IpoptTimers, IpoptsCpuTimerIsTheWallClockWithoutSystemCalls) {
   EXPECT_LT(own() - cpu, 0.03);
   EXPECT_EQ(sys(), 0.0);
   dlclose(ipopt);
+}
+
+// MUMPS' calls to its save-size routine bind to pileplan's (a MUMPS 5.5 build), which reports
+// size 0 without walking the structure; the IK tests above solve through it.
+TEST(IpoptOverheads, MumpsSaveSizesAreNotComputed) {
+  if (!pileplan::grounding::mumps_save_sizes_skipped())
+    GTEST_SKIP() << "built with -DPILEPLAN_MUMPS_NO_SAVE_SIZES=OFF";
+  const char* name = "__dmumps_save_restore_MOD_dmumps_compute_memory_save";
+  void* mumps = dlopen("libdmumps_seq-5.5.so", RTLD_NOW | RTLD_NOLOAD);
+  ASSERT_NE(mumps, nullptr) << "the test links MUMPS 5.5 through Ipopt";
+  using Sizes = void (*)(void*, std::int64_t*, std::int64_t*);
+  const auto own = reinterpret_cast<Sizes>(dlsym(mumps, name));
+  const auto bound = reinterpret_cast<Sizes>(dlsym(RTLD_DEFAULT, name));
+  ASSERT_NE(own, nullptr);
+  ASSERT_NE(bound, nullptr);
+  EXPECT_NE(own, bound);
+  std::int64_t file = -1, structure = -1;
+  bound(nullptr, &file, &structure);
+  EXPECT_EQ(file, 0);
+  EXPECT_EQ(structure, 0);
+  dlclose(mumps);
 }

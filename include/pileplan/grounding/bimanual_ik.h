@@ -131,9 +131,12 @@ struct IkResult {
 // Solves both hands at once. The variables are the free hip joints, then the left arm's
 // joints, then the right arm's (each in chain order from the base). Not thread-safe: use one
 // solver per thread.
-// Whether Ipopt's CPU timers read the monotonic clock instead of getrusage in this build
-// (CMake option PILEPLAN_IPOPT_WALL_TIMERS; docs/kinematics.md, "Ipopt's timers").
+// Fixed costs of every Ipopt iteration that this build removes (CMake options
+// PILEPLAN_IPOPT_WALL_TIMERS and PILEPLAN_MUMPS_NO_SAVE_SIZES; docs/kinematics.md, "Ipopt's
+// fixed costs"): Ipopt's CPU timers read the monotonic clock instead of getrusage; MUMPS 5.5
+// does not size a save file after every call.
 bool ipopt_wall_timers();
+bool mumps_save_sizes_skipped();
 
 class BimanualIkSolver {
  public:
