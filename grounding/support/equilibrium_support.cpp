@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -427,6 +428,29 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
   std::vector<std::vector<double>> masses;
   for (const MassCase& mc : mass_cases) masses.push_back(mc.masses);
 
+  // The tilted cases (gravity tilted towards ±x, ±y, at the lowest friction) depend on nothing
+  // the upright ones find: their removal test runs beside them on a thread of its own, with
+  // its own LP solver (CLP instances share no state), and its results join in a fixed order.
+  std::vector<const char*> tilt_names;
+  std::future<std::vector<CaseResult>> tilted;
+  if (params.tilt_deg > 0) {
+    const double t = std::sin(params.tilt_deg * std::numbers::pi / 180);
+    const std::pair<Eigen::Vector2d, const char*> directions[] = {
+        {{-t, 0}, "+x"}, {{t, 0}, "-x"}, {{0, -t}, "+y"}, {{0, t}, "-y"}};
+    std::vector<Eigen::Vector2d> tilts;
+    for (const auto& [tilt, name] : directions) {
+      tilts.push_back(tilt);
+      tilt_names.push_back(name);
+    }
+    EquilibriumParams eq = params.equilibrium;
+    eq.friction = frictions.front();
+    tilted = std::async(std::launch::async, [&scene, &out, &pile, &params, &nominal, eq, tilts] {
+      EquilibriumLp lp(scene, out.patches, std::vector<std::vector<double>>(tilts.size(), nominal),
+                       eq, tilts);
+      return removal_test(pile, lp, params, pile.removable);
+    });
+  }
+
   // Per case: whether y fell without x; a case in which y cannot rest even with the whole
   // pile there says nothing about y. Falls only shrink as friction grows, so a higher friction
   // needs testing only where a lower one found falls.
@@ -456,24 +480,13 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
       results.push_back(std::move(by_friction[f][m]));
     }
   const std::size_t upright_cases = results.size();
-  if (params.tilt_deg > 0) {
-    const double t = std::sin(params.tilt_deg * std::numbers::pi / 180);
-    const std::pair<Eigen::Vector2d, const char*> directions[] = {
-        {{-t, 0}, "+x"}, {{t, 0}, "-x"}, {{0, -t}, "+y"}, {{0, t}, "-y"}};
+  if (tilted.valid()) {
     std::ostringstream deg;
     deg << params.tilt_deg;
-    std::vector<Eigen::Vector2d> tilts;
-    for (const auto& [tilt, name] : directions) {
-      tilts.push_back(tilt);
+    for (const char* name : tilt_names)
       out.cases.push_back(
           {frictions.front(), "nominal", "gravity tilted " + deg.str() + " deg towards " + name});
-    }
-    EquilibriumParams eq = params.equilibrium;
-    eq.friction = frictions.front();
-    EquilibriumLp lp(scene, out.patches, std::vector<std::vector<double>>(tilts.size(), nominal),
-                     eq, tilts);
-    for (CaseResult& r : removal_test(pile, lp, params, pile.removable))
-      results.push_back(std::move(r));
+    for (CaseResult& r : tilted.get()) results.push_back(std::move(r));
   }
   const std::size_t num_cases = results.size();
   out.unstable = results.front().unstable;
