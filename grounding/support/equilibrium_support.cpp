@@ -444,7 +444,9 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
     }
     EquilibriumParams eq = params.equilibrium;
     eq.friction = frictions.front();
-    tilted = std::async(std::launch::async, [&scene, &out, &pile, &params, &nominal, eq, tilts] {
+    // Deferred (run at the join) where no thread can be had.
+    tilted = std::async(std::launch::async | std::launch::deferred, [&scene, &out, &pile, &params,
+                                                                     &nominal, eq, tilts] {
       EquilibriumLp lp(scene, out.patches, std::vector<std::vector<double>>(tilts.size(), nominal),
                        eq, tilts);
       return removal_test(pile, lp, params, pile.removable);
