@@ -1,6 +1,7 @@
 # Google Benchmark programs (not tests): run them by hand, see README "Measured figures".
 add_executable(support_bench support_bench.cpp)
 target_link_libraries(support_bench PRIVATE pileplan::grounding benchmark::benchmark)
+target_compile_definitions(support_bench PRIVATE PILEPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pileplan_target_options(support_bench)
 
 # Bimanual IK against KDL's ChainIkSolverPos_NR_JL per arm (orocos_kdl is linked here only).

@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "../common/random_pile.h"
+#include "pileplan/grounding/scene.h"
 #include "pileplan/grounding/support_analysis.h"
 
 namespace {
@@ -37,6 +38,23 @@ void BM_SupportEquilibrium(benchmark::State& state) {
   state.counters["edges"] = static_cast<double>(edges);
 }
 
+// The same on a pile as `pileplan sim pile --objects 15` drops it: objects lean, lie across
+// each other and touch at many points (the stacked columns above have one contact each).
+void BM_SupportEquilibriumDroppedPile(benchmark::State& state) {
+  const auto scene = pileplan::grounding::load_scene(std::string(PILEPLAN_SOURCE_DIR) +
+                                                     "/tests/data/scenes/dropped_pile_15.json");
+  pileplan::grounding::SupportParams params;
+  params.strategy = pileplan::grounding::SupportStrategy::kEquilibrium;
+  std::size_t edges = 0;
+  for (auto _ : state) {
+    auto result = pileplan::grounding::analyse_support(scene, params);
+    edges = result.graph.edges().size();
+    benchmark::DoNotOptimize(edges);
+  }
+  state.counters["objects"] = static_cast<double>(scene.objects.size());
+  state.counters["edges"] = static_cast<double>(edges);
+}
+
 void BM_SupportBroadPhase(benchmark::State& state) {
   run(state, true);
 }
@@ -57,5 +75,6 @@ BENCHMARK(BM_SupportAllPairs)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMi
 
 // 1 000 objects take about 15 s today (README); the target is 2 s.
 BENCHMARK(BM_SupportEquilibrium)->Arg(15)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SupportEquilibriumDroppedPile)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
