@@ -1,5 +1,5 @@
 // Support analysis on seeded random piles: α10N + UD with FCL's broad phase against all pairs,
-// and static equilibrium (eq).
+// and static equilibrium (eq), also on a dropped 15-object pile.
 // Run: build/tests/benchmarks/support_bench  (see README, "Measured figures").
 #include <benchmark/benchmark.h>
 
@@ -9,10 +9,9 @@
 
 namespace {
 
-void run(benchmark::State& state, bool broad_phase) {
-  const auto scene = pileplan::test::random_pile(static_cast<int>(state.range(0)), 42);
-  pileplan::grounding::SupportParams params;  // α10N + UD, the defaults
-  params.use_broad_phase = broad_phase;
+// One support analysis of `scene` per iteration.
+void analyse(benchmark::State& state, const pileplan::grounding::Scene& scene,
+             const pileplan::grounding::SupportParams& params) {
   std::size_t edges = 0;
   for (auto _ : state) {
     auto result = pileplan::grounding::analyse_support(scene, params);
@@ -23,36 +22,31 @@ void run(benchmark::State& state, bool broad_phase) {
   state.counters["edges"] = static_cast<double>(edges);
 }
 
-// The removal analysis of static equilibrium (--strategy eq), all six friction/mass cases.
-void BM_SupportEquilibrium(benchmark::State& state) {
-  const auto scene = pileplan::test::random_pile(static_cast<int>(state.range(0)), 42);
+void run(benchmark::State& state, bool broad_phase) {
+  pileplan::grounding::SupportParams params;  // α10N + UD, the defaults
+  params.use_broad_phase = broad_phase;
+  analyse(state, pileplan::test::random_pile(static_cast<int>(state.range(0)), 42), params);
+}
+
+pileplan::grounding::SupportParams equilibrium() {
   pileplan::grounding::SupportParams params;
   params.strategy = pileplan::grounding::SupportStrategy::kEquilibrium;
-  std::size_t edges = 0;
-  for (auto _ : state) {
-    auto result = pileplan::grounding::analyse_support(scene, params);
-    edges = result.graph.edges().size();
-    benchmark::DoNotOptimize(edges);
-  }
-  state.counters["objects"] = static_cast<double>(scene.objects.size());
-  state.counters["edges"] = static_cast<double>(edges);
+  return params;
+}
+
+// The removal analysis of static equilibrium (--strategy eq): its friction, mass and tilted
+// gravity cases.
+void BM_SupportEquilibrium(benchmark::State& state) {
+  analyse(state, pileplan::test::random_pile(static_cast<int>(state.range(0)), 42), equilibrium());
 }
 
 // The same on a pile as `pileplan sim pile --objects 15` drops it: objects lean, lie across
 // each other and touch at many points (the stacked columns above have one contact each).
 void BM_SupportEquilibriumDroppedPile(benchmark::State& state) {
-  const auto scene = pileplan::grounding::load_scene(std::string(PILEPLAN_SOURCE_DIR) +
-                                                     "/tests/data/scenes/dropped_pile_15.json");
-  pileplan::grounding::SupportParams params;
-  params.strategy = pileplan::grounding::SupportStrategy::kEquilibrium;
-  std::size_t edges = 0;
-  for (auto _ : state) {
-    auto result = pileplan::grounding::analyse_support(scene, params);
-    edges = result.graph.edges().size();
-    benchmark::DoNotOptimize(edges);
-  }
-  state.counters["objects"] = static_cast<double>(scene.objects.size());
-  state.counters["edges"] = static_cast<double>(edges);
+  analyse(state,
+          pileplan::grounding::load_scene(std::string(PILEPLAN_SOURCE_DIR) +
+                                          "/tests/data/scenes/dropped_pile_15.json"),
+          equilibrium());
 }
 
 void BM_SupportBroadPhase(benchmark::State& state) {
