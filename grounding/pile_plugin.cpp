@@ -324,9 +324,8 @@ const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting) 
   // from above too before it carries it off): carry_height up, clear of the pile; if the arm
   // cannot get there, only as far as it must to clear what stays around the object.
   const std::vector<ClearanceObstacle> staying = obstacles(&target, acting, nullptr);
-  const HandTarget lift_pre =
-      pre_pose(target_pose(target, Approach::kFromAbove, base_, options_.manipulation),
-               options_.manipulation);
+  const HandTarget above = target_pose(target, Approach::kFromAbove, base_, options_.manipulation);
+  const HandTarget lift_pre = pre_pose(above, options_.manipulation);
   auto solve_at = [&](const HandTarget& pose) {
     Carried c;
     c.pose = pose;
@@ -347,7 +346,7 @@ const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting) 
                .front();
     return c;
   };
-  HandTarget high = target_pose(target, Approach::kFromAbove, base_, options_.manipulation);
+  HandTarget high = above;
   high.position.z() += options_.manipulation.carry_height;
   Carried c = solve_at(high);
   if (!c.ik.feasible) {

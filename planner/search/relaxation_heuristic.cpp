@@ -84,51 +84,44 @@ RelaxationHeuristic::RelaxationHeuristic(const SearchTask& task, CostType costs)
                                         facts_.begin() + y.pre_begin, facts_.begin() + y.pre_end);
   };
   std::stable_sort(order.begin(), order.end(), pre_less);
-  std::vector<std::uint32_t> group_of(relaxed_.size());
-  std::vector<std::uint32_t> first_member;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    if (i == 0 || pre_less(order[i - 1], order[i])) first_member.push_back(order[i]);
-    group_of[order[i]] = static_cast<std::uint32_t>(first_member.size() - 1);
+  // A group is a run of `order` [begin, end); its first member (the smallest index, the sort
+  // being stable) is order[begin].
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> runs;
+  for (std::uint32_t i = 0; i < order.size(); ++i) {
+    if (i == 0 || pre_less(order[i - 1], order[i])) runs.push_back({i, i});
+    runs.back().second = i + 1;
   }
-  // Renumber by first member, so that groups come in the relaxed operators' order.
-  std::vector<std::uint32_t> rank(first_member.size());
-  {
-    std::vector<std::uint32_t> by_first(first_member.size());
-    for (std::uint32_t g = 0; g < by_first.size(); ++g) by_first[g] = g;
-    std::sort(by_first.begin(), by_first.end(),
-              [&](std::uint32_t a, std::uint32_t b) { return first_member[a] < first_member[b]; });
-    for (std::uint32_t r = 0; r < by_first.size(); ++r) rank[by_first[r]] = r;
-  }
-  for (std::uint32_t& g : group_of) g = rank[g];
-  std::vector<std::vector<std::uint32_t>> members(first_member.size());
-  for (std::uint32_t u = 0; u < relaxed_.size(); ++u) members[group_of[u]].push_back(u);
-  groups_.resize(members.size());
+  std::sort(runs.begin(), runs.end(),
+            [&](const auto& a, const auto& b) { return order[a.first] < order[b.first]; });
+  groups_.resize(runs.size());
   std::vector<std::uint32_t> added(n, UINT32_MAX);  // group that already adds a proposition
-  for (std::uint32_t g = 0; g < members.size(); ++g) {
-    const RelaxedOperator& first = relaxed_[members[g].front()];
+  for (std::uint32_t g = 0; g < runs.size(); ++g) {
+    const RelaxedOperator& first = relaxed_[order[runs[g].first]];
     Group& grp = groups_[g];
     grp.num_pre = static_cast<std::int32_t>(first.pre_end - first.pre_begin);
     grp.base_cost = first.base_cost;
     grp.eff_begin = static_cast<std::uint32_t>(group_eff_.size());
-    for (std::uint32_t u : members[g])
+    for (std::uint32_t i = runs[g].first; i < runs[g].second; ++i) {
+      const std::uint32_t u = order[i];
       for (std::uint32_t k = relaxed_[u].eff_begin; k < relaxed_[u].eff_end; ++k)
         if (added[facts_[k]] != g) {
           added[facts_[k]] = g;
           group_eff_.push_back({facts_[k], u});
         }
+    }
     grp.eff_end = static_cast<std::uint32_t>(group_eff_.size());
   }
   // Compressed "precondition of" lists, in group order.
   pre_of_begin_.assign(n + 1, 0);
   for (std::uint32_t g = 0; g < groups_.size(); ++g) {
-    const RelaxedOperator& r = relaxed_[members[g].front()];
+    const RelaxedOperator& r = relaxed_[order[runs[g].first]];
     for (std::uint32_t k = r.pre_begin; k < r.pre_end; ++k) ++pre_of_begin_[facts_[k] + 1];
   }
   for (std::size_t f = 0; f < n; ++f) pre_of_begin_[f + 1] += pre_of_begin_[f];
   pre_of_.resize(pre_of_begin_.back());
   std::vector<std::uint32_t> fill(pre_of_begin_.begin(), pre_of_begin_.end() - 1);
   for (std::uint32_t g = 0; g < groups_.size(); ++g) {
-    const RelaxedOperator& r = relaxed_[members[g].front()];
+    const RelaxedOperator& r = relaxed_[order[runs[g].first]];
     if (r.pre_begin == r.pre_end) no_pre_.push_back(g);
     for (std::uint32_t k = r.pre_begin; k < r.pre_end; ++k) pre_of_[fill[facts_[k]]++] = g;
   }

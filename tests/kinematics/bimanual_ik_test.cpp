@@ -338,7 +338,7 @@ TEST(BimanualConfig, ReadsStrictJson) {
 
 // Ipopt's calls to its CPU timer bind to pileplan's, which reads the wall clock: a sleep
 // advances it (it would not advance Ipopt's own, a getrusage reading), and system time is 0.
-TEST(IpoptOverheads, IpoptsCpuTimerIsTheWallClockWithoutSystemCalls) {
+TEST(IpoptOverheads, IpoptsCpuTimerIsPileplansWallClock) {
   if (!pileplan::grounding::ipopt_wall_timers())
     GTEST_SKIP() << "built with -DPILEPLAN_IPOPT_WALL_TIMERS=OFF";
   using Timer = double (*)();
