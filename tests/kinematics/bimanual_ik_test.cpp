@@ -372,7 +372,7 @@ TEST(IpoptOverheads, MumpsSaveSizesAreNotComputed) {
   const auto bound = reinterpret_cast<Sizes>(dlsym(RTLD_DEFAULT, name));
   ASSERT_NE(own, nullptr);
   ASSERT_NE(bound, nullptr);
-  EXPECT_NE(own, bound);
+  ASSERT_NE(own, bound);  // MUMPS's own would need a real instance
   std::int64_t file = -1, structure = -1;
   bound(nullptr, &file, &structure);
   EXPECT_EQ(file, 0);
