@@ -444,11 +444,13 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
     }
     EquilibriumParams eq = params.equilibrium;
     eq.friction = frictions.front();
-    // Deferred (run at the join) where no thread can be had.
-    tilted = std::async(std::launch::async | std::launch::deferred, [&scene, &out, &pile, &params,
-                                                                     &nominal, eq, tilts] {
-      EquilibriumLp lp(scene, out.patches, std::vector<std::vector<double>>(tilts.size(), nominal),
-                       eq, tilts);
+    // It only reads what the upright cases read too (scene, contact patches, pile); deferred
+    // (run at the join) where no thread can be had.
+    const std::vector<ContactPatch>& patches = out.patches;
+    tilted = std::async(std::launch::async | std::launch::deferred, [&scene, &patches, &pile,
+                                                                     &params, &nominal, eq, tilts] {
+      EquilibriumLp lp(scene, patches, std::vector<std::vector<double>>(tilts.size(), nominal), eq,
+                       tilts);
       return removal_test(pile, lp, params, pile.removable);
     });
   }
