@@ -1,6 +1,7 @@
 #include "pileplan/grounding/pile_plugin.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <functional>
@@ -8,6 +9,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "pileplan/error.h"
 #include "pileplan/grounding/robot_placement.h"
@@ -33,20 +35,39 @@ nlohmann::ordered_json vec(const Eigen::Vector3d& v) {
 nlohmann::ordered_json pose_json(const HandTarget& t) {
   return {{"position", vec(t.position)}, {"approach", vec(t.approach)}};
 }
+// The caches of IK answers, shared by prepare()'s threads: looked up and added to under the
+// lock; an entry, once added, is never changed (std::map keeps references to it valid).
+template <class Map>
+const typename Map::mapped_type* cached(std::mutex& m, const Map& map,
+                                        const typename Map::key_type& key) {
+  const std::lock_guard<std::mutex> lock(m);
+  const auto it = map.find(key);
+  return it == map.end() ? nullptr : &it->second;
+}
+// Two threads may have solved the same problem (with the same answer): the first one stays.
+template <class Map>
+const typename Map::mapped_type& add(std::mutex& m, Map& map, const typename Map::key_type& key,
+                                     typename Map::mapped_type value) {
+  const std::lock_guard<std::mutex> lock(m);
+  return map.emplace(key, std::move(value)).first->second;
+}
 }  // namespace
 
 PilePlugin::PilePlugin(const Scene& scene, const SupportGraph& graph, const RobotModel& robot,
                        const BimanualConfig& config, const IkOptions& ik,
                        const Eigen::Isometry3d& base_in_world, PilePluginOptions options)
-    : scene_(scene),
-      graph_(graph),
-      base_(base_in_world),
-      options_(std::move(options)),
-      solver_(std::make_unique<BimanualIkSolver>(robot, config, ik)),
-      quick_(std::make_unique<BimanualIkSolver>(robot, config, quick_options(ik))) {
+    : scene_(scene), graph_(graph), base_(base_in_world), options_(std::move(options)) {
   options_.manipulation.validate();
   if (options_.max_detour_blockers < 0)
     throw Error(SourceLocation{"", 0, 0, "max_detour_blockers"}, "must be >= 0");
+  if (options_.ik_threads < 0)
+    throw Error(SourceLocation{"", 0, 0, "ik_threads"}, "must be >= 0 (0: one per core)");
+  const int threads = options_.ik_threads > 0
+                          ? options_.ik_threads
+                          : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  for (int i = 0; i < threads; ++i)
+    arms_.push_back({std::make_unique<BimanualIkSolver>(robot, config, ik),
+                     std::make_unique<BimanualIkSolver>(robot, config, quick_options(ik))});
   // Vertices are scene objects, or hands (a corrected graph G_new has the securing hand).
   for (int v = 0; v < graph_.num_vertices(); ++v) {
     const std::string n = lower(graph_.name(v));
@@ -78,14 +99,15 @@ void PilePlugin::check_robot_placement() {
       << "(--place-robot)";
     throw Error(SourceLocation{"", 0, 0, "robot_pose"}, m.str());
   }
-  if (!solver_->clearance()) return;
+  BimanualIkSolver& solver = *arms_.front().solver;
+  if (!solver.clearance()) return;
   // The furniture (static objects) against the robot in its rest posture: a robot whose
   // platform or torso is inside the table plans nothing a real robot could do.
   std::vector<ClearanceObstacle> furniture;
   for (auto& c : obstacles(nullptr, Hand::kLeft, nullptr))
     if (c.object.is_static) furniture.push_back(std::move(c));
-  solver_->set_obstacles(std::move(furniture));
-  const ClearancePair p = solver_->clearance()->closest(solver_->rest_posture());
+  solver.set_obstacles(std::move(furniture));
+  const ClearancePair p = solver.clearance()->closest(solver.rest_posture());
   // Touching is standing on it (a floor-level slab): only an overlap deeper than 1 mm counts.
   if (p.b_is_obstacle && p.distance < -1e-3) {
     const Eigen::Vector3d t = base_.translation();
@@ -140,9 +162,9 @@ std::vector<ClearanceObstacle> PilePlugin::obstacles(const Object* acted_on, Han
                                                      const Object* secured) const {
   const Eigen::Isometry3d to_base = base_.inverse();
   const auto& acting_links =
-      acting == Hand::kLeft ? solver_->left_hand_links() : solver_->right_hand_links();
+      acting == Hand::kLeft ? solver().left_hand_links() : solver().right_hand_links();
   const auto& other_links =
-      acting == Hand::kLeft ? solver_->right_hand_links() : solver_->left_hand_links();
+      acting == Hand::kLeft ? solver().right_hand_links() : solver().left_hand_links();
   // What the acted-on object holds up (transitively, in the support graph) is gone before the
   // step, or is the secured object, which stays where it is.
   std::set<std::string> gone;
@@ -204,7 +226,9 @@ nlohmann::ordered_json clearance_json(const IkResult& r) {
 std::vector<IkResult> PilePlugin::solve_around(
     const std::vector<std::pair<IkTarget, IkTarget>>& targets,
     const std::vector<ClearanceObstacle>& obstacles, const std::set<std::string>& keep,
-    std::vector<std::string>& blockers) {
+    std::vector<std::string>& blockers, Arms& arms) {
+  BimanualIkSolver& full = *arms.solver;
+  BimanualIkSolver& quick = *arms.quick;
   // Each pose after the first starts where the one before ended: the hand moves on from the
   // pre-pose along its approach. `seeds` (when given) start each pose instead.
   // `enough`, when given, ends a run early once the poses so far say all it needs to know.
@@ -230,15 +254,15 @@ std::vector<IkResult> PilePlugin::solve_around(
   };
   // The movable objects that results reaching every pose come too close to; none when they
   // miss a pose or come too close to a link or to something that stays.
-  const RobotClearance* clearance = solver_->clearance();  // null: reach only
+  const RobotClearance* clearance = full.clearance();  // null: reach only
   // Of the first poses only when `partial`.
   auto in_way_of = [&](const std::vector<IkResult>& rs,
                        bool partial = false) -> std::optional<std::set<std::string>> {
     if (!partial && rs.size() != targets.size()) return std::nullopt;
     std::set<std::string> ids;
     for (const IkResult& r : rs) {
-      if (!hands_reached(r, solver_->options())) return std::nullopt;
-      for (const auto& n : clearance->near(r.joint_values, solver_->options().min_clearance)) {
+      if (!hands_reached(r, full.options())) return std::nullopt;
+      for (const auto& n : clearance->near(r.joint_values, full.options().min_clearance)) {
         if (!n.pair.b_is_obstacle || keep.count(n.pair.b)) return std::nullopt;
         ids.insert(n.pair.b);
       }
@@ -252,12 +276,12 @@ std::vector<IkResult> PilePlugin::solve_around(
   std::vector<ClearanceObstacle> fixed;
   for (const auto& c : obstacles)
     if (c.object.is_static || keep.count(c.object.id)) fixed.push_back(c);
-  solver_->set_obstacles(fixed);
-  std::vector<IkResult> around_fixed = solve_all(*solver_, nullptr);
+  full.set_obstacles(fixed);
+  std::vector<IkResult> around_fixed = solve_all(full, nullptr);
   if (!clearance || !all_feasible(around_fixed) || fixed.size() == obstacles.size())
     return around_fixed;
   // That solution among the movable objects too: usually clear, and then it is the answer.
-  solver_->set_obstacles(obstacles);
+  full.set_obstacles(obstacles);
   const std::set<std::string> in_way = in_way_of(around_fixed).value_or(std::set<std::string>{});
   if (in_way.empty()) {
     for (IkResult& r : around_fixed) r.clearance = clearance->closest(r.joint_values);
@@ -271,7 +295,7 @@ std::vector<IkResult> PilePlugin::solve_around(
     std::vector<ClearanceObstacle> staying;
     for (const auto& c : obstacles)
       if (!away.count(c.object.id)) staying.push_back(c);
-    solver_->set_obstacles(std::move(staying));
+    full.set_obstacles(std::move(staying));
     for (IkResult& r : chosen) {
       r.feasible = true;  // once the objects in the way are gone
       r.clearance = clearance->closest(r.joint_values);
@@ -282,14 +306,14 @@ std::vector<IkResult> PilePlugin::solve_around(
   // costs the most (every restart runs out of iterations).
   if (static_cast<int>(in_way.size()) > options_.max_detour_blockers)
     return put_away_first(around_fixed, in_way);
-  quick_->set_obstacles(obstacles);
+  quick.set_obstacles(obstacles);
   // Only a way around (every pose clear) or a closest miss with fewer objects in the way
   // changes the answer: once the poses so far miss with as many, the rest need not be solved.
   const auto no_fewer = [&](const std::vector<IkResult>& rs) {
     const auto ids = in_way_of(rs, true);
     return !ids || ids->size() >= in_way.size();
   };
-  std::vector<IkResult> around_all = solve_all(*quick_, &around_fixed, no_fewer);
+  std::vector<IkResult> around_all = solve_all(quick, &around_fixed, no_fewer);
   if (all_feasible(around_all)) return around_all;
   const auto fewer = in_way_of(around_all);
   std::vector<IkResult>& chosen =
@@ -297,9 +321,10 @@ std::vector<IkResult> PilePlugin::solve_around(
   return put_away_first(chosen, &chosen == &around_all ? *fewer : in_way);
 }
 
-const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach approach, Hand acting) {
+const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach approach, Hand acting,
+                                             Arms& arms) {
   const auto key = std::make_tuple(target.id, static_cast<int>(approach), static_cast<int>(acting));
-  if (auto it = step_cache_.find(key); it != step_cache_.end()) return it->second;
+  if (const Reached* known = cached(cache_mutex_, step_cache_, key)) return *known;
   Reached s;
   s.target_pose = target_pose(target, approach, base_, options_.manipulation);
   s.pre_pose = pre_pose(s.target_pose, options_.manipulation);
@@ -310,16 +335,16 @@ const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach appr
     targets.push_back(acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a});
   }
   const auto results =
-      solve_around(targets, obstacles(&target, acting, nullptr), {target.id}, s.blockers);
+      solve_around(targets, obstacles(&target, acting, nullptr), {target.id}, s.blockers, arms);
   s.pre = results[0];
   // A failed pre-pose leaves the target pose unsolved: report the pre-pose's result for both.
   s.at = results.size() > 1 ? results[1] : results[0];
-  return step_cache_.emplace(key, std::move(s)).first->second;
+  return add(cache_mutex_, step_cache_, key, std::move(s));
 }
 
-const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting) {
+const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting, Arms& arms) {
   const auto key = std::make_tuple(target.id, static_cast<int>(acting));
-  if (auto it = carry_cache_.find(key); it != carry_cache_.end()) return it->second;
+  if (const Carried* known = cached(cache_mutex_, carry_cache_, key)) return *known;
   // Up from where a lift takes the object (a hand that caught it while securing takes it
   // from above too before it carries it off): carry_height up, clear of the pile; if the arm
   // cannot get there, only as far as it must to clear what stays around the object.
@@ -333,16 +358,16 @@ const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting) 
         (lift_pre.approach - pose.approach).norm() < 1e-9) {
       // The lift's pre-pose among the same obstacles: the lift's answer (its objects in the
       // way go before the lift anyway).
-      const Reached& lift = reach(target, Approach::kFromAbove, acting);
+      const Reached& lift = reach(target, Approach::kFromAbove, acting, arms);
       c.ik = lift.pre;
       c.blockers = lift.blockers;
       return c;
     }
     const IkTarget a = to_ik_target(pose, base_), idle = idle_hand(acting);
-    ++carry_solves_;
+    c.solves = 1;
     // The object rides in the hand: it is no obstacle (nor is what it held up, gone before).
     c.ik = solve_around({acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a}}, staying,
-                        {target.id}, c.blockers)
+                        {target.id}, c.blockers, arms)
                .front();
     return c;
   };
@@ -356,20 +381,24 @@ const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting) 
     for (const auto& o : scene_.objects)
       if (&o != &target && staying_ids.count(o.id)) around.push_back(o);
     const HandTarget low = carry_pose(target, around, base_, options_.manipulation);
-    if ((low.position - high.position).norm() > 1e-9) c = solve_at(low);
+    if ((low.position - high.position).norm() > 1e-9) {
+      const int before = c.solves;
+      c = solve_at(low);
+      c.solves += before;
+    }
   }
-  return carry_cache_.emplace(key, std::move(c)).first->second;
+  return add(cache_mutex_, carry_cache_, key, std::move(c));
 }
 
 IkTarget PilePlugin::idle_hand(Hand acting) const {
   // The other hand stays where the rest posture has it.
-  const Eigen::VectorXd& rest = solver_->rest_posture();
+  const Eigen::VectorXd& rest = solver().rest_posture();
   return IkTarget::position_only(
-      (acting == Hand::kLeft ? solver_->right_pose(rest) : solver_->left_pose(rest)).translation());
+      (acting == Hand::kLeft ? solver().right_pose(rest) : solver().left_pose(rest)).translation());
 }
 
 std::string PilePlugin::unreached(const IkResult& r, Hand acting, const std::string& where) const {
-  const bool reached = hands_reached(r, solver_->options());
+  const bool reached = hands_reached(r, solver().options());
   return std::string(reached ? "no collision-free IK solution: " : "no IK solution: ") +
          to_string(acting) + " hand at the " + where +
          (reached ? " (closest: " + closest_text(r) + ")" : " (" + r.status + ")");
@@ -382,10 +411,10 @@ void PilePlugin::needs_away(planner::StepAnnotation& a, const std::vector<std::s
 }
 
 planner::StepAnnotation PilePlugin::check_carry(const planner::StepQuery& q, const Object& target,
-                                                Hand acting) {
+                                                Hand acting, Arms& arms) {
   planner::StepAnnotation a;
   a.applicable = true;
-  const Carried& c = carry(target, acting);
+  const Carried& c = carry(target, acting, arms);
   if (!c.ik.feasible) {
     a.applicable = false;
     a.reason = unreached(c.ik, acting, "carry pose of " + q.action + " " + target.id);
@@ -402,7 +431,7 @@ planner::StepAnnotation PilePlugin::check_carry(const planner::StepQuery& q, con
   return a;
 }
 
-planner::StepAnnotation PilePlugin::check_step(const planner::StepQuery& q) {
+planner::StepAnnotation PilePlugin::answer_step(const planner::StepQuery& q, Arms& arms) {
   planner::StepAnnotation a;
   a.applicable = true;
   const bool hand_known =
@@ -413,14 +442,14 @@ planner::StepAnnotation PilePlugin::check_step(const planner::StepQuery& q) {
     // The object is the argument that names a movable scene object (put-away: ?h ?a).
     for (const auto& arg : q.args)
       if (const Object* o = object(arg); o && !o->is_static)
-        return options_.carried.count(o->id) ? a : check_carry(q, *o, acting);
+        return options_.carried.count(o->id) ? a : check_carry(q, *o, acting, arms);
     return a;
   }
   const auto it = options_.approach_by_action.find(q.action);
   const Object* target = q.args.empty() ? nullptr : object(q.args[0]);
   if (it == options_.approach_by_action.end() || !target || target->is_static)
     return a;  // nothing the plugin knows how to reach
-  const Reached& s = reach(*target, it->second, acting);
+  const Reached& s = reach(*target, it->second, acting, arms);
   for (const auto& [what, r] : {std::pair{"pre-pose", &s.pre}, std::pair{"target pose", &s.at}}) {
     if (r->feasible) continue;
     a.applicable = false;
@@ -441,22 +470,23 @@ planner::StepAnnotation PilePlugin::check_step(const planner::StepQuery& q) {
 }
 
 const PilePlugin::Solved& PilePlugin::solve(const Object& target, const Object& secured,
-                                            Approach approach, Hand acting) {
+                                            Approach approach, Hand acting, Arms& arms) {
   const auto key =
       std::make_tuple(target.id, secured.id, static_cast<int>(approach), static_cast<int>(acting));
-  if (auto it = ik_cache_.find(key); it != ik_cache_.end()) return it->second;
+  if (const Solved* known = cached(cache_mutex_, ik_cache_, key)) return *known;
   Solved s;
   s.acting_pose =
       pre_pose(target_pose(target, approach, base_, options_.manipulation), options_.manipulation);
   s.securing_pose = secure_pose(secured, base_, options_.manipulation);
   const IkTarget a = to_ik_target(s.acting_pose, base_), b = to_ik_target(s.securing_pose, base_);
-  s.ik = solve_around({acting == Hand::kLeft ? std::pair{a, b} : std::pair{b, a}},
-                      obstacles(&target, acting, &secured), {target.id, secured.id}, s.blockers)
-             .front();
-  return ik_cache_.emplace(key, std::move(s)).first->second;
+  s.ik =
+      solve_around({acting == Hand::kLeft ? std::pair{a, b} : std::pair{b, a}},
+                   obstacles(&target, acting, &secured), {target.id, secured.id}, s.blockers, arms)
+          .front();
+  return add(cache_mutex_, ik_cache_, key, std::move(s));
 }
 
-planner::StepAnnotation PilePlugin::check_safe_step(const planner::SafeStepQuery& q) {
+planner::StepAnnotation PilePlugin::answer_safe_step(const planner::SafeStepQuery& q, Arms& arms) {
   planner::StepAnnotation a;
   const Object* target = object(q.supporter);
   const Object* secured = object(q.secured);
@@ -483,10 +513,10 @@ planner::StepAnnotation PilePlugin::check_safe_step(const planner::SafeStepQuery
   const auto it = options_.approach_by_action.find(q.action);
   const Approach approach =
       it != options_.approach_by_action.end() ? it->second : options_.default_approach;
-  const Solved& s = solve(*target, *secured, approach, acting);
+  const Solved& s = solve(*target, *secured, approach, acting, arms);
   const HandAssignment chosen = choose_hands(base_, *target);
   if (!s.ik.feasible) {
-    const bool reached = hands_reached(s.ik, solver_->options());
+    const bool reached = hands_reached(s.ik, solver().options());
     a.reason = std::string(reached ? "no collision-free bimanual IK solution: "
                                    : "no bimanual IK solution: ") +
                to_string(acting) + " hand at the pre-pose of " + q.action + " " + target->id +
@@ -495,7 +525,7 @@ planner::StepAnnotation PilePlugin::check_safe_step(const planner::SafeStepQuery
     return a;
   }
   if (options_.prefer_chosen_hands && acting != chosen.acting &&
-      solve(*target, *secured, approach, chosen.acting).ik.feasible) {
+      solve(*target, *secured, approach, chosen.acting, arms).ik.feasible) {
     a.reason = "ChooseHands: " + target->id + " lies on the " + to_string(chosen.acting) +
                " side, so the " + to_string(chosen.acting) + " hand acts";
     return a;
@@ -525,6 +555,65 @@ planner::StepAnnotation PilePlugin::check_safe_step(const planner::SafeStepQuery
   a.details = d.dump();
   needs_away(a, s.blockers, "the hands pass where");
   return a;
+}
+
+planner::StepAnnotation PilePlugin::check_step(const planner::StepQuery& q) {
+  if (auto it = prepared_plain_.find(q); it != prepared_plain_.end()) {
+    if (it->second.error) std::rethrow_exception(it->second.error);
+    return it->second.answer;
+  }
+  return answer_step(q, arms_.front());
+}
+
+planner::StepAnnotation PilePlugin::check_safe_step(const planner::SafeStepQuery& q) {
+  if (auto it = prepared_safe_.find(q); it != prepared_safe_.end()) {
+    if (it->second.error) std::rethrow_exception(it->second.error);
+    return it->second.answer;
+  }
+  return answer_safe_step(q, arms_.front());
+}
+
+void PilePlugin::prepare(const std::vector<planner::StepQuery>& plain,
+                         const std::vector<planner::SafeStepQuery>& safe) {
+  // The safe steps first: each solves a bimanual problem, the costlier kind.
+  const std::size_t n = safe.size() + plain.size();
+  std::vector<Prepared> out(n);
+  auto work = [&](std::size_t i, Arms& arms) {
+    try {
+      out[i].answer = i < safe.size() ? answer_safe_step(safe[i], arms)
+                                      : answer_step(plain[i - safe.size()], arms);
+    } catch (...) {
+      out[i].error = std::current_exception();
+    }
+  };
+  // MUMPS is not thread-safe: the threads share the work only once Ipopt's calls into it are
+  // seen to take pileplan's lock (mumps_lock.cpp), i.e. after the first step that solved.
+  std::size_t next = 0;
+  while (next < n && (arms_.size() < 2 || mumps_locked_calls() == 0)) work(next++, arms_.front());
+  if (next < n) {
+    std::atomic<std::size_t> shared{next};
+    auto run = [&](Arms& arms) {
+      for (std::size_t i; (i = shared.fetch_add(1)) < n;) work(i, arms);
+    };
+    std::vector<std::thread> helpers;
+    for (std::size_t k = 1; k < arms_.size() && k < n - next; ++k)
+      helpers.emplace_back(run, std::ref(arms_[k]));
+    run(arms_.front());
+    for (auto& t : helpers) t.join();
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i < safe.size())
+      prepared_safe_.insert_or_assign(safe[i], std::move(out[i]));
+    else
+      prepared_plain_.insert_or_assign(plain[i - safe.size()], std::move(out[i]));
+  }
+}
+
+std::size_t PilePlugin::ik_solves() const {
+  const std::lock_guard<std::mutex> lock(cache_mutex_);
+  std::size_t n = ik_cache_.size() + 2 * step_cache_.size();
+  for (const auto& [key, c] : carry_cache_) n += static_cast<std::size_t>(c.solves);
+  return n;
 }
 
 }  // namespace pileplan::grounding

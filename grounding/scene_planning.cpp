@@ -30,33 +30,51 @@ class SceneCachingPlugin : public planner::GroundingPlugin {
   std::vector<planner::PluginObject> objects() const override { return inner_.objects(); }
   std::vector<planner::PluginFact> initial_facts() const override { return inner_.initial_facts(); }
   planner::StepAnnotation check_safe_step(const planner::SafeStepQuery& q) override {
-    std::string key = q.action;
-    for (const auto& a : q.args) key += " " + a;
-    key += "|" + q.acting_hand + "|" + q.securing_hand + "|" + pose_key(q.supporter) + "|" +
-           pose_key(q.secured);
-    // The other objects are obstacles of the arms: their poses are part of the question.
-    for (const auto& o : scene_.objects) key += "|" + pose_key(lower(o.id));
-    if (auto it = cache_.answers.find(key); it != cache_.answers.end()) {
+    const std::string k = key(q);
+    if (auto it = cache_.answers.find(k); it != cache_.answers.end()) {
       ++cache_.hits;
       return it->second;
     }
-    return cache_.answers.emplace(key, inner_.check_safe_step(q)).first->second;
+    return cache_.answers.emplace(k, inner_.check_safe_step(q)).first->second;
   }
-  // A plain step's reach depends on its target's pose and on every object that may be in the
-  // way: keyed by the whole scene's poses.
   planner::StepAnnotation check_step(const planner::StepQuery& q) override {
-    std::string key = "step|" + q.action;
-    for (const auto& a : q.args) key += " " + a;
-    key += "|" + q.acting_hand;
-    for (const auto& o : scene_.objects) key += "|" + pose_key(lower(o.id));
-    if (auto it = cache_.answers.find(key); it != cache_.answers.end()) {
+    const std::string k = key(q);
+    if (auto it = cache_.answers.find(k); it != cache_.answers.end()) {
       ++cache_.hits;
       return it->second;
     }
-    return cache_.answers.emplace(key, inner_.check_step(q)).first->second;
+    return cache_.answers.emplace(k, inner_.check_step(q)).first->second;
+  }
+  void prepare(const std::vector<planner::StepQuery>& plain,
+               const std::vector<planner::SafeStepQuery>& safe) override {
+    std::vector<planner::StepQuery> p;
+    std::vector<planner::SafeStepQuery> s;
+    for (const auto& q : plain)
+      if (!cache_.answers.count(key(q))) p.push_back(q);
+    for (const auto& q : safe)
+      if (!cache_.answers.count(key(q))) s.push_back(q);
+    if (!p.empty() || !s.empty()) inner_.prepare(p, s);
   }
 
  private:
+  std::string key(const planner::SafeStepQuery& q) const {
+    std::string k = q.action;
+    for (const auto& a : q.args) k += " " + a;
+    k += "|" + q.acting_hand + "|" + q.securing_hand + "|" + pose_key(q.supporter) + "|" +
+         pose_key(q.secured);
+    // The other objects are obstacles of the arms: their poses are part of the question.
+    for (const auto& o : scene_.objects) k += "|" + pose_key(lower(o.id));
+    return k;
+  }
+  // A plain step's reach depends on its target's pose and on every object that may be in the
+  // way: keyed by the whole scene's poses.
+  std::string key(const planner::StepQuery& q) const {
+    std::string k = "step|" + q.action;
+    for (const auto& a : q.args) k += " " + a;
+    k += "|" + q.acting_hand;
+    for (const auto& o : scene_.objects) k += "|" + pose_key(lower(o.id));
+    return k;
+  }
   // The object's name and its pose on a grid of 1 mm and 0.001 (quaternion components).
   std::string pose_key(const std::string& name) const {
     std::string k = name;

@@ -50,32 +50,54 @@ std::size_t DeferredChecks::check(const StepQuery& q) {
 }
 
 std::size_t DeferredChecks::check_plan(const PluginTask& t, const std::vector<std::size_t>& plan) {
-  std::size_t n = 0;
+  // The plan's steps asked about and not checked yet, in plan order, each once.
+  std::vector<StepQuery> plain;
+  std::vector<SafeStepQuery> safe;
+  auto add_plain = [&](const StepQuery& q) {
+    if (!plain_.count(q) && std::find(plain.begin(), plain.end(), q) == plain.end())
+      plain.push_back(q);
+  };
   // A plain step was asked about with its first hand argument as the acting hand: the asked
   // queries of an operator are those with its name and arguments (adjacent in the set).
   auto plain_of = [&](const Operator& op) {
     for (auto it = asked_plain_.lower_bound(StepQuery{op.name, op.args, ""});
          it != asked_plain_.end() && it->action == op.name && it->args == op.args; ++it)
-      n += check(*it);
+      add_plain(*it);
   };
   for (std::size_t i : plan) {
     const Operator& op = t.task.operators[i];
     if (const SafeVariant* v = t.expansion.find(i)) {
       const Operator& original = t.task.operators[v->original];
-      n += check(SafeStepQuery{original.name, original.args, v->acting_hand, v->securing_hand,
-                               v->supporter, v->secured});
+      const SafeStepQuery q{original.name,    original.args, v->acting_hand,
+                            v->securing_hand, v->supporter,  v->secured};
+      if (asked_safe_.count(q) && !safe_.count(q) &&
+          std::find(safe.begin(), safe.end(), q) == safe.end())
+        safe.push_back(q);
       plain_of(original);
     } else {
       plain_of(op);
     }
   }
-  return n;
+  return check(plain, safe);
 }
 
 std::size_t DeferredChecks::check_all() {
+  std::vector<StepQuery> plain;
+  std::vector<SafeStepQuery> safe;
+  for (const auto& q : asked_plain_)
+    if (!plain_.count(q)) plain.push_back(q);
+  for (const auto& q : asked_safe_)
+    if (!safe_.count(q)) safe.push_back(q);
+  return check(plain, safe);
+}
+
+std::size_t DeferredChecks::check(const std::vector<StepQuery>& plain,
+                                  const std::vector<SafeStepQuery>& safe) {
+  if (plain.empty() && safe.empty()) return 0;
+  inner_.prepare(plain, safe);
   std::size_t n = 0;
-  for (const auto& q : asked_plain_) n += check(q);
-  for (const auto& q : asked_safe_) n += check(q);
+  for (const auto& q : safe) n += check(q);
+  for (const auto& q : plain) n += check(q);
   return n;
 }
 

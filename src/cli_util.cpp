@@ -154,6 +154,11 @@ void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot, CLI::Opt
                      "put-away steps at the carry pose (default)"));
   need(sub->add_flag("--check-every-step", o.check_every_step,
                      "check every step while the task is built, not only those a plan uses"));
+  need(sub->add_option("--ik-threads", o.ik_threads,
+                       "threads that check a plan's steps by IK (0: one per core); the plan "
+                       "does not depend on it")
+           ->check(CLI::NonNegativeNumber)
+           ->capture_default_str());
 }
 
 LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene) {
@@ -166,6 +171,7 @@ LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene) {
       true,
       true,
       true,
+      o.ik_threads,
       {}};
   r.ik.hip = grounding::hip_mode_from_string(o.hip);
   r.ik.avoid_collisions = !o.no_collision;

@@ -32,6 +32,7 @@ struct RobotOptions {
   bool check_every_step = false;         // check every step while the task is built
   CLI::Option* pose_option = nullptr;    // --robot-pose, to tell whether it was given
   bool place = false;                    // --place-robot: at the scene's table (place_robot)
+  int ik_threads = 0;                    // threads for the IK checks (0: one per core)
 };
 // Registers --robot (when `with_robot`), --config, --robot-pose, --place-robot (when
 // `with_placement`: commands with a scene) and --hip; all but --hip need `needs` when given.
@@ -45,6 +46,7 @@ struct LoadedRobot {
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  // in the scene's world frame
   // The pile plugin's checks as the options ask (--no-collision: none of them, as the paper).
   bool pile_obstacles = true, check_plain_steps = true, defer_checks = true;
+  int ik_threads = 0;
   std::string placement;  // --place-robot: where the robot was placed, for people
 };
 // Reads the URDF and its config (beside it unless --config); throws pileplan::Error. The base

@@ -118,6 +118,7 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
   so.base_in_world = robot.base;
   so.plugin.pile_obstacles = robot.pile_obstacles;
   so.plugin.check_plain_steps = robot.check_plain_steps;
+  so.plugin.ik_threads = robot.ik_threads;
   so.defer_checks = robot.defer_checks;
   so.goal = o.goal;
   so.clear = o.clear;

@@ -202,6 +202,8 @@ int run_bench(const BenchOptions& o) {
       lo.planning.base_in_world = robot.base;
       lo.planning.plugin.pile_obstacles = robot.pile_obstacles;
       lo.planning.plugin.check_plain_steps = robot.check_plain_steps;
+      // The worker processes have the cores already.
+      lo.planning.plugin.ik_threads = robot.ik_threads > 0 ? robot.ik_threads : jobs > 1 ? 1 : 0;
       lo.planning.defer_checks = robot.defer_checks;
       lo.planning.clear = true;
       lo.time_limit_seconds = o.time_limit;

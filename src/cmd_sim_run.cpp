@@ -138,6 +138,7 @@ int run_loop(const SimRunOptions& o) {
   lo.planning.goal = o.goal;
   lo.planning.plugin.pile_obstacles = robot.pile_obstacles;
   lo.planning.plugin.check_plain_steps = robot.check_plain_steps;
+  lo.planning.plugin.ik_threads = robot.ik_threads;
   lo.planning.defer_checks = robot.defer_checks;
   lo.planning.clear = o.goal.empty();
   lo.search.search = o.search;

@@ -12,9 +12,10 @@ target_sources(pileplan_grounding PRIVATE
   bimanual_config.cpp
   bimanual_ik.cpp
   ipopt_overheads.cpp
+  mumps_lock.cpp
 )
 target_link_libraries(pileplan_grounding PRIVATE
-  urdfdom::urdfdom_model PkgConfig::IPOPT)
+  urdfdom::urdfdom_model PkgConfig::IPOPT ${CMAKE_DL_LIBS})
 # Two fixed costs of every Ipopt iteration that change no result (ipopt_overheads.cpp says
 # which and why): Ipopt's getrusage timers, and MUMPS 5.5's save-size walk after every call.
 option(PILEPLAN_IPOPT_WALL_TIMERS "Ipopt's CPU timers read the wall clock (no system calls)" ON)

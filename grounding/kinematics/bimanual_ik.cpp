@@ -518,7 +518,8 @@ class IkNlp : public Ipopt::TNLP {
 BimanualIkSolver::Impl::Impl(const RobotModel& model, const BimanualConfig& config,
                              const IkOptions& options)
     : opt_(options) {
-  static_cast<void>(ipopt_wall_timers());  // links ipopt_overheads.cpp wherever the solver is
+  static_cast<void>(ipopt_wall_timers());   // links ipopt_overheads.cpp wherever the solver is
+  static_cast<void>(mumps_locked_calls());  // and mumps_lock.cpp
   if (!(opt_.position_tolerance > 0) || !(opt_.orientation_tolerance > 0))
     throw Error("IK tolerances must be positive");
   if (opt_.max_restarts < 0 || opt_.max_iterations < 1 || opt_.seed_iterations < 0)

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -137,6 +138,10 @@ struct IkResult {
 // does not size a save file after every call.
 bool ipopt_wall_timers();
 bool mumps_save_sizes_skipped();
+// Calls into MUMPS so far that took pileplan's lock (mumps_lock.cpp: MUMPS is not
+// thread-safe). Once Ipopt has solved, 0 means its calls do not pass the lock (MUMPS linked
+// otherwise): then solvers must not run in parallel.
+std::size_t mumps_locked_calls();
 
 class BimanualIkSolver {
  public:

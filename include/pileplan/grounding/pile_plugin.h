@@ -3,10 +3,13 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <exception>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "pileplan/grounding/bimanual_ik.h"
 #include "pileplan/grounding/safe_manipulation.h"
@@ -53,6 +56,9 @@ struct PilePluginOptions {
   // around 3 or more was found for 7 % of such checks on 15-object piles, at the cost of about
   // half of all IK time; docs/safe-plans.md, "Clearance".)
   int max_detour_blockers = 2;
+  // Threads that check the steps prepared together (prepare: a plan's unchecked steps), one IK
+  // solver pair each; 0: one per core. The answers do not depend on it.
+  int ik_threads = 0;
 };
 
 class PilePlugin : public planner::GroundingPlugin {
@@ -83,18 +89,29 @@ class PilePlugin : public planner::GroundingPlugin {
   // hand at rest (where the object goes beyond is not modelled). Other actions are applicable
   // without a check.
   planner::StepAnnotation check_step(const planner::StepQuery& query) override;
+  // Checks these steps on ik_threads threads (each step's IK problems are independent of the
+  // others'); the asks that follow are answered from what they found.
+  void prepare(const std::vector<planner::StepQuery>& plain,
+               const std::vector<planner::SafeStepQuery>& safe) override;
 
-  std::size_t ik_solves() const {
-    return ik_cache_.size() + 2 * step_cache_.size() + carry_solves_;
-  }
+  // IK problems solved (each once, whichever thread solved it).
+  std::size_t ik_solves() const;
 
  private:
+  // One IK solver pair per thread: solvers are not thread-safe.
+  struct Arms {
+    std::unique_ptr<BimanualIkSolver> solver;
+    std::unique_ptr<BimanualIkSolver> quick;  // solver's options with at most 4 restarts
+  };
+  planner::StepAnnotation answer_step(const planner::StepQuery& query, Arms& arms);
+  planner::StepAnnotation answer_safe_step(const planner::SafeStepQuery& query, Arms& arms);
   struct Solved {
     HandTarget acting_pose, securing_pose;
     IkResult ik;
     std::vector<std::string> blockers;  // movable objects in the way: put away first
   };
-  const Solved& solve(const Object& target, const Object& secured, Approach approach, Hand acting);
+  const Solved& solve(const Object& target, const Object& secured, Approach approach, Hand acting,
+                      Arms& arms);
   struct Reached {
     HandTarget pre_pose, target_pose;
     IkResult pre, at;                   // the acting hand at the pre-pose and at the target pose
@@ -107,14 +124,15 @@ class PilePlugin : public planner::GroundingPlugin {
   std::vector<IkResult> solve_around(const std::vector<std::pair<IkTarget, IkTarget>>& targets,
                                      const std::vector<ClearanceObstacle>& obstacles,
                                      const std::set<std::string>& keep,
-                                     std::vector<std::string>& blockers);
-  const Reached& reach(const Object& target, Approach approach, Hand acting);
+                                     std::vector<std::string>& blockers, Arms& arms);
+  const Reached& reach(const Object& target, Approach approach, Hand acting, Arms& arms);
   struct Carried {
     HandTarget pose;                    // the carry pose
     IkResult ik;                        // the holding hand there, the other at rest
     std::vector<std::string> blockers;  // movable objects in the way: put away first
+    int solves = 0;                     // IK problems (0: the lift's pre-pose answered)
   };
-  const Carried& carry(const Object& target, Hand acting);
+  const Carried& carry(const Object& target, Hand acting, Arms& arms);
   // The other hand's target while one acts alone: where the rest posture has it.
   IkTarget idle_hand(Hand acting) const;
   // Why `r` is no answer: "no [collision-free ]IK solution: left hand at the <where> (…)".
@@ -123,7 +141,7 @@ class PilePlugin : public planner::GroundingPlugin {
   void needs_away(planner::StepAnnotation& a, const std::vector<std::string>& blockers,
                   const std::string& who) const;
   planner::StepAnnotation check_carry(const planner::StepQuery& query, const Object& target,
-                                      Hand acting);
+                                      Hand acting, Arms& arms);
   // The scene's objects in the base frame, but those `acted_on` holds up (they are gone before
   // the step); the hands' links may touch `acted_on` (the acting hand) and `secured` (the other
   // hand).
@@ -138,12 +156,20 @@ class PilePlugin : public planner::GroundingPlugin {
   SupportGraph graph_;
   Eigen::Isometry3d base_;
   PilePluginOptions options_;
-  std::unique_ptr<BimanualIkSolver> solver_;
-  std::unique_ptr<BimanualIkSolver> quick_;  // solver_'s options with at most 4 restarts
+  std::vector<Arms> arms_;  // the first answers the asks, the others help prepare()
+  const BimanualIkSolver& solver() const { return *arms_.front().solver; }
+  // Shared by the threads of prepare(): entries are added under the lock, never changed.
+  mutable std::mutex cache_mutex_;
   std::map<std::tuple<std::string, std::string, int, int>, Solved> ik_cache_;
   std::map<std::tuple<std::string, int, int>, Reached> step_cache_;
   std::map<std::tuple<std::string, int>, Carried> carry_cache_;
-  std::size_t carry_solves_ = 0;  // carries not answered by their lift's pre-pose
+  // prepare()'s answers (or what checking the step threw), for the asks that follow.
+  struct Prepared {
+    planner::StepAnnotation answer;
+    std::exception_ptr error;
+  };
+  std::map<planner::StepQuery, Prepared> prepared_plain_;
+  std::map<planner::SafeStepQuery, Prepared> prepared_safe_;
 };
 
 }  // namespace pileplan::grounding

@@ -43,6 +43,8 @@ class DeferredChecks : public GroundingPlugin {
  private:
   std::size_t check(const SafeStepQuery& q);
   std::size_t check(const StepQuery& q);
+  // Checks these (asked, not checked, each once), prepared together (GroundingPlugin::prepare).
+  std::size_t check(const std::vector<StepQuery>& plain, const std::vector<SafeStepQuery>& safe);
 
   GroundingPlugin& inner_;
   std::map<SafeStepQuery, StepAnnotation> safe_;  // checked

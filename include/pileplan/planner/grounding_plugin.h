@@ -50,6 +50,9 @@ struct SafeStepQuery {
   friend bool operator<(const SafeStepQuery& a, const SafeStepQuery& b) {
     return a.key() < b.key();
   }
+  friend bool operator==(const SafeStepQuery& a, const SafeStepQuery& b) {
+    return a.key() == b.key();
+  }
 };
 
 // A plain step (no hand secures anything): the ground action `action(args)` executed by
@@ -62,6 +65,7 @@ struct StepQuery {
   auto key() const { return std::tie(action, args, acting_hand); }
   std::string ipc() const { return ipc_step(action, args); }  // "(lift a b right)"
   friend bool operator<(const StepQuery& a, const StepQuery& b) { return a.key() < b.key(); }
+  friend bool operator==(const StepQuery& a, const StepQuery& b) { return a.key() == b.key(); }
 };
 
 struct StepAnnotation {
@@ -91,6 +95,11 @@ class GroundingPlugin {
     a.applicable = true;
     return a;
   }
+  // The steps about to be asked (each one not asked yet): a plugin may check them all at
+  // once, e.g. in parallel, and answer the asks from what it found. The answers must be those
+  // that asking one by one gives. A plugin that does not is asked one by one.
+  virtual void prepare(const std::vector<StepQuery>& /*plain*/,
+                       const std::vector<SafeStepQuery>& /*safe*/) {}
 };
 
 // Remembers every answer, so that no query (and no IK problem) is solved twice.
@@ -114,6 +123,16 @@ class CachingPlugin : public GroundingPlugin {
       return it->second;
     }
     return step_cache_.emplace(q, inner_.check_step(q)).first->second;
+  }
+  void prepare(const std::vector<StepQuery>& plain,
+               const std::vector<SafeStepQuery>& safe) override {
+    std::vector<StepQuery> p;
+    std::vector<SafeStepQuery> s;
+    for (const auto& q : plain)
+      if (!step_cache_.count(q)) p.push_back(q);
+    for (const auto& q : safe)
+      if (!cache_.count(q)) s.push_back(q);
+    if (!p.empty() || !s.empty()) inner_.prepare(p, s);
   }
   std::size_t hits() const { return hits_; }
   std::size_t misses() const { return cache_.size(); }
