@@ -9,6 +9,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <system_error>
 #include <thread>
 
 #include "pileplan/error.h"
@@ -596,8 +597,13 @@ void PilePlugin::prepare(const std::vector<planner::StepQuery>& plain,
       for (std::size_t i; (i = shared.fetch_add(1)) < n;) work(i, arms);
     };
     std::vector<std::thread> helpers;
-    for (std::size_t k = 1; k < arms_.size() && k < n - next; ++k)
-      helpers.emplace_back(run, std::ref(arms_[k]));
+    try {
+      for (std::size_t k = 1; k < arms_.size() && k < n - next; ++k)
+        helpers.emplace_back(run, std::ref(arms_[k]));
+    } catch (const std::system_error&) {
+      // No more threads to be had: fewer check the steps, with the same answers.
+    }
+    if (!helpers.empty()) parallel_checks_ += n - next;
     run(arms_.front());
     for (auto& t : helpers) t.join();
   }

@@ -152,6 +152,71 @@ TEST(SafePlan, AWayAroundAnObjectInTheArmsWayIsSought) {
   EXPECT_THROW(push_b(-1), Error);
 }
 
+// Steps prepared together on two threads (one IK solver pair each) get the answers that asking
+// one by one on one thread gives, to the last joint value in the details, from the same number
+// of IK problems; a step that was not prepared is still answered.
+TEST(SafePlan, StepsPreparedOnTwoThreadsAreAnsweredAsOneByOne) {
+  const Scene scene = load_scene(source_path("examples/scenes/pile_of_ten.json"));
+  const std::string urdf = source_path("examples/robots/armar3_upper_body.urdf");
+  const RobotModel robot = RobotModel::from_urdf_file(urdf);
+  const BimanualConfig config =
+      BimanualConfig::from_json_file(BimanualConfig::default_path_for(urdf));
+  const SupportGraph graph = analyse_support(scene, {}).graph;
+  IkOptions ik;
+  ik.hip = HipMode::kFull;
+  std::vector<planner::StepQuery> plain;
+  std::vector<planner::SafeStepQuery> safe;
+  for (const auto& o : scene.objects) {
+    if (o.is_static) continue;
+    for (const std::string h : {"left", "right"}) {
+      plain.push_back({"lift", {o.id, "table", h}, h});
+      plain.push_back({"push", {o.id, "table", h}, h});
+      plain.push_back({"put-away", {h, o.id}, h});
+    }
+  }
+  for (const auto& e : graph.edges()) {
+    const std::string from = graph.name(e.from), to = graph.name(e.to);
+    if (from == "table") continue;
+    safe.push_back({"lift", {from, "table", "left"}, "left", "right", from, to});
+    safe.push_back({"lift", {from, "table", "right"}, "right", "left", from, to});
+  }
+  ASSERT_GT(safe.size(), 4u);
+  const planner::StepQuery unprepared = plain.back();
+  plain.pop_back();
+  PilePluginOptions one, two;
+  one.ik_threads = 1;
+  two.ik_threads = 2;
+  PilePlugin sequential(scene, graph, robot, config, ik, Eigen::Isometry3d::Identity(), one);
+  PilePlugin parallel(scene, graph, robot, config, ik, Eigen::Isometry3d::Identity(), two);
+  parallel.prepare(plain, safe);
+  EXPECT_GT(parallel.parallel_checks(), plain.size() / 2);
+  auto same = [](const planner::StepAnnotation& a, const planner::StepAnnotation& b) {
+    EXPECT_EQ(a.applicable, b.applicable);
+    EXPECT_EQ(a.reason, b.reason);
+    EXPECT_EQ(a.details, b.details);
+    ASSERT_EQ(a.needs.size(), b.needs.size());
+    for (std::size_t i = 0; i < a.needs.size(); ++i) EXPECT_EQ(a.needs[i].args, b.needs[i].args);
+  };
+  int applicable = 0;
+  for (const auto& q : safe) {
+    SCOPED_TRACE(q.ipc() + " securing " + q.secured);
+    const planner::StepAnnotation a = sequential.check_safe_step(q);
+    applicable += a.applicable;
+    same(a, parallel.check_safe_step(q));
+  }
+  for (const auto& q : plain) {
+    SCOPED_TRACE(q.ipc());
+    const planner::StepAnnotation a = sequential.check_step(q);
+    applicable += a.applicable;
+    same(a, parallel.check_step(q));
+  }
+  EXPECT_GT(applicable, 0);
+  same(sequential.check_step(unprepared), parallel.check_step(unprepared));
+  EXPECT_EQ(parallel.ik_solves(), sequential.ik_solves());
+  EXPECT_EQ(sequential.parallel_checks(), 0u);
+  EXPECT_GT(mumps_locked_calls(), 0u);  // Ipopt's calls into MUMPS took the lock
+}
+
 TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {
   const auto r = pileplan::test::run_cli(
       plan_args(source_path("examples/scenes/fig1_coffee_filters.json")) + " --clear --format json",

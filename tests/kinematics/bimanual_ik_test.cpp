@@ -198,6 +198,46 @@ TEST(BimanualIk, SameInputSameOutput) {
   EXPECT_EQ(fresh.solve(tl, tr).joint_values, a.joint_values);
 }
 
+// Two solvers on two threads (MUMPS behind pileplan's lock) give the answers one solver gives
+// on one thread, iteration for iteration; some targets are out of reach, so that whole runs of
+// restarts overlap.
+TEST(BimanualIk, SolversOnTwoThreadsAnswerAsOneThreadDoes) {
+  Fixture f;
+  BimanualIkSolver one(f.model, f.config), a(f.model, f.config), b(f.model, f.config);
+  std::mt19937 g(17);
+  std::vector<std::pair<IkTarget, IkTarget>> targets;
+  for (int k = 0; k < 16; ++k) {
+    const Eigen::VectorXd x = random_within(one, g);
+    const IkTarget tr = IkTarget::pose(one.right_pose(x));
+    targets.emplace_back(k % 4 == 3 ? IkTarget::position_only(Eigen::Vector3d(2.5, 0, 1))
+                                    : IkTarget::pose(one.left_pose(x)),
+                         tr);
+  }
+  std::vector<IkResult> expected;
+  for (const auto& [l, r] : targets) expected.push_back(one.solve(l, r));
+  const std::size_t calls = mumps_locked_calls();
+  std::vector<IkResult> got(targets.size());
+  auto run = [&](BimanualIkSolver& s, std::size_t first) {
+    for (std::size_t i = first; i < targets.size(); i += 2)
+      got[i] = s.solve(targets[i].first, targets[i].second);
+  };
+  std::thread helper(run, std::ref(b), 1);
+  run(a, 0);
+  helper.join();
+  int feasible = 0;
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(got[i].feasible, expected[i].feasible);
+    EXPECT_EQ(got[i].joint_values, expected[i].joint_values);
+    EXPECT_EQ(got[i].iterations, expected[i].iterations);
+    EXPECT_EQ(got[i].restarts, expected[i].restarts);
+    feasible += expected[i].feasible;
+  }
+  EXPECT_GE(feasible, 8);
+  EXPECT_LT(feasible, 16);
+  EXPECT_GT(mumps_locked_calls(), calls);  // every call into MUMPS passed the lock
+}
+
 TEST(BimanualIk, UnreachableTargetIsInfeasibleWithinLimits) {
   Fixture f;
   IkOptions o;
@@ -377,5 +417,28 @@ TEST(IpoptOverheads, MumpsSaveSizesAreNotComputed) {
   bound(nullptr, &file, &structure);
   EXPECT_EQ(file, 0);
   EXPECT_EQ(structure, 0);
+  dlclose(mumps);
+}
+
+// Ipopt's calls into MUMPS bind to pileplan's dmumps_c, which takes a lock around MUMPS's own
+// (MUMPS is not thread-safe); the solves above went through it.
+TEST(IpoptOverheads, IpoptsCallsIntoMumpsTakePileplansLock) {
+  void* mumps = dlopen("libdmumps_seq-5.5.so", RTLD_NOW | RTLD_NOLOAD);
+  if (!mumps) mumps = dlopen("libdmumps_seq.so", RTLD_NOW | RTLD_NOLOAD);
+  ASSERT_NE(mumps, nullptr) << "the test links MUMPS through Ipopt";
+  const void* own = dlsym(mumps, "dmumps_c");
+  const void* bound = dlsym(RTLD_DEFAULT, "dmumps_c");
+  ASSERT_NE(own, nullptr);
+  ASSERT_NE(bound, nullptr);
+  EXPECT_NE(own, bound);
+  const std::size_t before = pileplan::grounding::mumps_locked_calls();
+  {
+    pileplan::grounding::Fixture f;
+    pileplan::grounding::BimanualIkSolver s(f.model, f.config);
+    const Eigen::VectorXd x = s.rest_posture();
+    (void)s.solve(pileplan::grounding::IkTarget::position_only(Eigen::Vector3d(2.5, 0, 1)),
+                  pileplan::grounding::IkTarget::pose(s.right_pose(x)));
+  }
+  EXPECT_GT(pileplan::grounding::mumps_locked_calls(), before);
   dlclose(mumps);
 }

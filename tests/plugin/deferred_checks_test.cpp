@@ -19,11 +19,23 @@ namespace {
 
 const char* kDomain = test::kKitchenDomain;
 
-// Rejects the plain steps named in `unreachable`; counts what it is asked.
+// Rejects the plain steps named in `unreachable`; counts what it is asked, and what it is told
+// to prepare ("prepare" and the steps, before the asks that follow).
 class CountingPlugin : public GroundingPlugin {
  public:
   std::set<std::string> unreachable;  // "scoop pan g1"
   std::vector<std::string> asked;
+  std::vector<std::vector<std::string>> prepared;
+
+  void prepare(const std::vector<StepQuery>& plain,
+               const std::vector<SafeStepQuery>& safe) override {
+    std::vector<std::string> batch;
+    for (const auto& q : safe)
+      batch.push_back("safe " + q.action + " " + q.args[0] + " " + q.securing_hand);
+    for (const auto& q : plain) batch.push_back(q.action + " " + q.args[0] + " " + q.args[1]);
+    prepared.push_back(batch);
+    asked.push_back("prepare");
+  }
 
   std::vector<PluginObject> objects() const override {
     return {{"pan", "thing"}, {"lid", "thing"}, {"g1", "gripper"}, {"g2", "gripper"}};
@@ -63,6 +75,14 @@ Outcome run(CountingPlugin& plugin, const std::string& goal, const CandidatePlan
   return out;
 }
 
+// The asks alone, without the prepare markers.
+std::vector<std::string> asks(const CountingPlugin& p) {
+  std::vector<std::string> out;
+  for (const auto& a : p.asked)
+    if (a != "prepare") out.push_back(a);
+  return out;
+}
+
 std::vector<std::string> steps(const Outcome& x) {
   return plan_steps(x.d.task.task, x.r.plan);
 }
@@ -74,7 +94,7 @@ TEST(DeferredChecks, OnlyThePlansStepsAreCheckedAndAnInfeasibleOneIsLeftOut) {
   ASSERT_EQ(x.r.status, PlanStatus::kSolved);
   EXPECT_EQ(steps(x), std::vector<std::string>{"(scoop pan g2)"});
   // The first plan took g1; that step was checked, left out, and the next plan took g2.
-  EXPECT_EQ(plugin.asked, (std::vector<std::string>{"scoop pan g1", "scoop pan g2"}));
+  EXPECT_EQ(asks(plugin), (std::vector<std::string>{"scoop pan g1", "scoop pan g2"}));
   EXPECT_EQ(x.d.searches, 3);  // g1, g2, and the plan of checked steps only
   EXPECT_EQ(x.d.checked, 2u);
   EXPECT_GT(x.d.unchecked, 0u);  // the lid's steps and their safe variants
@@ -95,7 +115,7 @@ TEST(DeferredChecks, ASafeVariantInThePlanIsCheckedWithItsPlainStep) {
   const std::set<std::string> asked(plugin.asked.begin(), plugin.asked.end());
   EXPECT_TRUE(asked.count("safe scoop lid " + v->securing_hand));
   EXPECT_TRUE(asked.count("scoop lid " + v->acting_hand));
-  EXPECT_EQ(plugin.asked.size(), 2u);
+  EXPECT_EQ(asks(plugin).size(), 2u);
 }
 
 TEST(DeferredChecks, NoPlanChecksEveryStepForTheReasons) {
@@ -119,7 +139,7 @@ TEST(DeferredChecks, ACandidatePlanThatHoldsIsKeptWithoutASearch) {
   };
   const Outcome x = run(plugin, "(gone pan)", candidate);
   EXPECT_EQ(x.d.searches, 0);
-  EXPECT_EQ(plugin.asked, std::vector<std::string>{"scoop pan g2"});
+  EXPECT_EQ(asks(plugin), std::vector<std::string>{"scoop pan g2"});
   EXPECT_EQ(steps(x), std::vector<std::string>{"(scoop pan g2)"});
   // A candidate that fails its check gives way to the searches.
   CountingPlugin blocked;
@@ -127,6 +147,47 @@ TEST(DeferredChecks, ACandidatePlanThatHoldsIsKeptWithoutASearch) {
   const Outcome y = run(blocked, "(gone pan)", candidate);
   EXPECT_EQ(steps(y), std::vector<std::string>{"(scoop pan g1)"});
   EXPECT_GE(y.d.searches, 1);
+}
+
+// The unchecked steps of a plan are prepared together (a plugin may check them in parallel),
+// each once, before they are asked one by one: the safe variant with its plain step.
+TEST(DeferredChecks, APlansUncheckedStepsArePreparedTogetherBeforeTheAsks) {
+  CountingPlugin plugin;
+  const Outcome x = run(plugin, "(gone lid)");
+  ASSERT_EQ(x.r.status, PlanStatus::kSolved);
+  const SafeVariant* v = x.d.task.expansion.find(x.r.plan.at(0));
+  ASSERT_NE(v, nullptr);
+  ASSERT_EQ(plugin.prepared.size(), 1u);
+  EXPECT_EQ(plugin.prepared[0], (std::vector<std::string>{"safe scoop lid " + v->securing_hand,
+                                                          "scoop lid " + v->acting_hand}));
+  ASSERT_FALSE(plugin.asked.empty());
+  EXPECT_EQ(plugin.asked[0], "prepare");
+  EXPECT_EQ(std::vector<std::string>(plugin.asked.begin() + 1, plugin.asked.end()), asks(plugin));
+  // No plan: every step asked about and not checked is prepared at once, none twice.
+  CountingPlugin none;
+  none.unreachable = {"scoop pan g1", "scoop pan g2"};
+  const Outcome y = run(none, "(gone pan)");
+  EXPECT_EQ(y.r.status, PlanStatus::kUnsolvable);
+  std::multiset<std::string> prepared;
+  for (const auto& b : none.prepared) prepared.insert(b.begin(), b.end());
+  const std::vector<std::string> asked = asks(none);
+  EXPECT_EQ(prepared, std::multiset<std::string>(asked.begin(), asked.end()));
+  EXPECT_EQ(std::set<std::string>(asked.begin(), asked.end()).size(), asked.size());
+}
+
+// A cache in front of the plugin passes on only what it cannot answer.
+TEST(DeferredChecks, ACachingPluginPreparesOnlyWhatItHasNotAnswered) {
+  CountingPlugin plugin;
+  CachingPlugin cache(plugin);
+  const StepQuery a{"scoop", {"pan", "g1"}, "g1"}, b{"scoop", {"lid", "g1"}, "g1"};
+  cache.check_step(a);
+  cache.prepare({a, b}, {});
+  ASSERT_EQ(plugin.prepared.size(), 1u);
+  EXPECT_EQ(plugin.prepared[0], std::vector<std::string>{"scoop lid g1"});
+  cache.prepare({a, b}, {});
+  cache.check_step(b);
+  cache.prepare({a, b}, {});
+  EXPECT_EQ(plugin.prepared.size(), 2u);  // b not yet asked, so passed on again; then nothing
 }
 
 }  // namespace

@@ -96,6 +96,8 @@ class PilePlugin : public planner::GroundingPlugin {
 
   // IK problems solved (each once, whichever thread solved it).
   std::size_t ik_solves() const;
+  // Steps prepare() shared among several threads (the first it checks alone: see prepare).
+  std::size_t parallel_checks() const { return parallel_checks_; }
 
  private:
   // One IK solver pair per thread: solvers are not thread-safe.
@@ -170,6 +172,7 @@ class PilePlugin : public planner::GroundingPlugin {
   };
   std::map<planner::StepQuery, Prepared> prepared_plain_;
   std::map<planner::SafeStepQuery, Prepared> prepared_safe_;
+  std::size_t parallel_checks_ = 0;
 };
 
 }  // namespace pileplan::grounding
