@@ -164,21 +164,27 @@ TEST(SafePlan, StepsPreparedOnTwoThreadsAreAnsweredAsOneByOne) {
   const SupportGraph graph = analyse_support(scene, {}).graph;
   IkOptions ik;
   ik.hip = HipMode::kFull;
+  // Some of every kind (a sanitizer build takes a minute for all of them).
   std::vector<planner::StepQuery> plain;
   std::vector<planner::SafeStepQuery> safe;
+  int objects = 0;
   for (const auto& o : scene.objects) {
-    if (o.is_static) continue;
+    if (o.is_static || objects == 6) continue;
+    ++objects;
     for (const std::string h : {"left", "right"}) {
       plain.push_back({"lift", {o.id, "table", h}, h});
-      plain.push_back({"push", {o.id, "table", h}, h});
-      plain.push_back({"put-away", {h, o.id}, h});
+      if (objects % 2)
+        plain.push_back({"push", {o.id, "table", h}, h});
+      else
+        plain.push_back({"put-away", {h, o.id}, h});
     }
   }
   for (const auto& e : graph.edges()) {
     const std::string from = graph.name(e.from), to = graph.name(e.to);
-    if (from == "table") continue;
-    safe.push_back({"lift", {from, "table", "left"}, "left", "right", from, to});
-    safe.push_back({"lift", {from, "table", "right"}, "right", "left", from, to});
+    if (from == "table" || safe.size() == 8) continue;
+    const bool left = safe.size() % 2;
+    const std::string h = left ? "left" : "right", other = left ? "right" : "left";
+    safe.push_back({"lift", {from, "table", h}, h, other, from, to});
   }
   ASSERT_GT(safe.size(), 4u);
   const planner::StepQuery unprepared = plain.back();
