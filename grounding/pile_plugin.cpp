@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cctype>
 #include <cmath>
+#include <condition_variable>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -36,21 +37,37 @@ nlohmann::ordered_json vec(const Eigen::Vector3d& v) {
 nlohmann::ordered_json pose_json(const HandTarget& t) {
   return {{"position", vec(t.position)}, {"approach", vec(t.approach)}};
 }
-// The caches of IK answers, shared by prepare()'s threads: looked up and added to under the
-// lock; an entry, once added, is never changed (std::map keeps references to it valid).
-template <class Map>
-const typename Map::mapped_type* cached(std::mutex& m, const Map& map,
-                                        const typename Map::key_type& key) {
-  const std::lock_guard<std::mutex> lock(m);
-  const auto it = map.find(key);
-  return it == map.end() ? nullptr : &it->second;
-}
-// Two threads may have solved the same problem (with the same answer): the first one stays.
-template <class Map>
-const typename Map::mapped_type& add(std::mutex& m, Map& map, const typename Map::key_type& key,
-                                     typename Map::mapped_type value) {
-  const std::lock_guard<std::mutex> lock(m);
-  return map.emplace(key, std::move(value)).first->second;
+// The caches of IK answers, shared by prepare()'s threads: an answer is solved once, by the
+// first thread that needs it (the others wait for it: steps share problems, a lift's from
+// every supporter the same reach), and never changed once added (std::map keeps references to
+// it valid). A carry may wait for a reach, nothing waits for a carry, and a reach or a safe
+// step's problem waits for nothing: no two threads wait for each other.
+template <class Map, class Solve>
+const typename Map::mapped_type& solve_once(std::mutex& m, std::condition_variable& solved,
+                                            Map& map, std::set<typename Map::key_type>& busy,
+                                            const typename Map::key_type& key, Solve solve) {
+  std::unique_lock<std::mutex> lock(m);
+  for (;;) {
+    if (const auto it = map.find(key); it != map.end()) return it->second;
+    if (!busy.count(key)) break;
+    solved.wait(lock);
+  }
+  busy.insert(key);
+  lock.unlock();
+  std::optional<typename Map::mapped_type> value;
+  try {
+    value.emplace(solve());
+  } catch (...) {
+    lock.lock();
+    busy.erase(key);
+    solved.notify_all();
+    throw;
+  }
+  lock.lock();
+  busy.erase(key);
+  const auto& out = map.emplace(key, std::move(*value)).first->second;
+  solved.notify_all();
+  return out;
 }
 }  // namespace
 
@@ -325,70 +342,73 @@ std::vector<IkResult> PilePlugin::solve_around(
 const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach approach, Hand acting,
                                              Arms& arms) {
   const auto key = std::make_tuple(target.id, static_cast<int>(approach), static_cast<int>(acting));
-  if (const Reached* known = cached(cache_mutex_, step_cache_, key)) return *known;
-  Reached s;
-  s.target_pose = target_pose(target, approach, base_, options_.manipulation);
-  s.pre_pose = pre_pose(s.target_pose, options_.manipulation);
-  const IkTarget idle = idle_hand(acting);
-  std::vector<std::pair<IkTarget, IkTarget>> targets;
-  for (const HandTarget* pose : {&s.pre_pose, &s.target_pose}) {
-    const IkTarget a = to_ik_target(*pose, base_);
-    targets.push_back(acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a});
-  }
-  const auto results =
-      solve_around(targets, obstacles(&target, acting, nullptr), {target.id}, s.blockers, arms);
-  s.pre = results[0];
-  // A failed pre-pose leaves the target pose unsolved: report the pre-pose's result for both.
-  s.at = results.size() > 1 ? results[1] : results[0];
-  return add(cache_mutex_, step_cache_, key, std::move(s));
+  return solve_once(cache_mutex_, cache_solved_, step_cache_, step_busy_, key, [&] {
+    Reached s;
+    s.target_pose = target_pose(target, approach, base_, options_.manipulation);
+    s.pre_pose = pre_pose(s.target_pose, options_.manipulation);
+    const IkTarget idle = idle_hand(acting);
+    std::vector<std::pair<IkTarget, IkTarget>> targets;
+    for (const HandTarget* pose : {&s.pre_pose, &s.target_pose}) {
+      const IkTarget a = to_ik_target(*pose, base_);
+      targets.push_back(acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a});
+    }
+    const auto results =
+        solve_around(targets, obstacles(&target, acting, nullptr), {target.id}, s.blockers, arms);
+    s.pre = results[0];
+    // A failed pre-pose leaves the target pose unsolved: report the pre-pose's result for both.
+    s.at = results.size() > 1 ? results[1] : results[0];
+    return s;
+  });
 }
 
 const PilePlugin::Carried& PilePlugin::carry(const Object& target, Hand acting, Arms& arms) {
   const auto key = std::make_tuple(target.id, static_cast<int>(acting));
-  if (const Carried* known = cached(cache_mutex_, carry_cache_, key)) return *known;
-  // Up from where a lift takes the object (a hand that caught it while securing takes it
-  // from above too before it carries it off): carry_height up, clear of the pile; if the arm
-  // cannot get there, only as far as it must to clear what stays around the object.
-  const std::vector<ClearanceObstacle> staying = obstacles(&target, acting, nullptr);
-  const HandTarget above = target_pose(target, Approach::kFromAbove, base_, options_.manipulation);
-  const HandTarget lift_pre = pre_pose(above, options_.manipulation);
-  auto solve_at = [&](const HandTarget& pose) {
-    Carried c;
-    c.pose = pose;
-    if ((lift_pre.position - pose.position).norm() < 1e-9 &&
-        (lift_pre.approach - pose.approach).norm() < 1e-9) {
-      // The lift's pre-pose among the same obstacles: the lift's answer (its objects in the
-      // way go before the lift anyway).
-      const Reached& lift = reach(target, Approach::kFromAbove, acting, arms);
-      c.ik = lift.pre;
-      c.blockers = lift.blockers;
+  return solve_once(cache_mutex_, cache_solved_, carry_cache_, carry_busy_, key, [&] {
+    // Up from where a lift takes the object (a hand that caught it while securing takes it
+    // from above too before it carries it off): carry_height up, clear of the pile; if the arm
+    // cannot get there, only as far as it must to clear what stays around the object.
+    const std::vector<ClearanceObstacle> staying = obstacles(&target, acting, nullptr);
+    const HandTarget above =
+        target_pose(target, Approach::kFromAbove, base_, options_.manipulation);
+    const HandTarget lift_pre = pre_pose(above, options_.manipulation);
+    auto solve_at = [&](const HandTarget& pose) {
+      Carried c;
+      c.pose = pose;
+      if ((lift_pre.position - pose.position).norm() < 1e-9 &&
+          (lift_pre.approach - pose.approach).norm() < 1e-9) {
+        // The lift's pre-pose among the same obstacles: the lift's answer (its objects in the
+        // way go before the lift anyway).
+        const Reached& lift = reach(target, Approach::kFromAbove, acting, arms);
+        c.ik = lift.pre;
+        c.blockers = lift.blockers;
+        return c;
+      }
+      const IkTarget a = to_ik_target(pose, base_), idle = idle_hand(acting);
+      c.solves = 1;
+      // The object rides in the hand: it is no obstacle (nor is what it held up, gone before).
+      c.ik = solve_around({acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a}},
+                          staying, {target.id}, c.blockers, arms)
+                 .front();
       return c;
+    };
+    HandTarget high = above;
+    high.position.z() += options_.manipulation.carry_height;
+    Carried c = solve_at(high);
+    if (!c.ik.feasible) {
+      std::set<std::string> staying_ids;
+      for (const auto& o : staying) staying_ids.insert(o.object.id);
+      std::vector<Object> around;
+      for (const auto& o : scene_.objects)
+        if (&o != &target && staying_ids.count(o.id)) around.push_back(o);
+      const HandTarget low = carry_pose(target, around, base_, options_.manipulation);
+      if ((low.position - high.position).norm() > 1e-9) {
+        const int before = c.solves;
+        c = solve_at(low);
+        c.solves += before;
+      }
     }
-    const IkTarget a = to_ik_target(pose, base_), idle = idle_hand(acting);
-    c.solves = 1;
-    // The object rides in the hand: it is no obstacle (nor is what it held up, gone before).
-    c.ik = solve_around({acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a}}, staying,
-                        {target.id}, c.blockers, arms)
-               .front();
     return c;
-  };
-  HandTarget high = above;
-  high.position.z() += options_.manipulation.carry_height;
-  Carried c = solve_at(high);
-  if (!c.ik.feasible) {
-    std::set<std::string> staying_ids;
-    for (const auto& o : staying) staying_ids.insert(o.object.id);
-    std::vector<Object> around;
-    for (const auto& o : scene_.objects)
-      if (&o != &target && staying_ids.count(o.id)) around.push_back(o);
-    const HandTarget low = carry_pose(target, around, base_, options_.manipulation);
-    if ((low.position - high.position).norm() > 1e-9) {
-      const int before = c.solves;
-      c = solve_at(low);
-      c.solves += before;
-    }
-  }
-  return add(cache_mutex_, carry_cache_, key, std::move(c));
+  });
 }
 
 IkTarget PilePlugin::idle_hand(Hand acting) const {
@@ -474,17 +494,18 @@ const PilePlugin::Solved& PilePlugin::solve(const Object& target, const Object& 
                                             Approach approach, Hand acting, Arms& arms) {
   const auto key =
       std::make_tuple(target.id, secured.id, static_cast<int>(approach), static_cast<int>(acting));
-  if (const Solved* known = cached(cache_mutex_, ik_cache_, key)) return *known;
-  Solved s;
-  s.acting_pose =
-      pre_pose(target_pose(target, approach, base_, options_.manipulation), options_.manipulation);
-  s.securing_pose = secure_pose(secured, base_, options_.manipulation);
-  const IkTarget a = to_ik_target(s.acting_pose, base_), b = to_ik_target(s.securing_pose, base_);
-  s.ik =
-      solve_around({acting == Hand::kLeft ? std::pair{a, b} : std::pair{b, a}},
-                   obstacles(&target, acting, &secured), {target.id, secured.id}, s.blockers, arms)
-          .front();
-  return add(cache_mutex_, ik_cache_, key, std::move(s));
+  return solve_once(cache_mutex_, cache_solved_, ik_cache_, ik_busy_, key, [&] {
+    Solved s;
+    s.acting_pose = pre_pose(target_pose(target, approach, base_, options_.manipulation),
+                             options_.manipulation);
+    s.securing_pose = secure_pose(secured, base_, options_.manipulation);
+    const IkTarget a = to_ik_target(s.acting_pose, base_), b = to_ik_target(s.securing_pose, base_);
+    s.ik = solve_around({acting == Hand::kLeft ? std::pair{a, b} : std::pair{b, a}},
+                        obstacles(&target, acting, &secured), {target.id, secured.id}, s.blockers,
+                        arms)
+               .front();
+    return s;
+  });
 }
 
 planner::StepAnnotation PilePlugin::answer_safe_step(const planner::SafeStepQuery& q, Arms& arms) {
@@ -587,23 +608,50 @@ void PilePlugin::prepare(const std::vector<planner::StepQuery>& plain,
       out[i].error = std::current_exception();
     }
   };
+  // Steps that share their IK problems go to one thread together: a lift of X from each of its
+  // supporters (one reach), a safe step's variants by the other arguments (one solve).
+  auto shares = [&](std::size_t i) {
+    if (i < safe.size()) {
+      const auto& q = safe[i];
+      return "safe|" + q.action + "|" + q.supporter + "|" + q.secured + "|" + q.acting_hand + "|" +
+             q.securing_hand;
+    }
+    const auto& q = plain[i - safe.size()];
+    std::string moved = q.args.empty() ? "" : q.args[0];
+    if (options_.carry_actions.count(q.action))
+      for (const auto& a : q.args)
+        if (const Object* o = object(a); o && !o->is_static) moved = a;
+    return "plain|" + q.action + "|" + moved + "|" + q.acting_hand;
+  };
+  std::vector<std::vector<std::size_t>> groups;
+  std::map<std::string, std::size_t> group_of;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [it, added] = group_of.emplace(shares(i), groups.size());
+    if (added) groups.emplace_back();
+    groups[it->second].push_back(i);
+  }
+  auto work_group = [&](std::size_t g, Arms& arms) {
+    for (std::size_t i : groups[g]) work(i, arms);
+  };
   // MUMPS is not thread-safe: the threads share the work only once Ipopt's calls into it are
   // seen to take pileplan's lock (mumps_lock.cpp), i.e. after the first step that solved.
   std::size_t next = 0;
-  while (next < n && (arms_.size() < 2 || mumps_locked_calls() == 0)) work(next++, arms_.front());
-  if (next < n) {
+  while (next < groups.size() && (arms_.size() < 2 || mumps_locked_calls() == 0))
+    work_group(next++, arms_.front());
+  if (next < groups.size()) {
     std::atomic<std::size_t> shared{next};
     auto run = [&](Arms& arms) {
-      for (std::size_t i; (i = shared.fetch_add(1)) < n;) work(i, arms);
+      for (std::size_t g; (g = shared.fetch_add(1)) < groups.size();) work_group(g, arms);
     };
     std::vector<std::thread> helpers;
     try {
-      for (std::size_t k = 1; k < arms_.size() && k < n - next; ++k)
+      for (std::size_t k = 1; k < arms_.size() && k < groups.size() - next; ++k)
         helpers.emplace_back(run, std::ref(arms_[k]));
     } catch (const std::system_error&) {
       // No more threads to be had: fewer check the steps, with the same answers.
     }
-    if (!helpers.empty()) parallel_checks_ += n - next;
+    if (!helpers.empty())
+      for (std::size_t g = next; g < groups.size(); ++g) parallel_checks_ += groups[g].size();
     run(arms_.front());
     for (auto& t : helpers) t.join();
   }

@@ -172,7 +172,9 @@ TEST(SafePlan, StepsPreparedOnTwoThreadsAreAnsweredAsOneByOne) {
     if (o.is_static || objects == 6) continue;
     ++objects;
     for (const std::string h : {"left", "right"}) {
+      // Lifts from two supporters share one reach, solved once, on one thread.
       plain.push_back({"lift", {o.id, "table", h}, h});
+      plain.push_back({"lift", {o.id, "pedestal", h}, h});
       if (objects % 2)
         plain.push_back({"push", {o.id, "table", h}, h});
       else

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <condition_variable>
 #include <exception>
 #include <map>
 #include <memory>
@@ -160,11 +161,16 @@ class PilePlugin : public planner::GroundingPlugin {
   PilePluginOptions options_;
   std::vector<Arms> arms_;  // the first answers the asks, the others help prepare()
   const BimanualIkSolver& solver() const { return *arms_.front().solver; }
-  // Shared by the threads of prepare(): entries are added under the lock, never changed.
+  // Shared by the threads of prepare(): entries are added under the lock, never changed; the
+  // keys being solved are busy (the threads that need them wait).
   mutable std::mutex cache_mutex_;
+  std::condition_variable cache_solved_;
   std::map<std::tuple<std::string, std::string, int, int>, Solved> ik_cache_;
   std::map<std::tuple<std::string, int, int>, Reached> step_cache_;
   std::map<std::tuple<std::string, int>, Carried> carry_cache_;
+  std::set<std::tuple<std::string, std::string, int, int>> ik_busy_;
+  std::set<std::tuple<std::string, int, int>> step_busy_;
+  std::set<std::tuple<std::string, int>> carry_busy_;
   // prepare()'s answers (or what checking the step threw), for the asks that follow.
   struct Prepared {
     planner::StepAnnotation answer;
