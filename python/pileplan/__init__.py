@@ -182,7 +182,7 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
                memory_limit: Optional[int] = None,
                robot_pose: Union[Sequence[float], str, None] = None, hip: str = "full",
                collision: bool = True, min_clearance: float = 0.01,
-               pile_clearance: bool = True, check_reach: bool = True,
+               pile_clearance: bool = True, check_reach: bool = True, ik_threads: int = 0,
                **support: float) -> ScenePlan:
     """A plan for a pile scene with a robot, as ``pileplan plan --scene``.
 
@@ -197,7 +197,8 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
     scene's objects; pile_clearance=False: from the table only; check_reach=False: plain lifts
     and pushes not checked by IK; collision=False: the paper's check, IK for reach only and
     plain steps unchecked (the CLI's --min-clearance, --no-pile-clearance, --no-reach-check,
-    --no-collision). Steps are checked when a plan uses them (docs/safe-plans.md).
+    --no-collision). Steps are checked when a plan uses them (docs/safe-plans.md), a plan's
+    unchecked steps on ik_threads threads (0: one per core; the plan does not depend on it).
     memory_limit [MB]: by default half of the machine's memory (as the CLI), 0 for none.
     strategy: the support analysis, static equilibrium by default (as the CLI's plan --scene;
     support_graph's default is the paper's a10n). support: the keyword arguments of
@@ -219,7 +220,7 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
         time_limit, memory_limit,
         list(robot_pose) if robot_pose is not None and not place else None, hip,
         bool(collision), float(min_clearance), bool(pile_clearance), bool(check_reach), place,
-        **support)
+        int(ik_threads), **support)
 
 
 # --- perception -------------------------------------------------------------------------------

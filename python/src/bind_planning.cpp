@@ -155,6 +155,7 @@ struct SceneRequest {
   double min_clearance = 0.01;
   bool pile_clearance = true;
   bool check_reach = true;
+  int ik_threads = 0;  // 0: one per core
 };
 
 PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, const PyRobot& robot) {
@@ -185,6 +186,7 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
   // collision=False: the paper's check, none of the clearance and reach checks.
   so.plugin.pile_obstacles = q.collision && q.pile_clearance;
   so.plugin.check_plain_steps = q.collision && q.check_reach;
+  so.plugin.ik_threads = q.ik_threads;
   so.search = q.search;
   if (q.place_robot) {
     const grounding::RobotPlacement p =
@@ -375,7 +377,7 @@ void init_planning(py::module_& m) {
          const std::string& search, std::optional<double> time_limit,
          std::optional<std::size_t> memory_limit, std::optional<std::vector<double>> robot_pose,
          const std::string& hip, bool collision, double min_clearance, bool pile_clearance,
-         bool check_reach, bool place_robot, const py::kwargs& kw) {
+         bool check_reach, bool place_robot, int ik_threads, const py::kwargs& kw) {
         SceneRequest q;
         q.domain = domain;
         q.problem = problem;
@@ -398,6 +400,8 @@ void init_planning(py::module_& m) {
         q.min_clearance = min_clearance;
         q.pile_clearance = pile_clearance;
         q.check_reach = check_reach;
+        if (ik_threads < 0) argument_error("ik_threads", "expected 0 (one per core) or more");
+        q.ik_threads = ik_threads;
         grounding::hip_mode_from_string(hip);
         q.hip = hip;
         py::gil_scoped_release release;
@@ -408,7 +412,7 @@ void init_planning(py::module_& m) {
       py::arg("search"), py::arg("time_limit"), py::arg("memory_limit"),
       py::arg("robot_pose").none(true), py::arg("hip"), py::arg("collision"),
       py::arg("min_clearance"), py::arg("pile_clearance"), py::arg("check_reach"),
-      py::arg("place_robot"));
+      py::arg("place_robot"), py::arg("ik_threads"));
 }
 
 }  // namespace pileplan::python

@@ -91,6 +91,16 @@ def test_plan_scene_json_is_the_cli_output(cli, tmp_path):
     assert json.loads(p.to_json())["steps"][0]["action"] == p.steps[0].action
 
 
+def test_plan_scene_ik_threads_give_the_same_plan(robot):
+    one = pileplan.plan_scene(str(DOMAIN), str(FIG1), robot, clear=True, ik_threads=1)
+    two = pileplan.plan_scene(str(DOMAIN), str(FIG1), robot, clear=True, ik_threads=2)
+    assert one.solved and one.to_json() == two.to_json()
+    assert one.stats["ik_solves"] == two.stats["ik_solves"] > 0
+    with pytest.raises(pileplan.Error) as e:
+        pileplan.plan_scene(str(DOMAIN), str(FIG1), robot, clear=True, ik_threads=-1)
+    assert "ik_threads" in str(e.value)
+
+
 def test_plan_scene_names_what_can_never_be_lifted(robot):
     scene = {"objects": [
         {"id": "table", "shape": "box", "extents": [1.2, 0.8, 0.04], "position": [0.8, 0, 0.78],
