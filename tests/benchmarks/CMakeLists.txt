@@ -4,6 +4,12 @@ target_link_libraries(support_bench PRIVATE pileplan::grounding benchmark::bench
 target_compile_definitions(support_bench PRIVATE PILEPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pileplan_target_options(support_bench)
 
+# Clearing plans of a 15-object pile end to end (support analysis, IK checks, search).
+add_executable(scene_planning_bench scene_planning_bench.cpp)
+target_link_libraries(scene_planning_bench PRIVATE pileplan::grounding benchmark::benchmark)
+target_compile_definitions(scene_planning_bench PRIVATE PILEPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+pileplan_target_options(scene_planning_bench)
+
 # Bimanual IK against KDL's ChainIkSolverPos_NR_JL per arm (orocos_kdl is linked here only).
 find_package(orocos_kdl REQUIRED)
 add_executable(ik_benchmark ik_benchmark.cpp)
