@@ -50,3 +50,11 @@ message(STATUS "pileplan: MUMPS ${pileplan_mumps_version}; Ipopt overheads remov
   "${pileplan_overheads}")
 set_source_files_properties(ipopt_overheads.cpp TARGET_DIRECTORY pileplan_grounding
   PROPERTIES COMPILE_DEFINITIONS "${pileplan_overheads}")
+# Ipopt's calls into MUMPS behind one lock (mumps_lock.cpp), so that IK solvers can run on
+# several threads. Off: no dmumps_c of pileplan's (e.g. where MUMPS is linked statically), and
+# the IK checks stay on one thread.
+option(PILEPLAN_MUMPS_LOCK "Ipopt's calls into MUMPS take a process-wide lock (IK in parallel)" ON)
+if(PILEPLAN_MUMPS_LOCK)
+  set_source_files_properties(mumps_lock.cpp TARGET_DIRECTORY pileplan_grounding
+    PROPERTIES COMPILE_DEFINITIONS PILEPLAN_MUMPS_LOCK)
+endif()

@@ -4,10 +4,12 @@
 // through its PLT, as a wrapper that takes one process-wide lock around MUMPS's own: Ipopt's
 // iterations, the IK residuals and the clearance queries of several solvers then run in
 // parallel, their linear solves one at a time. docs/kinematics.md, "IK in parallel".
+#include <cstddef>
+
+#ifdef PILEPLAN_MUMPS_LOCK
 #include <dlfcn.h>
 
 #include <atomic>
-#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
@@ -53,4 +55,26 @@ std::size_t mumps_locked_calls() {
   return locked_calls().load(std::memory_order_relaxed);
 }
 
+bool mumps_lock_built() {
+  return true;
+}
+
 }  // namespace pileplan::grounding
+
+#else
+
+namespace pileplan::grounding {
+
+// Built with -DPILEPLAN_MUMPS_LOCK=OFF: no call takes a lock, and nothing runs Ipopt in
+// parallel.
+std::size_t mumps_locked_calls() {
+  return 0;
+}
+
+bool mumps_lock_built() {
+  return false;
+}
+
+}  // namespace pileplan::grounding
+
+#endif

@@ -197,7 +197,10 @@ TEST(SafePlan, StepsPreparedOnTwoThreadsAreAnsweredAsOneByOne) {
   PilePlugin sequential(scene, graph, robot, config, ik, Eigen::Isometry3d::Identity(), one);
   PilePlugin parallel(scene, graph, robot, config, ik, Eigen::Isometry3d::Identity(), two);
   parallel.prepare(plain, safe);
-  EXPECT_GT(parallel.parallel_checks(), plain.size() / 2);
+  if (mumps_lock_built())
+    EXPECT_GT(parallel.parallel_checks(), plain.size() / 2);
+  else
+    EXPECT_EQ(parallel.parallel_checks(), 0u);  // no lock, no threads
   auto same = [](const planner::StepAnnotation& a, const planner::StepAnnotation& b) {
     EXPECT_EQ(a.applicable, b.applicable);
     EXPECT_EQ(a.reason, b.reason);
@@ -222,7 +225,7 @@ TEST(SafePlan, StepsPreparedOnTwoThreadsAreAnsweredAsOneByOne) {
   same(sequential.check_step(unprepared), parallel.check_step(unprepared));
   EXPECT_EQ(parallel.ik_solves(), sequential.ik_solves());
   EXPECT_EQ(sequential.parallel_checks(), 0u);
-  EXPECT_GT(mumps_locked_calls(), 0u);  // Ipopt's calls into MUMPS took the lock
+  EXPECT_EQ(mumps_locked_calls() > 0, mumps_lock_built());  // Ipopt's calls took the lock
 }
 
 TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {

@@ -202,6 +202,7 @@ TEST(BimanualIk, SameInputSameOutput) {
 // on one thread, iteration for iteration; some targets are out of reach, so that whole runs of
 // restarts overlap.
 TEST(BimanualIk, SolversOnTwoThreadsAnswerAsOneThreadDoes) {
+  if (!mumps_lock_built()) GTEST_SKIP() << "built with -DPILEPLAN_MUMPS_LOCK=OFF";
   Fixture f;
   BimanualIkSolver one(f.model, f.config), a(f.model, f.config), b(f.model, f.config);
   std::mt19937 g(17);
@@ -423,6 +424,8 @@ TEST(IpoptOverheads, MumpsSaveSizesAreNotComputed) {
 // Ipopt's calls into MUMPS bind to pileplan's dmumps_c, which takes a lock around MUMPS's own
 // (MUMPS is not thread-safe); the solves above went through it.
 TEST(IpoptOverheads, IpoptsCallsIntoMumpsTakePileplansLock) {
+  if (!pileplan::grounding::mumps_lock_built())
+    GTEST_SKIP() << "built with -DPILEPLAN_MUMPS_LOCK=OFF";
   void* mumps = dlopen("libdmumps_seq-5.5.so", RTLD_NOW | RTLD_NOLOAD);
   if (!mumps) mumps = dlopen("libdmumps_seq.so", RTLD_NOW | RTLD_NOLOAD);
   ASSERT_NE(mumps, nullptr) << "the test links MUMPS through Ipopt";

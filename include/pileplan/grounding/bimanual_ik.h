@@ -142,6 +142,8 @@ bool mumps_save_sizes_skipped();
 // thread-safe). Once Ipopt has solved, 0 means its calls do not pass the lock (MUMPS linked
 // otherwise): then solvers must not run in parallel.
 std::size_t mumps_locked_calls();
+// Whether this build has the lock (CMake option PILEPLAN_MUMPS_LOCK, default on).
+bool mumps_lock_built();
 
 class BimanualIkSolver {
  public:
