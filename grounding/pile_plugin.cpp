@@ -152,6 +152,12 @@ const Object* PilePlugin::object(const std::string& name) const {
   return nullptr;
 }
 
+const Object* PilePlugin::carried_object(const planner::StepQuery& q) const {
+  for (const auto& arg : q.args)
+    if (const Object* o = object(arg); o && !o->is_static) return o;
+  return nullptr;
+}
+
 std::vector<planner::PluginObject> PilePlugin::objects() const {
   std::vector<planner::PluginObject> out;
   for (const auto& o : scene_.objects)
@@ -460,11 +466,8 @@ planner::StepAnnotation PilePlugin::answer_step(const planner::StepQuery& q, Arm
   if (!options_.check_plain_steps || !hand_known) return a;
   const Hand acting = q.acting_hand == options_.left_hand ? Hand::kLeft : Hand::kRight;
   if (options_.carry_actions.count(q.action)) {
-    // The object is the argument that names a movable scene object (put-away: ?h ?a).
-    for (const auto& arg : q.args)
-      if (const Object* o = object(arg); o && !o->is_static)
-        return options_.carried.count(o->id) ? a : check_carry(q, *o, acting, arms);
-    return a;
+    const Object* o = carried_object(q);
+    return !o || options_.carried.count(o->id) ? a : check_carry(q, *o, acting, arms);
   }
   const auto it = options_.approach_by_action.find(q.action);
   const Object* target = q.args.empty() ? nullptr : object(q.args[0]);
@@ -617,10 +620,8 @@ void PilePlugin::prepare(const std::vector<planner::StepQuery>& plain,
              q.securing_hand;
     }
     const auto& q = plain[i - safe.size()];
-    std::string moved = q.args.empty() ? "" : q.args[0];
-    if (options_.carry_actions.count(q.action))
-      for (const auto& a : q.args)
-        if (const Object* o = object(a); o && !o->is_static) moved = a;
+    const Object* carried = options_.carry_actions.count(q.action) ? carried_object(q) : nullptr;
+    const std::string moved = carried ? carried->id : q.args.empty() ? "" : q.args[0];
     return "plain|" + q.action + "|" + moved + "|" + q.acting_hand;
   };
   std::vector<std::vector<std::size_t>> groups;

@@ -47,13 +47,8 @@ class SceneCachingPlugin : public planner::GroundingPlugin {
   }
   void prepare(const std::vector<planner::StepQuery>& plain,
                const std::vector<planner::SafeStepQuery>& safe) override {
-    std::vector<planner::StepQuery> p;
-    std::vector<planner::SafeStepQuery> s;
-    for (const auto& q : plain)
-      if (!cache_.answers.count(key(q))) p.push_back(q);
-    for (const auto& q : safe)
-      if (!cache_.answers.count(key(q))) s.push_back(q);
-    if (!p.empty() || !s.empty()) inner_.prepare(p, s);
+    auto known = [&](const auto& q) { return cache_.answers.count(key(q)) > 0; };
+    planner::prepare_unknown(inner_, plain, safe, known, known);
   }
 
  private:

@@ -104,7 +104,7 @@ class PilePlugin : public planner::GroundingPlugin {
   // One IK solver pair per thread: solvers are not thread-safe.
   struct Arms {
     std::unique_ptr<BimanualIkSolver> solver;
-    std::unique_ptr<BimanualIkSolver> quick;  // solver's options with at most 4 restarts
+    std::unique_ptr<BimanualIkSolver> quick;  // solver's options with at most 3 restarts
   };
   planner::StepAnnotation answer_step(const planner::StepQuery& query, Arms& arms);
   planner::StepAnnotation answer_safe_step(const planner::SafeStepQuery& query, Arms& arms);
@@ -151,6 +151,9 @@ class PilePlugin : public planner::GroundingPlugin {
   std::vector<ClearanceObstacle> obstacles(const Object* acted_on, Hand acting,
                                            const Object* secured) const;
   const Object* object(const std::string& pddl_name) const;
+  // The object a carry action's step carries: the argument that names a movable scene object
+  // (put-away: ?h ?a); null when none does.
+  const Object* carried_object(const planner::StepQuery& query) const;
   // Throws pileplan::Error when the robot in its rest posture overlaps a static object.
   void check_robot_placement();
   std::string pddl_name(const Object& o) const;

@@ -102,6 +102,21 @@ class GroundingPlugin {
                        const std::vector<SafeStepQuery>& /*safe*/) {}
 };
 
+// A prepare() passed on by a plugin in front of `inner` (a cache): only the steps it cannot
+// answer itself (`known` false), and nothing when it can answer all.
+template <class KnownPlain, class KnownSafe>
+void prepare_unknown(GroundingPlugin& inner, const std::vector<StepQuery>& plain,
+                     const std::vector<SafeStepQuery>& safe, KnownPlain known_plain,
+                     KnownSafe known_safe) {
+  std::vector<StepQuery> p;
+  std::vector<SafeStepQuery> s;
+  for (const auto& q : plain)
+    if (!known_plain(q)) p.push_back(q);
+  for (const auto& q : safe)
+    if (!known_safe(q)) s.push_back(q);
+  if (!p.empty() || !s.empty()) inner.prepare(p, s);
+}
+
 // Remembers every answer, so that no query (and no IK problem) is solved twice.
 class CachingPlugin : public GroundingPlugin {
  public:
@@ -126,13 +141,9 @@ class CachingPlugin : public GroundingPlugin {
   }
   void prepare(const std::vector<StepQuery>& plain,
                const std::vector<SafeStepQuery>& safe) override {
-    std::vector<StepQuery> p;
-    std::vector<SafeStepQuery> s;
-    for (const auto& q : plain)
-      if (!step_cache_.count(q)) p.push_back(q);
-    for (const auto& q : safe)
-      if (!cache_.count(q)) s.push_back(q);
-    if (!p.empty() || !s.empty()) inner_.prepare(p, s);
+    prepare_unknown(
+        inner_, plain, safe, [&](const StepQuery& q) { return step_cache_.count(q) > 0; },
+        [&](const SafeStepQuery& q) { return cache_.count(q) > 0; });
   }
   std::size_t hits() const { return hits_; }
   std::size_t misses() const { return cache_.size(); }
