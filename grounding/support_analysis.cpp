@@ -106,7 +106,6 @@ SupportResult analyse_support(const Scene& scene, const SupportParams& params) {
   SupportResult result{SupportGraph(ids(scene)), {}, {}, {}, {}};
   if (params.strategy == SupportStrategy::kEquilibrium) {
     EquilibriumSupportParams ep = params.equilibrium;
-    ep.patches.margin = params.contact_margin;
     ep.patches.broad_phase = params.use_broad_phase;
     EquilibriumSupport eq = equilibrium_support(scene, ep);
     result.graph = std::move(eq.graph);

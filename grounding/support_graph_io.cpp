@@ -29,6 +29,8 @@ std::string support_graph_to_json(const SupportGraph& g, const SupportParams* pa
                          {"contact_margin", params->contact_margin},
                          {"min_support_ratio", params->min_support_ratio},
                          {"polygon_sides", params->polygon_sides}};
+    if (params->strategy == SupportStrategy::kEquilibrium)
+      doc["parameters"]["eq_margin"] = params->equilibrium.patches.margin;
   }
   auto edge_json = [&](const SupportEdge& e) {
     nlohmann::ordered_json j = {

@@ -58,7 +58,8 @@ void add_support_options(CLI::App* sub, grounding::SupportParams& p, bool with_s
                   "is unknown [deg] (a10n, a10s)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 90.0));
-  sub->add_option("--margin", p.contact_margin, "contact margin δc: shapes are inflated by it [m]")
+  sub->add_option("--margin", p.contact_margin,
+                  "contact margin δc: shapes are inflated by it [m] (a0, a10n, a10s)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--min-support-ratio", p.min_support_ratio,
@@ -70,6 +71,10 @@ void add_support_options(CLI::App* sub, grounding::SupportParams& p, bool with_s
       ->capture_default_str()
       ->check(CLI::Range(3, 1024));
   auto& eq = p.equilibrium;
+  sub->add_option("--eq-margin", eq.patches.margin,
+                  "eq: shapes this close touch and carry force between them [m]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--friction-low", eq.friction_low,
                   "eq: the lowest friction coefficient the pile may have")
       ->capture_default_str()
@@ -78,6 +83,11 @@ void add_support_options(CLI::App* sub, grounding::SupportParams& p, bool with_s
                   "eq: the highest; an edge found at one and not the other is uncertain")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--rest-friction-steps", eq.rest_friction_steps,
+                  "eq: where something cannot rest at --friction-low, test again at the lowest "
+                  "of this many steps up to --friction-high at which it can (0: not)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100));
   sub->add_option("--mass-perturbation", eq.mass_perturbation,
                   "eq: masses also scaled by 1 ± this, heavier at the top or at the bottom "
                   "(0: nominal masses only)")

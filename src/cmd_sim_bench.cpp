@@ -35,8 +35,10 @@ struct BenchOptions {
   int jobs = 0;  // 0: one per core
   std::string format = "text", domain = "domains/pile.pddl";
   RobotOptions robot;
-  double time_limit = 60;         // seconds per run
-  double search_time_limit = 10;  // seconds per search: an unsolvable pile is proved so slowly
+  double time_limit = 60;            // seconds per run
+  double search_time_limit = 10;     // seconds per search: an unsolvable pile is proved so slowly
+  grounding::SupportParams support;  // every strategy's other parameters (margin, eq's cases)
+  bool explain_falls = false;
 };
 
 struct Strategy {
@@ -46,8 +48,8 @@ struct Strategy {
 
 // "a0", "a10n", "a10s", each optionally with "+ud" (uncertainty detection; off without it), and
 // "eq" (static equilibrium).
-Strategy parse_strategy(const std::string& s) {
-  Strategy st{s, {}};
+Strategy parse_strategy(const std::string& s, const grounding::SupportParams& rest) {
+  Strategy st{s, rest};
   std::string base = s;
   st.support.uncertainty_detection = false;
   if (const auto plus = s.find('+'); plus != std::string::npos) {
@@ -101,6 +103,7 @@ int pile_objects(std::uint64_t seed, std::pair<int, int> range) {
 struct Totals {
   int piles = 0, cleared = 0, lifts = 0, safe_steps = 0, replans = 0, falls = 0;
   double seconds = 0;
+  std::map<std::string, int> explained;  // "truth graph" -> falls (--explain-falls)
 };
 
 void progress(int done, int n) {
@@ -115,20 +118,38 @@ void progress(int done, int n) {
   }
 }
 
+// The falls per (removal truth, planning graph), most first (ties in name order).
+std::vector<std::pair<std::string, int>> explained(const Totals& t) {
+  std::vector<std::pair<std::string, int>> v(t.explained.begin(), t.explained.end());
+  std::stable_sort(v.begin(), v.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  return v;
+}
+
 std::string table(const std::vector<Strategy>& strategies, const std::vector<Totals>& t,
-                  const std::string& format) {
+                  const std::string& format, bool explain) {
   std::ostringstream out;
   if (format == "json") {
     nlohmann::ordered_json j;
     j["strategies"] = nlohmann::ordered_json::object();
-    for (std::size_t k = 0; k < strategies.size(); ++k)
-      j["strategies"][strategies[k].name] = {{"piles", t[k].piles},
-                                             {"cleared", t[k].cleared},
-                                             {"lifts", t[k].lifts},
-                                             {"safe_steps", t[k].safe_steps},
-                                             {"replans", t[k].replans},
-                                             {"unintended_falls", t[k].falls},
-                                             {"seconds", std::round(t[k].seconds * 100) / 100}};
+    for (std::size_t k = 0; k < strategies.size(); ++k) {
+      auto& s = j["strategies"][strategies[k].name];
+      s = {{"piles", t[k].piles},
+           {"cleared", t[k].cleared},
+           {"lifts", t[k].lifts},
+           {"safe_steps", t[k].safe_steps},
+           {"replans", t[k].replans},
+           {"unintended_falls", t[k].falls},
+           {"seconds", std::round(t[k].seconds * 100) / 100}};
+      if (explain) {
+        s["falls_explained"] = nlohmann::ordered_json::array();
+        for (const auto& [key, n] : explained(t[k])) {
+          const auto space = key.find(' ');
+          s["falls_explained"].push_back(
+              {{"truth", key.substr(0, space)}, {"graph", key.substr(space + 1)}, {"falls", n}});
+        }
+      }
+    }
     return j.dump(2) + "\n";
   }
   const std::vector<std::string> head{
@@ -146,6 +167,22 @@ std::string table(const std::vector<Strategy>& strategies, const std::vector<Tot
                     std::to_string(t[k].replans), std::to_string(t[k].falls), per100.str(),
                     secs.str()});
   }
+  std::ostringstream why_out;
+  if (explain) {
+    // Why each unintended fall happened: the removal truth of the scene before the step, and
+    // what the planning graph said of acting object -> fallen one.
+    why_out << "\nunintended falls by removal truth / planning graph:\n";
+    for (std::size_t k = 0; k < strategies.size(); ++k) {
+      why_out << strategies[k].name << ":";
+      for (const auto& [key, n] : explained(t[k])) {
+        std::string cell = key;
+        cell[cell.find(' ')] = '/';
+        why_out << " " << cell << " " << n;
+      }
+      why_out << "\n";
+    }
+  }
+  const std::string why = why_out.str();
   if (format == "markdown") {
     auto line = [&](const std::vector<std::string>& cells) {
       out << "|";
@@ -157,7 +194,7 @@ std::string table(const std::vector<Strategy>& strategies, const std::vector<Tot
     for (std::size_t c = 0; c < head.size(); ++c) out << (c ? "---:|" : "---|");
     out << "\n";
     for (const auto& r : rows) line(r);
-    return out.str();
+    return out.str() + why;
   }
   std::vector<std::size_t> w(head.size());
   for (std::size_t c = 0; c < head.size(); ++c) {
@@ -172,7 +209,7 @@ std::string table(const std::vector<Strategy>& strategies, const std::vector<Tot
   };
   line(head);
   for (const auto& r : rows) line(r);
-  return out.str();
+  return out.str() + why;
 }
 
 int run_bench(const BenchOptions& o) {
@@ -180,7 +217,7 @@ int run_bench(const BenchOptions& o) {
   for (const auto& s : o.strategies.empty()
                            ? std::vector<std::string>{"a0", "a10n", "a10n+ud", "a10s+ud"}
                            : o.strategies)
-    strategies.push_back(parse_strategy(s));
+    strategies.push_back(parse_strategy(s, o.support));
   const auto range = parse_objects(o.objects);
   // Read once in the parent, so that bad input fails before any work; the children inherit.
   const planner::Domain domain = planner::load_domain(o.domain);
@@ -208,12 +245,16 @@ int run_bench(const BenchOptions& o) {
       lo.planning.clear = true;
       lo.time_limit_seconds = o.time_limit;
       lo.search.time_limit_seconds = o.search_time_limit;
+      lo.explain_falls = o.explain_falls;
       const auto t0 = Clock::now();
       const auto r = grounding::run_closed_loop(domain, pile.scene, robot.model, robot.config, lo);
       const double s = std::chrono::duration<double>(Clock::now() - t0).count();
       std::ostringstream line;
       line << k << " " << r.cleared << " " << r.lifts << " " << r.safe_steps << " " << r.replans
            << " " << r.unintended_falls << " " << s << " " << to_string(r.outcome) << "\n";
+      for (const auto& ls : r.steps)
+        for (const auto& e : ls.falls_explained)
+          line << "E " << k << " " << to_string(e.truth) << " " << to_string(e.graph) << "\n";
       emit(line.str());
     }
   };
@@ -225,12 +266,21 @@ int run_bench(const BenchOptions& o) {
     const JobResult& jr = results[static_cast<std::size_t>(i)];
     const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
     std::vector<bool> seen(strategies.size(), false);
-    std::istringstream in(jr.output);
-    std::size_t k;
-    int cleared, lifts, safe, replans, falls;
-    double secs;
-    std::string outcome;
-    while (in >> k >> cleared >> lifts >> safe >> replans >> falls >> secs >> outcome) {
+    std::istringstream lines(jr.output);
+    std::string text;
+    while (std::getline(lines, text)) {
+      std::istringstream in(text);
+      std::size_t k;
+      int cleared, lifts, safe, replans, falls;
+      double secs;
+      std::string outcome;
+      if (text.rfind("E ", 0) == 0) {
+        std::string e, truth, graph;
+        if (in >> e >> k >> truth >> graph && k < strategies.size())
+          ++totals[k].explained[truth + " " + graph];
+        continue;
+      }
+      if (!(in >> k >> cleared >> lifts >> safe >> replans >> falls >> secs >> outcome)) break;
       if (k >= strategies.size()) break;
       Totals& t = totals[k];
       ++t.piles;
@@ -261,7 +311,7 @@ int run_bench(const BenchOptions& o) {
                 << "\n";
     }
   }
-  std::cout << table(strategies, totals, o.format) << std::flush;
+  std::cout << table(strategies, totals, o.format, o.explain_falls) << std::flush;
   std::cerr << "pileplan sim bench: " << o.piles << " piles in "
             << std::chrono::duration<double>(Clock::now() - start).count() << " s on " << jobs
             << " workers\n";
@@ -293,6 +343,10 @@ void register_sim_bench(CLI::App& sim, CommandTable& table) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub->add_option("--domain", o->domain, "PDDL domain file")->capture_default_str();
+  add_support_options(sub, o->support, false);  // the strategies come from --strategy
+  sub->add_flag("--explain-falls", o->explain_falls,
+                "count the unintended falls by what the removal truth of the scene before the "
+                "step and the planning graph said (as sim run --explain-falls)");
   add_robot_options(sub, o->robot, true, nullptr, false);  // generated piles: robot frame
   sub->get_option("--robot")->capture_default_str();
   sub->add_option("--format", o->format, "table format")

@@ -25,6 +25,7 @@ struct SimRunOptions {
   grounding::SupportParams support;
   int max_replans = grounding::ClosedLoopOptions::kDefaultMaxReplans;
   int max_steps = 0;
+  bool explain_falls = false;
   double time_limit = 0;         // seconds; 0: none
   double search_time_limit = 0;  // seconds per search; 0: none
   std::string search = planner::SearchOptions{}.search;
@@ -143,6 +144,7 @@ int run_loop(const SimRunOptions& o) {
   lo.planning.clear = o.goal.empty();
   lo.search.search = o.search;
   lo.max_replans = o.max_replans;
+  lo.explain_falls = o.explain_falls;
   lo.max_steps = o.max_steps;
   if (o.time_limit > 0) lo.time_limit_seconds = o.time_limit;
   if (o.search_time_limit > 0) lo.search.time_limit_seconds = o.search_time_limit;
@@ -181,6 +183,9 @@ void register_sim_run(CLI::App& sim, CommandTable& table) {
     goal->excludes(clear);
     o->support.strategy = grounding::SupportStrategy::kEquilibrium;  // as plan --scene
     add_support_options(sub, o->support);
+    sub->add_flag("--explain-falls", o->explain_falls,
+                  "after a step with unintended falls, say what the removal truth of the scene "
+                  "before it and the planning graph said of each");
     sub->add_option("--max-replans", o->max_replans, "stop after this many replans (exit 15)")
         ->capture_default_str()
         ->check(CLI::NonNegativeNumber);

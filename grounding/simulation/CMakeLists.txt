@@ -16,6 +16,7 @@ add_library(pileplan_simulation
   plan_execution.cpp
   closed_loop.cpp
   closed_loop_report.cpp
+  fall_explanation.cpp
 )
 add_library(pileplan::simulation ALIAS pileplan_simulation)
 set_target_properties(pileplan_simulation PROPERTIES EXPORT_NAME simulation)

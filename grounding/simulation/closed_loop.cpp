@@ -275,6 +275,8 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
     LoopStep ls;
     ls.plan = plan_index;
     bool blocked = false;
+    std::optional<Scene> before;
+    if (o.explain_falls) before = x.world().current_scene();
     try {
       ls.record = execute_in_reach(x, step, executed);
     } catch (const StepFailure& f) {
@@ -297,6 +299,10 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
       ++executed;
       count(r, ls.record);
     }
+    if (before && !ls.record.unintended_falls.empty())
+      ls.falls_explained =
+          explain_falls(*before, planning_graph(analyse_support(*before, o.execution.support)),
+                        ls.record.object, ls.record.unintended_falls);
 
     // What the step taught or upset.
     const auto& m = ls.record.monitor;

@@ -60,6 +60,10 @@ nlohmann::ordered_json step_json(const LoopStep& ls, std::size_t index) {
                           {"unintended", m.unintended},
                           {"lost", m.lost}});
   j["unintended_falls"] = r.unintended_falls;
+  j["falls_explained"] = nlohmann::ordered_json::array();
+  for (const auto& e : ls.falls_explained)
+    j["falls_explained"].push_back(
+        {{"id", e.id}, {"truth", to_string(e.truth)}, {"graph", to_string(e.graph)}});
   j["replan"] = or_null(ls.replan);
   j["time"] = round6(r.time_after);
   return j;
@@ -103,6 +107,9 @@ std::string closed_loop_to_text(const ClosedLoopResult& r) {
       for (const auto& id : s.unintended_falls) out << " " << id;
     }
     out << "\n";
+    for (const auto& e : ls.falls_explained)
+      out << "  " << e.id << " fell: removal truth " << to_string(e.truth) << " without "
+          << s.object << ", planning graph " << to_string(e.graph) << "\n";
     if (!ls.replan.empty()) out << "  replan: " << ls.replan << "\n";
   }
   out << (r.cleared ? "cleared" : "not cleared") << "; " << to_string(r.outcome) << ": "

@@ -36,6 +36,8 @@ void EquilibriumSupportParams::validate() const {
     bad("mass_perturbation", "must be in [0, 1)");
   if (!std::isfinite(tilt_deg) || tilt_deg < 0 || tilt_deg > 20)
     bad("tilt_deg", "must be in [0, 20] degrees");
+  if (rest_friction_steps < 0 || rest_friction_steps > 100)
+    bad("rest_friction_steps", "must be between 0 and 100");
   if (local_threshold < 1) bad("local_threshold", "must be positive");
   if (local_hops < 1) bad("local_hops", "must be positive");
 }
@@ -362,6 +364,29 @@ std::vector<std::vector<int>> falls_while_held(const Pile& pile, EquilibriumLp& 
   return out;
 }
 
+// The lowest friction on the ladder from friction_low to friction_high at which the pile, as
+// seen, can rest (nominal masses): at friction_low when everything rests there; where some
+// object rests at no step, the lowest at which as few cannot rest as at friction_high.
+double rest_friction(const Scene& scene, const std::vector<ContactPatch>& patches,
+                     const std::vector<double>& masses, const EquilibriumSupportParams& params) {
+  const int steps = params.rest_friction_steps;
+  auto cannot_rest = [&](double mu) {
+    EquilibriumParams eq = params.equilibrium;
+    eq.friction = mu;
+    EquilibriumLp lp(scene, patches, masses, eq);
+    return lp.solve_reference({0}).front().cannot_rest.size();
+  };
+  const std::size_t low = cannot_rest(params.friction_low);
+  if (low == 0 || steps == 0) return params.friction_low;
+  const std::size_t high = cannot_rest(params.friction_high);
+  for (int k = 1; k < steps; ++k) {
+    const double mu =
+        params.friction_low + (params.friction_high - params.friction_low) * k / steps;
+    if (cannot_rest(mu) <= high) return mu;
+  }
+  return params.friction_high;
+}
+
 std::string case_name(const EquilibriumCase& c) {
   std::ostringstream s;
   s << "friction " << c.friction << ", " << c.masses << " masses";
@@ -424,7 +449,11 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
     }
   }
   std::vector<double> frictions{params.friction_low};
-  if (params.friction_high > params.friction_low) frictions.push_back(params.friction_high);
+  if (params.friction_high > params.friction_low) {
+    const double rest = rest_friction(scene, out.patches, nominal, params);
+    if (rest > params.friction_low && rest < params.friction_high) frictions.push_back(rest);
+    frictions.push_back(params.friction_high);
+  }
   std::vector<std::vector<double>> masses;
   for (const MassCase& mc : mass_cases) masses.push_back(mc.masses);
 

@@ -101,8 +101,9 @@ def support_graph(scene: Union[Scene, PathOrText, Mapping[str, Any]], strategy: 
 
     strategy: ``"a0"``, ``"a10n"`` (default), ``"a10s"`` or ``"eq"`` (static equilibrium).
     ud: uncertainty detection (the paper's UD; not used by eq).
-    params: ``alpha_max`` [deg], ``margin`` [m], ``min_support_ratio``, ``polygon_sides``, and
-    for eq ``friction_low``, ``friction_high``, ``mass_perturbation``, ``tilt`` [deg], ``density`` [kg/m³];
+    params: ``alpha_max`` [deg], ``margin`` [m] (δc of a0/a10n/a10s), ``min_support_ratio``,
+    ``polygon_sides``, and for eq ``eq_margin`` [m], ``friction_low``, ``friction_high``,
+    ``mass_perturbation``, ``tilt`` [deg], ``density`` [kg/m³];
     defaults as the CLI's.
     """
     return _pileplan._support_graph(_scene(scene), strategy, ud, **params)
@@ -272,12 +273,14 @@ def run_closed_loop(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[
                     max_replans: int = _pileplan.DEFAULT_MAX_REPLANS,
                     time_limit: Optional[float] = None,
                     robot_pose: Sequence[float] = (0.0, 0.0, 0.0, 0.0), hip: str = "full",
-                    **support: float) -> dict:
+                    explain_falls: bool = False, **support: float) -> dict:
     """Plan, execute in the physics simulation, replan, as ``pileplan sim run``.
 
     Clears the pile unless a goal is given; strategy eq by default, as the CLI. Returns the report of ``sim run --format json``
-    (outcome, steps, unintended_falls, cleared, ...) as a dict.
+    (outcome, steps, unintended_falls, cleared, ...) as a dict; with ``explain_falls`` each
+    step's ``falls_explained`` says what the removal truth and the planning graph said of each
+    fall (as ``sim run --explain-falls``).
     """
     return _json.loads(_pileplan._run_closed_loop(
         _text_or_path(domain), _scene(scene), _robot(robot), goal or "", strategy, ud, search,
-        max_replans, time_limit, list(robot_pose), hip, **support))
+        max_replans, time_limit, list(robot_pose), hip, explain_falls, **support))

@@ -24,9 +24,9 @@ using grounding::SupportStrategy;
 
 const std::vector<std::string>& support_param_names() {
   static const std::vector<std::string> names{
-      "alpha_max",         "margin",       "min_support_ratio",
-      "polygon_sides",     "friction_low", "friction_high",
-      "mass_perturbation", "tilt",         "density"};
+      "alpha_max",    "margin",        "min_support_ratio", "polygon_sides",
+      "friction_low", "friction_high", "mass_perturbation", "tilt",
+      "density",      "eq_margin"};
   return names;
 }
 
@@ -52,7 +52,8 @@ SupportParams support_params(const std::string& strategy, bool ud, const py::kwa
       argument_error(
           k,
           "unknown support parameter (known: alpha_max, margin, min_support_ratio, "
-          "polygon_sides, friction_low, friction_high, mass_perturbation, tilt, density)");
+          "polygon_sides, friction_low, friction_high, mass_perturbation, tilt, density, "
+          "eq_margin)");
     try {
       if (k == "alpha_max") p.alpha_max_deg = value.cast<double>();
       if (k == "margin") p.contact_margin = value.cast<double>();
@@ -63,6 +64,7 @@ SupportParams support_params(const std::string& strategy, bool ud, const py::kwa
       if (k == "mass_perturbation") p.equilibrium.mass_perturbation = value.cast<double>();
       if (k == "tilt") p.equilibrium.tilt_deg = value.cast<double>();
       if (k == "density") p.equilibrium.equilibrium.default_density = value.cast<double>();
+      if (k == "eq_margin") p.equilibrium.patches.margin = value.cast<double>();
     } catch (const py::cast_error&) {
       argument_error(k, "expected a number");
     }

@@ -28,3 +28,12 @@ def test_closed_loop_clears_a_small_pile(robot):
     assert report["outcome"] == "goal-reached" and report["cleared"]
     assert report["unintended_falls"] == 0
     assert report["lifts"] >= 2
+
+
+def test_closed_loop_explains_a_fall(robot):
+    # Fig. 1 without UD: the filters are lifted off the container they lean on, and it falls.
+    report = pileplan.run_closed_loop(str(DOMAIN), str(SCENES / "fig1_coffee_filters.json"),
+                                      robot, strategy="a10n", ud=False, explain_falls=True)
+    explained = [e for s in report["steps"] for e in s["falls_explained"]]
+    assert {"id": "container", "truth": "falls", "graph": "reversed"} in explained
+    assert len(explained) == report["unintended_falls"]

@@ -116,10 +116,13 @@ def test_eq_tilt_and_what_a_safe_lift_would_still_drop():
         pileplan.support_graph(scene, strategy="eq", tilt=30)
     assert e.value.field == "tilt_deg"
     held = pileplan.support_graph(str(ROOT / "tests" / "data" / "scenes" / "held_and_lifted.json"),
-                                  strategy="eq")
+                                  strategy="eq", eq_margin=0.01)
     doc = json.loads(held.to_json())
     assert [(h["from"], h["to"]) for h in doc["held_falls"]] == [("box_6", "box_8")]
     assert held.edge("box_6", "box_8") is None
+    # With the default eq margin (2 mm) box_6 and cyl_2 do not touch: box_6 holds box_8 up.
+    assert held_default_edge(ROOT) == "uncertain"
+
     # What rests on the table only through others: beside the graph, and planned with.
     across = pileplan.support_graph(str(ROOT / "tests" / "data" / "scenes" /
                                         "block_across_three.json"), strategy="eq")
@@ -128,6 +131,13 @@ def test_eq_tilt_and_what_a_safe_lift_would_still_drop():
     assert "through a, b, c" in across.grounded[0].reason
     again = pileplan.SupportGraph.from_json(across.to_json())
     assert [(e.source, e.target) for e in again.grounded] == [("table", "top")]
+
+
+def held_default_edge(root):
+    g = pileplan.support_graph(str(root / "tests" / "data" / "scenes" / "held_and_lifted.json"),
+                               strategy="eq")
+    assert g.edge("box_6", "cyl_2") is None
+    return g.edge("box_6", "box_8").label
 
 
 def test_load_support_graph(tmp_path):

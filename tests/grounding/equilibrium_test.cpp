@@ -603,9 +603,14 @@ TEST(EquilibriumSupport, AnObjectThatCannotRestLiesUncertainlyOnWhatIsBelowIt) {
 // drops box_6 -> box_8 for the path through cyl_2, but a safe lift of box_6 securing cyl_2
 // would drop box_8 (PlanExecution.SecuringOneSupporterDoesNotHoldWhatLeansOnTheLifted...):
 // planning keeps that edge, the support graph does not.
+// The scene came from a run whose analysis let cyl_2 lean on box_6 across a gap of a few
+// millimetres (a 1 cm contact margin): box_6 -> cyl_2 uncertain, and a safe lift of box_6 that
+// secures cyl_2 still drops box_8. The held-falls rule is tested with that margin.
 TEST(EquilibriumSupport, WhatASafeLiftWouldStillDropIsPlannedWith) {
   const Scene s = load_scene(pileplan::test::source_path("tests/data/scenes/held_and_lifted.json"));
-  const EquilibriumSupport r = equilibrium_support(s);
+  EquilibriumSupportParams wide;
+  wide.patches.margin = 0.01;
+  const EquilibriumSupport r = equilibrium_support(s, wide);
   const int b6 = r.graph.find("box_6"), c2 = r.graph.find("cyl_2"), b8 = r.graph.find("box_8");
   ASSERT_TRUE(r.graph.edge(b6, c2));
   EXPECT_EQ(r.graph.edge(b6, c2)->label, SupportLabel::kUncertain);
@@ -621,12 +626,32 @@ TEST(EquilibriumSupport, WhatASafeLiftWouldStillDropIsPlannedWith) {
 
   SupportParams p;
   p.strategy = SupportStrategy::kEquilibrium;
+  p.equilibrium = wide;
   const SupportResult a = analyse_support(s, p);
   EXPECT_FALSE(a.graph.has_edge(b6, b8));
   const SupportGraph g = planning_graph(a);
   ASSERT_TRUE(g.edge(b6, b8));
   EXPECT_EQ(g.edge(b6, b8)->label, SupportLabel::kUncertain);
   EXPECT_EQ(g.edges().size(), 4u);
+}
+
+// The same scene with the default margin (2 mm): cyl_2 and box_6 do not touch, and the graph is
+// the removal truth's (`pileplan sim truth` on it): box_8 lies on cyl_2 and leans on box_6.
+TEST(EquilibriumSupport, ShapesAFewMillimetresApartCarryNoForce) {
+  const Scene s = load_scene(pileplan::test::source_path("tests/data/scenes/held_and_lifted.json"));
+  const EquilibriumSupport r = equilibrium_support(s);
+  std::vector<std::pair<std::string, std::string>> edges;
+  for (const SupportEdge& e : r.graph.edges())
+    edges.emplace_back(r.graph.name(e.from), r.graph.name(e.to));
+  const std::vector<std::pair<std::string, std::string>> truth{
+      {"table", "cyl_2"}, {"table", "box_6"}, {"cyl_2", "box_8"}, {"box_6", "box_8"}};
+  EXPECT_EQ(edges, truth);
+  const int b6 = r.graph.find("box_6"), c2 = r.graph.find("cyl_2");
+  for (const ContactPatch& p : r.patches)
+    EXPECT_FALSE((p.a == b6 && p.b == c2) || (p.a == c2 && p.b == b6));
+  EquilibriumSupportParams wide;
+  wide.patches.margin = 0.01;
+  EXPECT_TRUE(equilibrium_support(s, wide).graph.has_edge(b6, c2));
 }
 
 // A big ball rests on a level table (rolling resistance holds it), but not when gravity leans

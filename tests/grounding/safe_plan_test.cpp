@@ -489,16 +489,21 @@ TEST(SafePlanCli, ScenePlanningAnalysesWithStaticEquilibriumByDefault) {
   ASSERT_EQ(rules.exit_code, 0) << rules.err;
   EXPECT_EQ(def.out, eq.out);
   EXPECT_NE(def.out, rules.out);
-  int put_away_b8 = -1, lift_b6 = -1, i = 0;
+  // box_8 leans on box_6: it leaves the pile first (or box_6's lift secures it).
+  int lift_b8 = -1, lift_b6 = -1, i = 0;
+  bool b6_secures_b8 = false;
   const auto plan = nlohmann::json::parse(def.out);
   for (const auto& s : plan["steps"]) {
-    if (s["action"] == "put-away" && s["arguments"][1] == "box_8") put_away_b8 = i;
-    if (s["action"] == "lift" && s["arguments"][0] == "box_6") lift_b6 = i;
+    if (s["action"] == "lift" && s["arguments"][0] == "box_8") lift_b8 = i;
+    if (s["action"] == "lift" && s["arguments"][0] == "box_6") {
+      lift_b6 = i;
+      b6_secures_b8 = s.value("secured", nlohmann::json()) == "box_8";
+    }
     ++i;
   }
-  ASSERT_GE(put_away_b8, 0);
+  ASSERT_GE(lift_b8, 0);
   ASSERT_GE(lift_b6, 0);
-  EXPECT_LT(put_away_b8, lift_b6);
+  EXPECT_TRUE(lift_b8 < lift_b6 || b6_secures_b8) << def.out;
 }
 
 // A perceived pile with the robot placed so that its platform touches the perceived table: FCL's

@@ -264,7 +264,9 @@ TEST(EvalCli, EquilibriumFindsTopDownSupport) {
 // accepts it.
 TEST(SupportCli, EquilibriumSaysWhatASafeLiftWouldStillDrop) {
   const std::string scene = pileplan::test::source_path("tests/data/scenes/held_and_lifted.json");
-  const auto j = run_cli("support " + scene + " --strategy eq --format json", "support_held");
+  // The margin of the run the scene came from (see EquilibriumSupport.WhatASafeLiftWould…).
+  const auto j =
+      run_cli("support " + scene + " --strategy eq --eq-margin 0.01 --format json", "support_held");
   ASSERT_EQ(j.exit_code, 0) << j.err;
   const auto doc = nlohmann::json::parse(j.out);
   ASSERT_EQ(doc["held_falls"].size(), 1u) << j.out;
@@ -273,7 +275,9 @@ TEST(SupportCli, EquilibriumSaysWhatASafeLiftWouldStillDrop) {
   EXPECT_EQ(doc["held_falls"][0]["label"], "uncertain");
   EXPECT_EQ(doc["edges"].size(), 3u);
   EXPECT_EQ(correct_reads(j.out, "box_6", "cyl_2", "support_held"), 0);
-  const auto t = run_cli("support " + scene + " --strategy eq", "support_held_text");
+  EXPECT_EQ(doc["parameters"]["eq_margin"], 0.01);
+  const auto t =
+      run_cli("support " + scene + " --strategy eq --eq-margin 0.01", "support_held_text");
   EXPECT_NE(t.out.find("a safe lift would still drop: box_6 -> box_8  (box_8 falls without box_6 "
                        "even while cyl_2 is held"),
             std::string::npos)

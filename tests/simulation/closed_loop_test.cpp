@@ -88,6 +88,39 @@ TEST(ClosedLoop, WithoutUncertaintyDetectionTheContainerFalls) {
   EXPECT_TRUE(r.cleared) << r.message;
 }
 
+// The paper's top-down case: without UD the graph has the container holding the filters up,
+// the filters are lifted first and the container falls; the removal truth of the scene before
+// that step agrees that it falls without them.
+TEST(ClosedLoop, AFallIsExplainedByTheRemovalTruthAndThePlanningGraph) {
+  ClosedLoopOptions o = clear_options();
+  o.execution.support.uncertainty_detection = false;
+  o.explain_falls = true;
+  const ClosedLoopResult r = run(example("fig1_coffee_filters"), o);
+  int explained = 0;
+  for (const auto& s : r.steps) {
+    ASSERT_EQ(s.falls_explained.size(), s.record.unintended_falls.size());
+    for (std::size_t i = 0; i < s.falls_explained.size(); ++i) {
+      const FallExplanation& e = s.falls_explained[i];
+      EXPECT_EQ(e.id, s.record.unintended_falls[i]);
+      if (e.id != "container") continue;
+      EXPECT_EQ(s.record.object, "filters");
+      EXPECT_EQ(e.truth, FallTruth::kFalls);
+      EXPECT_EQ(e.graph, FallGraph::kReversed);
+      ++explained;
+    }
+  }
+  EXPECT_EQ(explained, 1);
+  // Off by default: nothing explained, the same run otherwise.
+  o.explain_falls = false;
+  const ClosedLoopResult plain = run(example("fig1_coffee_filters"), o);
+  ASSERT_EQ(plain.steps.size(), r.steps.size());
+  for (const auto& s : plain.steps) EXPECT_TRUE(s.falls_explained.empty());
+  EXPECT_EQ(closed_loop_to_text(plain).find("removal truth"), std::string::npos);
+  EXPECT_NE(closed_loop_to_text(r).find("container fell: removal truth falls without filters, "
+                                        "planning graph reversed"),
+            std::string::npos);
+}
+
 TEST(ClosedLoop, NoFallReplansFromTheCorrectedGraph) {
   const Scene s = parse_scene(R"({"objects": [
     {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},

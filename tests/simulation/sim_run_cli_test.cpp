@@ -204,5 +204,59 @@ TEST(SimCli, BadBenchStrategyIsAUsageError) {
   EXPECT_NE(r.err.find("a20"), std::string::npos);
 }
 
+// Fig. 1 without UD drops the container (lifting the filters it was thought to hold up): the
+// step's JSON says why, and the bench counts it (seed 6's 3-5 objects pile drops one the same
+// way under a10n).
+TEST(SimCli, FallsAreExplainedOnRequest) {
+  const auto r = run_cli("sim run --scene " + scene("fig1_coffee_filters") + kDomain + kRobot +
+                             " --clear --strategy a10n --no-ud --explain-falls --format json",
+                         "sim_explain");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::ordered_json::parse(r.out);
+  int explained = 0;
+  for (const auto& s : j["steps"]) {
+    ASSERT_EQ(s["falls_explained"].size(), s["unintended_falls"].size()) << s.dump();
+    for (const auto& e : s["falls_explained"]) {
+      if (e["id"] != "container") continue;
+      EXPECT_EQ(e["truth"], "falls");
+      EXPECT_EQ(e["graph"], "reversed");
+      ++explained;
+    }
+  }
+  EXPECT_EQ(explained, 1) << r.out;
+  const auto b = run_cli(
+      "sim bench --piles 1 --seed 6 --objects 3-5 --strategy a10n "
+      "--explain-falls --jobs 1 --format json" +
+          kRobot + kDomain,
+      "sim_bench_explain");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto t = nlohmann::ordered_json::parse(b.out)["strategies"]["a10n"];
+  int counted = 0;
+  for (const auto& e : t["falls_explained"]) counted += e["falls"].get<int>();
+  EXPECT_GE(t["unintended_falls"].get<int>(), 1) << b.out;
+  EXPECT_EQ(counted, t["unintended_falls"].get<int>()) << b.out;
+  const auto text = run_cli(
+      "sim bench --piles 1 --seed 6 --objects 3-5 --strategy a10n "
+      "--explain-falls --jobs 1" +
+          kRobot + kDomain,
+      "sim_bench_explain_text");
+  EXPECT_NE(text.out.find("unintended falls by removal truth / planning graph:\na10n: falls/"),
+            std::string::npos)
+      << text.out;
+}
+
+// The support options reach every strategy of the bench, checked as everywhere else.
+TEST(SimCli, BenchTakesTheSupportOptions) {
+  const auto r = run_cli(
+      "sim bench --piles 1 --strategy eq --friction-low 0.9 --friction-high 0.3" + kRobot + kDomain,
+      "sim_bench_friction");
+  EXPECT_EQ(r.exit_code, 2) << r.err;  // a usage error
+  EXPECT_NE(r.err.find("--friction-high"), std::string::npos) << r.err;
+  const auto margin =
+      run_cli("sim bench --piles 1 --strategy eq --eq-margin -1" + kRobot + kDomain, "sim_bench_m");
+  EXPECT_EQ(margin.exit_code, 2) << margin.err;
+  EXPECT_NE(margin.err.find("--eq-margin"), std::string::npos) << margin.err;
+}
+
 }  // namespace
 }  // namespace pileplan::test

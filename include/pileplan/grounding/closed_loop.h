@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "pileplan/grounding/bimanual_ik.h"
+#include "pileplan/grounding/fall_explanation.h"
 #include "pileplan/grounding/plan_execution.h"
 #include "pileplan/grounding/robot_model.h"
 #include "pileplan/grounding/scene.h"
@@ -30,6 +31,9 @@ struct ClosedLoopOptions {
   int max_replans = kDefaultMaxReplans;
   int max_steps = 0;  // 0: 3 per movable object, plus 10
   double time_limit_seconds = std::numeric_limits<double>::infinity();  // wall clock, all of it
+  // After a step with unintended falls, explain each (explain_falls on the scene before the
+  // step and its support analysis): one removal truth per such step.
+  bool explain_falls = false;
 };
 
 enum class LoopOutcome {
@@ -50,6 +54,7 @@ struct LoopStep {
   StepRecord record;
   int plan = 0;        // the plan the step came from: 0 the first, k after the k-th replan
   std::string replan;  // why a new plan followed this step; empty when the plan went on
+  std::vector<FallExplanation> falls_explained;  // with ClosedLoopOptions::explain_falls
 };
 
 struct ClosedLoopResult {

@@ -15,10 +15,18 @@
 namespace pileplan::grounding {
 
 struct EquilibriumSupportParams {
-  ContactPatchParams patches;
+  // Shapes touch when they come within 2 mm (not δc's 1 cm): a contact carries force only
+  // where the shapes meet, and objects a few millimetres apart do not hold each other up.
+  // Measured against the removal truth of 300 simulated piles (docs/support-analysis.md).
+  ContactPatchParams patches{.margin = 0.002};
   EquilibriumParams equilibrium;  // its friction is replaced by each case's
   double friction_low = 0.3;
   double friction_high = 0.9;
+  // The pile is seen at rest, so its friction is at least what holds it: where some object
+  // cannot rest at friction_low, the removal test runs again at the lowest of these many steps
+  // between friction_low and friction_high at which it can (what such an object needs is then
+  // tested where it is informative, not only at friction_high). 0: no such case.
+  int rest_friction_steps = 6;
   // Masses scaled by 1 ± this, heavier towards the top in one case and towards the bottom in
   // the other (a pile's ratios, not its scale, decide equilibrium); 0: nominal masses only.
   double mass_perturbation = 0.25;

@@ -29,7 +29,8 @@ struct SupportParams {
   int polygon_sides = 32;          // sides of the polygon that approximates a circle
   // Candidate pairs from FCL's dynamic AABB tree; false tests all pairs (a baseline to compare).
   bool use_broad_phase = true;
-  // The eq strategy's own parameters (its contact margin is contact_margin above).
+  // The eq strategy's own parameters, its contact margin (equilibrium.patches.margin) too:
+  // contact_margin is the geometric strategies' δc.
   EquilibriumSupportParams equilibrium;
 
   // Throws pileplan::Error if a value is out of range (names the parameter).
