@@ -102,7 +102,7 @@ def support_graph(scene: Union[Scene, PathOrText, Mapping[str, Any]], strategy: 
     strategy: ``"a0"``, ``"a10n"`` (default), ``"a10s"`` or ``"eq"`` (static equilibrium).
     ud: uncertainty detection (the paper's UD; not used by eq).
     params: ``alpha_max`` [deg], ``margin`` [m] (δc of a0/a10n/a10s), ``min_support_ratio``,
-    ``polygon_sides``, and for eq ``eq_margin`` [m], ``friction_low``, ``friction_high``,
+    ``polygon_sides``, and for eq ``eq_margin`` [m], ``rest_friction_steps``, ``friction_low``, ``friction_high``,
     ``mass_perturbation``, ``tilt`` [deg], ``density`` [kg/m³];
     defaults as the CLI's.
     """

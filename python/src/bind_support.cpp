@@ -24,9 +24,9 @@ using grounding::SupportStrategy;
 
 const std::vector<std::string>& support_param_names() {
   static const std::vector<std::string> names{
-      "alpha_max",    "margin",        "min_support_ratio", "polygon_sides",
-      "friction_low", "friction_high", "mass_perturbation", "tilt",
-      "density",      "eq_margin"};
+      "alpha_max",    "margin",        "min_support_ratio",  "polygon_sides",
+      "friction_low", "friction_high", "mass_perturbation",  "tilt",
+      "density",      "eq_margin",     "rest_friction_steps"};
   return names;
 }
 
@@ -53,7 +53,7 @@ SupportParams support_params(const std::string& strategy, bool ud, const py::kwa
           k,
           "unknown support parameter (known: alpha_max, margin, min_support_ratio, "
           "polygon_sides, friction_low, friction_high, mass_perturbation, tilt, density, "
-          "eq_margin)");
+          "eq_margin, rest_friction_steps)");
     try {
       if (k == "alpha_max") p.alpha_max_deg = value.cast<double>();
       if (k == "margin") p.contact_margin = value.cast<double>();
@@ -65,6 +65,7 @@ SupportParams support_params(const std::string& strategy, bool ud, const py::kwa
       if (k == "tilt") p.equilibrium.tilt_deg = value.cast<double>();
       if (k == "density") p.equilibrium.equilibrium.default_density = value.cast<double>();
       if (k == "eq_margin") p.equilibrium.patches.margin = value.cast<double>();
+      if (k == "rest_friction_steps") p.equilibrium.rest_friction_steps = value.cast<int>();
     } catch (const py::cast_error&) {
       argument_error(k, "expected a number");
     }

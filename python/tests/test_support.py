@@ -120,6 +120,11 @@ def test_eq_tilt_and_what_a_safe_lift_would_still_drop():
     doc = json.loads(held.to_json())
     assert [(h["from"], h["to"]) for h in doc["held_falls"]] == [("box_6", "box_8")]
     assert held.edge("box_6", "box_8") is None
+    # box_9 rests only at a friction above 0.3: tested where it rests, both leans are support.
+    rests = str(ROOT / "tests" / "data" / "scenes" / "rests_at_higher_friction.json")
+    assert pileplan.support_graph(rests, strategy="eq").edge("box_6", "box_9") is not None
+    assert pileplan.support_graph(rests, strategy="eq",
+                                  rest_friction_steps=0).edge("box_6", "box_9") is None
     # With the default eq margin (2 mm) box_6 and cyl_2 do not touch: box_6 holds box_8 up.
     assert held_default_edge(ROOT) == "uncertain"
 

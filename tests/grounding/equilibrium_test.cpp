@@ -654,6 +654,41 @@ TEST(EquilibriumSupport, ShapesAFewMillimetresApartCarryNoForce) {
   EXPECT_TRUE(equilibrium_support(s, wide).graph.has_edge(b6, c2));
 }
 
+// box_9 leans on box_1 and box_6 and cannot rest at friction 0.3, so the cases at 0.3 say
+// nothing about it, and at 0.9 it stays without either: no edge to it at all, and the closed
+// loop lifted box_6 plainly and dropped it. It is seen at rest, so the friction is at least what
+// holds it (0.5 on the ladder from 0.3 to 0.9): there it falls without either, and both edges
+// are uncertain.
+TEST(EquilibriumSupport, WhatRestsOnlyAtAHigherFrictionIsTestedWhereItRests) {
+  const Scene s =
+      load_scene(pileplan::test::source_path("tests/data/scenes/rests_at_higher_friction.json"));
+  const EquilibriumSupport r = equilibrium_support(s);
+  const int b1 = r.graph.find("box_1"), b6 = r.graph.find("box_6"), b9 = r.graph.find("box_9");
+  EXPECT_EQ(r.unstable, std::vector<int>{b9});  // at the lowest friction, nominal masses
+  for (int x : {b1, b6}) {
+    const auto e = r.graph.edge(x, b9);
+    ASSERT_TRUE(e) << r.graph.name(x);
+    EXPECT_EQ(e->label, SupportLabel::kUncertain);
+    EXPECT_NE(e->reason.find("at friction 0.5, nominal masses"), std::string::npos) << e->reason;
+    EXPECT_NE(e->reason.find("stays at friction 0.9"), std::string::npos) << e->reason;
+  }
+  int at_rest_friction = 0;
+  for (const EquilibriumCase& c : r.cases) at_rest_friction += std::abs(c.friction - 0.5) < 1e-9;
+  EXPECT_EQ(at_rest_friction, 3);  // the three mass cases
+  EquilibriumSupportParams off;
+  off.rest_friction_steps = 0;
+  const EquilibriumSupport without = equilibrium_support(s, off);
+  EXPECT_FALSE(without.graph.has_edge(b6, b9));
+  EXPECT_FALSE(without.graph.has_edge(b1, b9));
+  off.rest_friction_steps = -1;
+  try {
+    equilibrium_support(s, off);
+    ADD_FAILURE() << "a negative step count was taken";
+  } catch (const pileplan::Error& e) {
+    EXPECT_EQ(e.where().field, "rest_friction_steps");
+  }
+}
+
 // A big ball rests on a level table (rolling resistance holds it), but not when gravity leans
 // 2°: its weight then acts 3.5 mm beside the contact, more than the 2 mm rolling resistance. A
 // box on its face rests either way.

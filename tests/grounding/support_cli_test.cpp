@@ -286,6 +286,24 @@ TEST(SupportCli, EquilibriumSaysWhatASafeLiftWouldStillDrop) {
   EXPECT_FALSE(nlohmann::json::parse(rules.out).contains("held_falls"));
 }
 
+// --rest-friction-steps 0 turns the case at the friction the pile needs off.
+TEST(SupportCli, EquilibriumTestsWhatRestsOnlyAtAHigherFrictionWhereItRests) {
+  const std::string scene =
+      pileplan::test::source_path("tests/data/scenes/rests_at_higher_friction.json");
+  const auto on = run_cli("support " + scene + " --strategy eq", "support_rest_friction");
+  const auto off =
+      run_cli("support " + scene + " --strategy eq --rest-friction-steps 0", "support_rest_off");
+  ASSERT_EQ(on.exit_code, 0) << on.err;
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_NE(on.out.find("box_6 -> box_9  uncertain  (falls without box_6 at friction 0.5"),
+            std::string::npos)
+      << on.out;
+  EXPECT_EQ(off.out.find("box_6 -> box_9"), std::string::npos) << off.out;
+  const auto bad =
+      run_cli("support " + scene + " --strategy eq --rest-friction-steps -2", "support_rest_bad");
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+}
+
 // What rests on the table only through others: beside the graph in the JSON and the text, and a
 // graph file read back for planning keeps it (without it, "nothing supports it").
 TEST(SupportCli, EquilibriumGroundsWhatRestsOnTheTableOnlyThroughOthers) {
