@@ -19,9 +19,11 @@ using namespace pileplan;
 void BM_ClearDroppedPile(benchmark::State& state) {
   const std::string source = PILEPLAN_SOURCE_DIR;
   const planner::Domain domain = planner::load_domain(source + "/domains/pile.pddl");
-  // The pile `pileplan sim pile --objects 15` drops (support_bench's too).
+  // The pile `pileplan sim pile --objects 15 --seed 40003` drops. (support_bench's pile, seed
+  // 40009, has no clearing plan since eq's 2 mm contact margin: more of its support is
+  // uncertain, and the safe lifts that would cover it are out of reach.)
   const grounding::Scene scene =
-      grounding::load_scene(source + "/tests/data/scenes/dropped_pile_15.json");
+      grounding::load_scene(source + "/tests/data/scenes/dropped_pile_15_cleared.json");
   const std::string urdf = source + "/examples/robots/armar3_upper_body.urdf";
   const grounding::RobotModel robot = grounding::RobotModel::from_urdf_file(urdf);
   const grounding::BimanualConfig config =
