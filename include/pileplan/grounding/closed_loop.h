@@ -89,7 +89,8 @@ ClosedLoopResult execute_plan(const Scene& scene, const std::vector<ScenePlanSte
 
 // The report of a run: JSON {"outcome", "message", "cleared", "plan_status", "steps": [{"step",
 // "plan", "action", "arguments", "acting_hand", "securing_hand", "safe", "supporter",
-// "secured", "object", "monitor", "corrected_graph", "moved", "unintended_falls", "replan",
+// "secured", "object", "monitor", "corrected_graph", "moved", "unintended_falls",
+// "falls_explained" ([{"id", "truth", "graph"}], with explain_falls), "replan",
 // "time"}], "plans", "replans", "lifts", "safe_steps", "unintended_falls", "fallen", "lost",
 // "simulated_seconds"} (docs/simulation.md), or text, one line per step and a summary line.
 // Simulated time only, no wall-clock time: the same input gives the same report.
