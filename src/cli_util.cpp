@@ -72,7 +72,8 @@ void add_support_options(CLI::App* sub, grounding::SupportParams& p, bool with_s
       ->check(CLI::Range(3, 1024));
   auto& eq = p.equilibrium;
   sub->add_option("--eq-margin", eq.patches.margin,
-                  "eq: shapes this close touch and carry force between them [m]")
+                  "eq: every shape is grown by this for the contact patches [m] (the rules' "
+                  "--margin is 0.01)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--friction-low", eq.friction_low,

@@ -15,8 +15,9 @@
 namespace pileplan::grounding {
 
 struct EquilibriumSupportParams {
-  // Shapes touch when they come within 2 mm (not δc's 1 cm): a contact carries force only
-  // where the shapes meet, and objects a few millimetres apart do not hold each other up.
+  // Every shape grown by 2 mm for the patches (gaps up to 4 mm touch; δc's 1 cm let 2 cm do):
+  // a contact carries force only where the shapes meet, and objects a few millimetres apart do
+  // not hold each other up.
   // Measured against the removal truth of 300 simulated piles (docs/support-analysis.md).
   ContactPatchParams patches{.margin = 0.002};
   EquilibriumParams equilibrium;  // its friction is replaced by each case's
