@@ -103,7 +103,8 @@ int pile_objects(std::uint64_t seed, std::pair<int, int> range) {
 struct Totals {
   int piles = 0, cleared = 0, lifts = 0, safe_steps = 0, replans = 0, falls = 0;
   double seconds = 0;
-  std::map<std::string, int> explained;  // "truth graph" -> falls (--explain-falls)
+  // (removal truth, planning graph) -> falls (--explain-falls)
+  std::map<std::pair<std::string, std::string>, int> explained;
 };
 
 void progress(int done, int n) {
@@ -119,8 +120,9 @@ void progress(int done, int n) {
 }
 
 // The falls per (removal truth, planning graph), most first (ties in name order).
-std::vector<std::pair<std::string, int>> explained(const Totals& t) {
-  std::vector<std::pair<std::string, int>> v(t.explained.begin(), t.explained.end());
+std::vector<std::pair<std::pair<std::string, std::string>, int>> explained(const Totals& t) {
+  std::vector<std::pair<std::pair<std::string, std::string>, int>> v(t.explained.begin(),
+                                                                     t.explained.end());
   std::stable_sort(v.begin(), v.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });
   return v;
@@ -143,11 +145,9 @@ std::string table(const std::vector<Strategy>& strategies, const std::vector<Tot
            {"seconds", std::round(t[k].seconds * 100) / 100}};
       if (explain) {
         s["falls_explained"] = nlohmann::ordered_json::array();
-        for (const auto& [key, n] : explained(t[k])) {
-          const auto space = key.find(' ');
+        for (const auto& [key, n] : explained(t[k]))
           s["falls_explained"].push_back(
-              {{"truth", key.substr(0, space)}, {"graph", key.substr(space + 1)}, {"falls", n}});
-        }
+              {{"truth", key.first}, {"graph", key.second}, {"falls", n}});
       }
     }
     return j.dump(2) + "\n";
@@ -174,11 +174,8 @@ std::string table(const std::vector<Strategy>& strategies, const std::vector<Tot
     why_out << "\nunintended falls by removal truth / planning graph:\n";
     for (std::size_t k = 0; k < strategies.size(); ++k) {
       why_out << strategies[k].name << ":";
-      for (const auto& [key, n] : explained(t[k])) {
-        std::string cell = key;
-        cell[cell.find(' ')] = '/';
-        why_out << " " << cell << " " << n;
-      }
+      for (const auto& [key, n] : explained(t[k]))
+        why_out << " " << key.first << "/" << key.second << " " << n;
       why_out << "\n";
     }
   }
@@ -277,7 +274,7 @@ int run_bench(const BenchOptions& o) {
       if (text.rfind("E ", 0) == 0) {
         std::string e, truth, graph;
         if (in >> e >> k >> truth >> graph && k < strategies.size())
-          ++totals[k].explained[truth + " " + graph];
+          ++totals[k].explained[{truth, graph}];
         continue;
       }
       if (!(in >> k >> cleared >> lifts >> safe >> replans >> falls >> secs >> outcome)) break;
