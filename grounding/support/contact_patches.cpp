@@ -132,22 +132,25 @@ std::vector<Point2> widen(const std::vector<Point2>& line, double e) {
   return {line[0] - across, line[1] - across, line[1] + across, line[0] + across};
 }
 
-// A cylinder touches with its side when the contact normal is across its axis.
-bool side_contact(const Object& o, const Eigen::Vector3d& n) {
+// A cylinder touches with its side when the contact normal is across its axis (within
+// `side_line_deg` of square to it).
+bool side_contact(const Object& o, const Eigen::Vector3d& n, double side_line_deg) {
   return o.shape == ShapeType::kCylinder &&
-         std::abs(o.orientation.toRotationMatrix().col(2).dot(n)) < std::cos(std::numbers::pi / 4);
+         std::abs(o.orientation.toRotationMatrix().col(2).dot(n)) <
+             std::sin(side_line_deg * std::numbers::pi / 180);
 }
 
 // Where a cylinder that stands tilted against the contact normal touches with its end: the
 // point of its rim furthest along `towards` (the other object). Nothing for a side contact, or
 // for an end that lies flat (tilted less than `flat_cap_deg`: the whole cap touches).
 std::optional<Eigen::Vector3d> rim_point(const Object& o, const Eigen::Vector3d& towards,
-                                         double flat_cap_deg) {
+                                         double flat_cap_deg, double side_line_deg) {
   if (o.shape != ShapeType::kCylinder) return std::nullopt;
   Eigen::Vector3d ax = o.orientation.toRotationMatrix().col(2);
   if (ax.dot(towards) < 0) ax = -ax;
   const double c = ax.dot(towards);
-  if (c < std::cos(std::numbers::pi / 4) || c > std::cos(flat_cap_deg * std::numbers::pi / 180))
+  if (c < std::sin(side_line_deg * std::numbers::pi / 180) ||
+      c > std::cos(flat_cap_deg * std::numbers::pi / 180))
     return std::nullopt;
   const Eigen::Vector3d q = (towards - c * ax).normalized();
   return Eigen::Vector3d(o.position + ax * (0.5 * o.height) + q * o.radius);
@@ -227,7 +230,8 @@ std::vector<ContactPatch> find_contact_patches(const Scene& scene,
     }
 
     std::vector<Point2> shape2d = hull;
-    const bool side_a = side_contact(oa, n), side_b = side_contact(ob, n);
+    const bool side_a = side_contact(oa, n, params.side_line_deg),
+               side_b = side_contact(ob, n, params.side_line_deg);
     auto axis_in_plane = [&](const Object& o) {
       const Eigen::Vector3d ax = o.orientation.toRotationMatrix().col(2);
       return Point2(u.dot(ax), w.dot(ax));
@@ -276,8 +280,9 @@ std::vector<ContactPatch> find_contact_patches(const Scene& scene,
       // it: they span a chord of the rim and would give it a base it does not have (a leaning
       // cylinder that rolls off sideways would rest). Where that point is not over the other's
       // face (a rim on an edge) the overlap stands.
-      std::optional<Eigen::Vector3d> rim = rim_point(oa, n, params.flat_cap_deg);
-      if (!rim) rim = rim_point(ob, -n, params.flat_cap_deg);
+      std::optional<Eigen::Vector3d> rim =
+          rim_point(oa, n, params.flat_cap_deg, params.side_line_deg);
+      if (!rim) rim = rim_point(ob, -n, params.flat_cap_deg, params.side_line_deg);
       if (rim) {
         const Point2 p(u.dot(*rim), w.dot(*rim));
         if (inside(hull, p)) shape2d = widen({p}, params.rolling_resistance);

@@ -29,6 +29,9 @@ void EquilibriumSupportParams::validate() const {
   if (!std::isfinite(patches.flat_cap_deg) || patches.flat_cap_deg < 0 ||
       patches.flat_cap_deg >= 45)
     bad("flat_cap_deg", "must be in [0, 45) degrees");
+  if (!std::isfinite(patches.side_line_deg) || patches.side_line_deg <= 0 ||
+      patches.side_line_deg > 45)
+    bad("side_line_deg", "must be in (0, 45] degrees");
   if (!std::isfinite(friction_low) || friction_low < 0) bad("friction_low", "must be >= 0");
   if (!std::isfinite(friction_high) || friction_high < friction_low || friction_high > 10)
     bad("friction_high", "must be at least friction_low and at most 10");

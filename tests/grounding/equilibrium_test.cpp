@@ -175,7 +175,9 @@ TEST(ContactPatches, LyingCylinderTouchesAlongASegmentAndASphereInAPoint) {
 
 // A cylinder tilted on its rim touches the table in the rim's lowest point (widened by the
 // rolling resistance), not along the prism faces near it; alone it cannot rest (it would drop
-// onto its cap), while one standing on its cap, or tilted less than flat_cap_deg, can.
+// onto its cap or its side), while one standing on its cap, or tilted less than flat_cap_deg,
+// can. Tilted past 45° it still stands on its rim, not on a line of its side (a puck leaning
+// on a box rested there without the box).
 TEST(ContactPatches, ATiltedCylinderStandsOnOnePointOfItsRim) {
   auto standing = [](double deg) {
     Object cyl;
@@ -197,7 +199,7 @@ TEST(ContactPatches, ATiltedCylinderStandsOnOnePointOfItsRim) {
     s.objects = {table(), cyl};
     return std::pair{s, Eigen::Vector3d(low + cyl.position)};
   };
-  for (double deg : {5.0, 20.0, 35.0}) {
+  for (double deg : {5.0, 20.0, 35.0, 50.0, 70.0}) {
     SCOPED_TRACE(deg);
     const auto [s, rim] = standing(deg);
     const auto patches = find_contact_patches(s);
@@ -686,6 +688,30 @@ TEST(EquilibriumSupport, WhatRestsOnlyAtAHigherFrictionIsTestedWhereItRests) {
     ADD_FAILURE() << "a negative step count was taken";
   } catch (const pileplan::Error& e) {
     EXPECT_EQ(e.where().field, "rest_friction_steps");
+  }
+}
+
+// A puck tilted 48° from upright stands on its rim and leans on a box (three objects of a
+// dropped pile); taken for a cylinder lying on its side, it had a line to rest on and needed no
+// box. Removal truth: box -> puck.
+TEST(EquilibriumSupport, APuckOnItsRimLeansOnTheBoxBesideIt) {
+  const Scene s =
+      load_scene(pileplan::test::source_path("tests/data/scenes/puck_on_rim_against_box.json"));
+  const EquilibriumSupport r = equilibrium_support(s);
+  const int table = r.graph.find("table"), box = r.graph.find("box"), puck = r.graph.find("puck");
+  EXPECT_TRUE(r.graph.has_edge(box, puck));
+  EXPECT_FALSE(r.graph.has_edge(table, puck));
+  EXPECT_TRUE(r.graph.has_edge(table, box));
+  EquilibriumSupportParams as_line;
+  as_line.patches.side_line_deg = 45;  // a side contact up to 45°: what it was
+  const EquilibriumSupport line = equilibrium_support(s, as_line);
+  EXPECT_FALSE(line.graph.has_edge(box, puck));
+  as_line.patches.side_line_deg = 0;
+  try {
+    equilibrium_support(s, as_line);
+    ADD_FAILURE() << "a side-line angle of 0 was taken";
+  } catch (const pileplan::Error& e) {
+    EXPECT_EQ(e.where().field, "side_line_deg");
   }
 }
 

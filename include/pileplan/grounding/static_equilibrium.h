@@ -36,6 +36,10 @@ struct ContactPatchParams {
   // A cylinder's end touches with its whole cap when it is tilted less than this [deg] against
   // the contact normal; beyond, it stands on its rim: one point (widened as above).
   double flat_cap_deg = 3;
+  // A cylinder's side touches along a line when its axis is within this of square to the
+  // contact normal [deg] (lying on a face); tilted further, it stands on its rim: one point
+  // (widened as above). A puck tilted 50° against a box rests on its rim, not on a line.
+  double side_line_deg = 10;
   bool broad_phase = true;
 };
 
