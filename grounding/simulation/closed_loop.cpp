@@ -161,6 +161,9 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
   // The task from the world as it is now: its objects, graph and state. Most objects stay put
   // from one step to the next, and with them the answers of their safe steps' IK.
   SafeStepCache cache;
+  // The graph the latest task was built on: what the plan knows at the next step (monitoring's
+  // lessons included), which a fall is explained against.
+  SupportGraph planned_graph;
   // `rest`: the steps of the plan still to run, which the task's checks take first.
   auto build = [&](const std::vector<ScenePlanStep>& rest) {
     ScenePlanningOptions po = o.planning;
@@ -174,7 +177,8 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
     po.extra_problem_text = x.planning_problem();
     po.extra_problem_file = "(execution state)";
     po.limits.time_limit_seconds = std::max(0.0, time_left());
-    return build_scene_task(domain, x.planning_scene(), x.support_graph(), robot, config, po);
+    planned_graph = x.support_graph();
+    return build_scene_task(domain, x.planning_scene(), planned_graph, robot, config, po);
   };
   // Searches; false (with the outcome set) when there is no plan.
   auto search = [&](const SceneTask& t, std::vector<ScenePlanStep>& steps) {
@@ -276,7 +280,11 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
     ls.plan = plan_index;
     bool blocked = false;
     std::optional<Scene> before;
-    if (o.explain_falls) before = x.world().current_scene();
+    std::optional<SupportGraph> known;
+    if (o.explain_falls) {
+      before = x.world().current_scene();
+      known = planned_graph;
+    }
     try {
       ls.record = execute_in_reach(x, step, executed);
     } catch (const StepFailure& f) {
@@ -301,8 +309,7 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
     }
     if (before && !ls.record.unintended_falls.empty())
       ls.falls_explained =
-          explain_falls(*before, planning_graph(analyse_support(*before, o.execution.support)),
-                        ls.record.object, ls.record.unintended_falls);
+          explain_falls(*before, *known, ls.record.object, ls.record.unintended_falls);
 
     // What the step taught or upset.
     const auto& m = ls.record.monitor;
