@@ -190,20 +190,24 @@ std::vector<ClearanceObstacle> PilePlugin::obstacles(const Object* acted_on, Han
   const auto& other_links =
       acting == Hand::kLeft ? solver().right_hand_links() : solver().left_hand_links();
   // What the acted-on object holds up (transitively, in the support graph) is gone before the
-  // step, or is the secured object, which stays where it is.
+  // step, or is the secured object, which stays where it is, and with it what rests on it. The
+  // acted-on object itself is there, whatever a support cycle says (a mutual pair: the securing
+  // hand must keep clear of the one lifted).
   std::set<std::string> gone;
   if (acted_on) {
-    std::vector<std::string> todo{lower(acted_on->id)};
+    const std::string self = lower(acted_on->id), kept = secured ? lower(secured->id) : "";
+    std::vector<std::string> todo{self};
     const auto edges = graph_.edges();
     while (!todo.empty()) {
       const std::string v = todo.back();
       todo.pop_back();
-      for (const auto& e : edges)
-        if (lower(graph_.name(e.from)) == v && gone.insert(lower(graph_.name(e.to))).second)
-          todo.push_back(lower(graph_.name(e.to)));
+      for (const auto& e : edges) {
+        const std::string to = lower(graph_.name(e.to));
+        if (lower(graph_.name(e.from)) == v && to != self && to != kept && gone.insert(to).second)
+          todo.push_back(to);
+      }
     }
   }
-  if (secured) gone.erase(lower(secured->id));
   std::vector<ClearanceObstacle> out;
   for (const auto& o : scene_.objects) {
     if (gone.count(lower(o.id)) || (!o.is_static && !options_.pile_obstacles)) continue;

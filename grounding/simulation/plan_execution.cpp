@@ -6,7 +6,9 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
+#include <nlohmann/json.hpp>
 
 #include "pileplan/error.h"
 #include "pileplan/grounding/support_analysis.h"
@@ -377,6 +379,24 @@ ResolvedStep resolve(const std::map<std::string, int>& by_name, const Scene& sce
   return r;
 }
 
+// The joints of the plan's IK solution for a safe step (its details, as the pile plugin writes
+// them: ik.joint_names, ik.joint_values); empty when the details have none.
+std::map<std::string, double> planned_joints(const ScenePlanStep& step) {
+  std::map<std::string, double> out;
+  if (step.details.empty()) return out;
+  const auto d = nlohmann::json::parse(step.details, nullptr, false);
+  if (d.is_discarded() || !d.is_object() || !d.contains("ik") || !d["ik"].is_object()) return out;
+  const auto& ik = d["ik"];
+  if (!ik.contains("joint_names") || !ik.contains("joint_values")) return out;
+  const auto& names = ik["joint_names"];
+  const auto& values = ik["joint_values"];
+  if (!names.is_array() || !values.is_array() || names.size() != values.size()) return {};
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i].is_string() && values[i].is_number())
+      out[names[i].get<std::string>()] = values[i].get<double>();
+  return out;
+}
+
 }  // namespace
 
 void PlanExecutor::check(const ScenePlanStep& step, const std::string& name) const {
@@ -431,7 +451,8 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   if (w.reach && !(action == Action::kPutAway)) {
     const Scene now = w.world.current_scene();
     if (auto why = w.reach->unreachable(acting, target_now, approach,
-                                        secured_now ? &*secured_now : nullptr, &now))
+                                        secured_now ? &*secured_now : nullptr, &now,
+                                        planned_joints(step)))
       throw StepFailure(StepFailure::Kind::kUnreachable, name + ": " + *why);
   }
 

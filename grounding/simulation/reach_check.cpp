@@ -1,5 +1,7 @@
 #include "pileplan/grounding/reach_check.h"
 
+#include <cmath>
+
 #include "pileplan/grounding/scene_frames.h"
 
 namespace pileplan::grounding {
@@ -30,7 +32,8 @@ ReachCheck::~ReachCheck() = default;
 
 std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& target,
                                                    Approach approach, const Object* secured,
-                                                   const Scene* world) {
+                                                   const Scene* world,
+                                                   const std::map<std::string, double>& planned) {
   std::vector<ClearanceObstacle> obstacles;
   if (world && solver_->clearance()) {
     const Eigen::Isometry3d to_base = base_.inverse();
@@ -61,7 +64,13 @@ std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& ta
         acting == Hand::kLeft ? solver_->right_pose(rest) : solver_->left_pose(rest);
     b = IkTarget::position_only(idle.translation());
   }
-  const IkResult r = acting == Hand::kLeft ? solver_->solve(a, b) : solver_->solve(b, a);
+  Eigen::VectorXd start = solver_->rest_posture();
+  const auto& names = solver_->variable_names();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (const auto it = planned.find(names[i]); it != planned.end() && std::isfinite(it->second))
+      start[static_cast<Eigen::Index>(i)] = it->second;
+  const IkResult r =
+      acting == Hand::kLeft ? solver_->solve(a, b, start) : solver_->solve(b, a, start);
   if (r.feasible) return std::nullopt;
   std::string why = std::string("no IK solution for the ") + to_string(acting) +
                     " hand at the pre-pose of " + target.id;

@@ -2,14 +2,18 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "../common/test_paths.h"
 #include "pileplan/error.h"
 #include "pileplan/grounding/closed_loop.h"
+#include "pileplan/grounding/pile_plugin.h"
 #include "pileplan/grounding/reach_check.h"
 #include "pileplan/grounding/robot_model.h"
 #include "pileplan/grounding/scene.h"
+#include "pileplan/grounding/support_analysis.h"
 #include "pileplan/planner/pddl.h"
 
 namespace pileplan::grounding {
@@ -162,6 +166,51 @@ TEST(ClosedLoop, SameSceneSameReport) {
   const Scene s = example("fig1_coffee_filters");
   EXPECT_EQ(closed_loop_to_json(run(s, clear_options())),
             closed_loop_to_json(run(s, clear_options())));
+}
+
+// A mutual pair (eq: box_4 and box_11 each hold the other up): lifting one with the other
+// secured keeps the securing hand clear of the one lifted, which is there until the lift (the
+// support cycle once counted it as gone before its own lift, and the executor's reach check
+// then found the securing hand 11 cm inside it). What the plugin accepts, the executor's check
+// accepts in the same world, from the plan's own solution.
+TEST(ClosedLoop, TheSecuringHandKeepsClearOfTheObjectLiftedFromAMutualPair) {
+  const Scene s = load_scene(test::source_path("tests/data/scenes/mutual_pair_secured_under.json"));
+  const Fixture& f = fixture();
+  SupportParams eq;
+  eq.strategy = SupportStrategy::kEquilibrium;
+  const SupportGraph g = planning_graph(analyse_support(s, eq));
+  ASSERT_TRUE(g.has_edge(g.find("box_4"), g.find("box_11")));
+  ASSERT_TRUE(g.has_edge(g.find("box_11"), g.find("box_4")));
+  IkOptions ik;
+  ik.hip = HipMode::kFull;
+  const Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  PilePlugin plugin(s, g, f.robot, f.config, ik, base, {});
+  ReachCheck reach(f.robot, f.config, ik, base, {}, true);
+  auto object = [&](const std::string& id) {
+    return *std::find_if(s.objects.begin(), s.objects.end(),
+                         [&](const Object& o) { return o.id == id; });
+  };
+  for (const auto& [lifted, secured] : {std::pair{"box_11", "box_4"}, {"box_4", "box_11"}})
+    for (const std::string h : {"left", "right"}) {
+      const std::string other = h == "left" ? "right" : "left";
+      const planner::SafeStepQuery q{"lift", {lifted, secured, h}, h, other, lifted, secured};
+      SCOPED_TRACE(q.ipc() + " securing " + secured);
+      const planner::StepAnnotation a = plugin.check_safe_step(q);
+      if (!a.applicable) continue;
+      const auto d = nlohmann::json::parse(a.details);
+      std::map<std::string, double> joints;
+      for (std::size_t i = 0; i < d["ik"]["joint_names"].size(); ++i)
+        joints[d["ik"]["joint_names"][i]] = d["ik"]["joint_values"][i];
+      const Object target = object(lifted), held = object(secured);
+      const auto why = reach.unreachable(h == "left" ? Hand::kLeft : Hand::kRight, target,
+                                         Approach::kFromAbove, &held, &s, joints);
+      EXPECT_FALSE(why) << *why;
+    }
+  // The lift of box_11 by the right hand, the left securing box_4, was accepted through box_11.
+  const planner::StepAnnotation through = plugin.check_safe_step(
+      {"lift", {"box_11", "box_4", "right"}, "right", "left", "box_11", "box_4"});
+  EXPECT_FALSE(through.applicable);
+  EXPECT_NE(through.reason.find("box_11"), std::string::npos) << through.reason;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -32,10 +33,13 @@ class ReachCheck {
   // position it has in the rest posture. `world` (world frame, may be null): the objects to keep
   // clear of; the acting hand may touch `target`, the other hand `secured`; half the options'
   // min_clearance is kept (the plan kept all of it; objects creep by millimetres between
-  // planning and the step). nullopt when IK finds a solution, else the reason.
+  // planning and the step). `planned` (joint name -> value): the plan's own solution for the
+  // step, the first start (objects move by millimetres, and from it a solution is near; a
+  // fresh start can miss one that exists). nullopt when IK finds a solution, else the reason.
   std::optional<std::string> unreachable(Hand acting, const Object& target, Approach approach,
                                          const Object* secured = nullptr,
-                                         const Scene* world = nullptr);
+                                         const Scene* world = nullptr,
+                                         const std::map<std::string, double>& planned = {});
 
  private:
   Eigen::Isometry3d base_;
