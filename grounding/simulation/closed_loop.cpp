@@ -257,6 +257,7 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
   }
   int plan_index = 0;
   std::size_t executed = 0;
+  std::string out_of_reach;  // the step found out of reach since the last one done
   while (true) {
     if (goal_holds(task)) {
       r.outcome = LoopOutcome::kGoalReached;
@@ -288,7 +289,11 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
     try {
       ls.record = execute_in_reach(x, step, executed);
     } catch (const StepFailure& f) {
-      if (f.kind() != StepFailure::Kind::kBlocked || f.blockers().empty()) {
+      // Out of reach in the world as it is now (objects crept since the plan was checked): a
+      // plan checked in this world may go another way. The same step out of reach again, with
+      // nothing done between, ends the loop.
+      const bool retry = f.kind() == StepFailure::Kind::kUnreachable && out_of_reach != step.ipc();
+      if (!retry && (f.kind() != StepFailure::Kind::kBlocked || f.blockers().empty())) {
         r.outcome = f.kind() == StepFailure::Kind::kUnreachable ? LoopOutcome::kUnreachable
                                                                 : LoopOutcome::kStepFailed;
         r.message = f.what();
@@ -297,15 +302,22 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
       // Nothing moved; what is above the object goes first (the executor's graph says so now).
       blocked = true;
       ls.record.step = step;
-      ls.record.object = f.object();
       ls.record.scene_after = x.world().current_scene();
-      std::string ids;
-      for (const auto& id : f.blockers()) ids += (ids.empty() ? "" : ", ") + id;
-      ls.replan = "blocked: " + ids + " above " + ls.record.object;
+      if (retry) {
+        out_of_reach = step.ipc();
+        ls.record.object = step.arguments.empty() ? "" : step.arguments.front();
+        ls.replan = std::string("out of reach now: ") + f.what();
+      } else {
+        ls.record.object = f.object();
+        std::string ids;
+        for (const auto& id : f.blockers()) ids += (ids.empty() ? "" : ", ") + id;
+        ls.replan = "blocked: " + ids + " above " + ls.record.object;
+      }
     }
     if (!blocked) {
       ++executed;
       count(r, ls.record);
+      out_of_reach.clear();
     }
     if (before && !ls.record.unintended_falls.empty())
       ls.falls_explained =

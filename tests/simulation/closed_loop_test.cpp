@@ -146,7 +146,9 @@ TEST(ClosedLoop, NoFallReplansFromTheCorrectedGraph) {
   EXPECT_EQ(r.unintended_falls, 0);
 }
 
-// The executor's reach check, the plan's own checks off (with them, there is no plan).
+// The executor's reach check, the plan's own checks off (with them, there is no plan). A step
+// out of reach is planned around once (the world may have crept since the plan was checked);
+// the same step out of reach again, nothing done between, ends the loop.
 TEST(ClosedLoop, ARobotThatCannotReachStopsAtTheFirstStep) {
   ClosedLoopOptions o = clear_options();
   o.planning.base_in_world = robot_pose(-3, 0, 0, 0);
@@ -157,7 +159,11 @@ TEST(ClosedLoop, ARobotThatCannotReachStopsAtTheFirstStep) {
   o.planning.plugin.check_plain_steps = false;
   const ClosedLoopResult r = run(example("fig3a_stack"), o);
   EXPECT_EQ(r.outcome, LoopOutcome::kUnreachable);
-  EXPECT_TRUE(r.steps.empty());
+  ASSERT_EQ(r.steps.size(), 1u);
+  EXPECT_EQ(r.steps[0].replan.rfind("out of reach now: step 1 (lift box_c", 0), 0u)
+      << r.steps[0].replan;
+  EXPECT_EQ(r.replans, 1);
+  EXPECT_EQ(r.lifts, 0);
   EXPECT_NE(r.message.find("step 1 (lift box_c"), std::string::npos) << r.message;
   EXPECT_FALSE(r.cleared);
 }
