@@ -1,5 +1,7 @@
 #include "pileplan/grounding/scene_planning.h"
 
+#include <algorithm>
+
 #include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -102,7 +104,10 @@ std::string clear_goal(const Scene& scene) {
 SceneTask build_scene_task(const planner::Domain& domain, const Scene& scene,
                            const SupportGraph& graph, const RobotModel& robot,
                            const BimanualConfig& config, const ScenePlanningOptions& o) {
-  PilePlugin pile(scene, graph, robot, config, o.ik, o.base_in_world, o.plugin);
+  PilePluginOptions plugin_options = o.plugin;
+  if (o.clear)
+    plugin_options.left_out_actions.insert(o.clear_left_out.begin(), o.clear_left_out.end());
+  PilePlugin pile(scene, graph, robot, config, o.ik, o.base_in_world, plugin_options);
   std::optional<SceneCachingPlugin> cached;
   if (o.cache) cached.emplace(pile, scene, *o.cache);
   planner::CachingPlugin plugin(cached ? static_cast<planner::GroundingPlugin&>(*cached) : pile);
@@ -134,6 +139,13 @@ SceneTask build_scene_task(const planner::Domain& domain, const Scene& scene,
   }
   st.task = std::move(pt.task);
   st.expansion = std::move(pt.expansion);
+  // Steps of the actions the task does without are no news in its reasons.
+  auto& out = st.expansion.unreachable;
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [&](const auto& u) {
+                             return plugin_options.left_out_actions.count(u.first.action) > 0;
+                           }),
+            out.end());
   st.uncertain_facts = pt.uncertain.size();
   st.ik_solves = pile.ik_solves();
   return st;

@@ -165,6 +165,9 @@ void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot, CLI::Opt
                      "put-away steps at the carry pose (default)"));
   need(sub->add_flag("--check-every-step", o.check_every_step,
                      "check every step while the task is built, not only those a plan uses"));
+  need(sub->add_flag("--clear-with-pushes", o.clear_pushes,
+                     "let a clearing plan push too (left out by default: a push moves nothing "
+                     "away, and what it shoves may fall)"));
   need(sub->add_option("--ik-threads", o.ik_threads,
                        "threads that check a plan's steps by IK (0: one per core); the plan "
                        "does not depend on it")
@@ -190,6 +193,7 @@ LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene) {
   r.pile_obstacles = o.pile_clearance && !o.no_collision;
   r.check_plain_steps = o.check_reach && !o.no_collision;
   r.defer_checks = !o.check_every_step;
+  r.clear_pushes = o.clear_pushes;
   if (o.place) {
     if (!scene) throw Error(SourceLocation{"", 0, 0, "--place-robot"}, "needs a scene");
     const grounding::RobotPlacement p = grounding::place_robot(*scene, r.model, r.config, r.ik);

@@ -33,6 +33,7 @@ struct RobotOptions {
   CLI::Option* pose_option = nullptr;    // --robot-pose, to tell whether it was given
   bool place = false;                    // --place-robot: at the scene's table (place_robot)
   int ik_threads = 0;                    // threads for the IK checks (0: one per core)
+  bool clear_pushes = false;             // a clearing plan may push too
 };
 // Registers --robot (when `with_robot`), --config, --robot-pose, --place-robot (when
 // `with_placement`: commands with a scene) and --hip; all but --hip need `needs` when given.
@@ -48,6 +49,9 @@ struct LoadedRobot {
   bool pile_obstacles = true, check_plain_steps = true, defer_checks = true;
   int ik_threads = 0;
   std::string placement;  // --place-robot: where the robot was placed, for people
+  // --clear-with-pushes: a clearing task keeps every action (ScenePlanningOptions::clear_left_out
+  // emptied)
+  bool clear_pushes = false;
 };
 // Reads the URDF and its config (beside it unless --config); throws pileplan::Error. The base
 // is --robot-pose, else placed at the scene's table (--place-robot), else the scene's

@@ -120,6 +120,7 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
   so.plugin.check_plain_steps = robot.check_plain_steps;
   so.plugin.ik_threads = robot.ik_threads;
   so.defer_checks = robot.defer_checks;
+  if (robot.clear_pushes) so.clear_left_out.clear();
   so.goal = o.goal;
   so.clear = o.clear;
   const auto t1 = Clock::now();

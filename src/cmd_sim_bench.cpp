@@ -239,6 +239,7 @@ int run_bench(const BenchOptions& o) {
       // The worker processes have the cores already.
       lo.planning.plugin.ik_threads = robot.ik_threads > 0 ? robot.ik_threads : jobs > 1 ? 1 : 0;
       lo.planning.defer_checks = robot.defer_checks;
+      if (robot.clear_pushes) lo.planning.clear_left_out.clear();
       lo.planning.clear = true;
       lo.time_limit_seconds = o.time_limit;
       lo.search.time_limit_seconds = o.search_time_limit;

@@ -141,6 +141,7 @@ int run_loop(const SimRunOptions& o) {
   lo.planning.plugin.check_plain_steps = robot.check_plain_steps;
   lo.planning.plugin.ik_threads = robot.ik_threads;
   lo.planning.defer_checks = robot.defer_checks;
+  if (robot.clear_pushes) lo.planning.clear_left_out.clear();
   lo.planning.clear = o.goal.empty();
   lo.search.search = o.search;
   lo.max_replans = o.max_replans;

@@ -479,6 +479,25 @@ TEST(SafePlanCli, AProblemFileAddsObjectsFactsAndGoals) {
 // Scene planning analyses support with static equilibrium unless told otherwise: the plan is
 // eq's (box_8, which a safe lift of box_6 would still drop, is put away before box_6 is lifted),
 // not the paper's rules'.
+// A clearing plan does without pushes (a push moves nothing away; a safe push only let the
+// secured object fall into the other hand, and what the pushed object shoves falls): on this
+// pile the only plan pushed box_8 while securing box_9, so there is none without.
+// --clear-with-pushes lets it push; a goal other than clearing may push anyway.
+TEST(SafePlanCli, AClearingPlanDoesWithoutPushes) {
+  const std::string base = plan_args(source_path("tests/data/scenes/mutual_pair_in_a_pile.json"));
+  const auto without = pileplan::test::run_cli(base + " --clear", "clear_no_push");
+  const auto with = pileplan::test::run_cli(base + " --clear --clear-with-pushes", "clear_push");
+  EXPECT_EQ(without.exit_code, 10) << without.err;
+  EXPECT_EQ(without.out.find("(push "), std::string::npos) << without.out;
+  EXPECT_EQ(without.err.find("left out of this task"), std::string::npos) << without.err;
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  EXPECT_NE(with.out.find("(push box_8 box_9 "), std::string::npos) << with.out;
+  const auto goal =
+      pileplan::test::run_cli(base + " --goal \"(pushed cyl_7)\"", "pushed_goal");
+  ASSERT_EQ(goal.exit_code, 0) << goal.err;
+  EXPECT_NE(goal.out.find("(push cyl_7 "), std::string::npos) << goal.out;
+}
+
 TEST(SafePlanCli, ScenePlanningAnalysesWithStaticEquilibriumByDefault) {
   const std::string base =
       plan_args(source_path("tests/data/scenes/held_and_lifted.json")) + " --clear --format json";

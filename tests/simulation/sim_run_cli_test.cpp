@@ -130,14 +130,15 @@ TEST(SimCli, UnknownObjectInAPlanStepIsBadInput) {
 // A robot 3 m from the pile: the plan's reach checks find nothing reachable (no plan, exit 10,
 // naming the goals and a step left out); with them off, the executor's reach check stops the
 // run at its first step (exit 6).
-// A pile (sim pile --seed 5000 --objects 10) whose two boxes hold each other up: the safe lift
+// A pile (sim pile --seed 5000 --objects 10) whose two boxes hold each other up: the safe step
 // that breaks the pair is feasible only once the boxes around them are gone. The first plan
-// uses it; the loop's deadlock check must not call the pair a deadlock because the deferred
-// checks left that lift unchecked (it did: "no plan: box_8, box_9: each may hold up the next").
+// uses it (a safe push: --clear-with-pushes); the loop's deadlock check must not call the pair
+// a deadlock because the deferred checks left that step unchecked (it did: "no plan: box_8,
+// box_9: each may hold up the next").
 TEST(SimCli, AMutualPairThatLaterStepsFreeIsNoDeadlock) {
   const auto r =
       run_cli("sim run --scene " + source_path("tests/data/scenes/mutual_pair_in_a_pile.json") +
-                  kRobot + kDomain + " --strategy eq --clear --max-steps 2",
+                  kRobot + kDomain + " --strategy eq --clear --max-steps 2 --clear-with-pushes",
               "sim_mutual_pair");
   EXPECT_EQ(r.exit_code, 15) << r.err;  // the step limit, after two steps
   EXPECT_EQ(r.err.find("each may hold up the next"), std::string::npos) << r.err;
