@@ -7,8 +7,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "pileplan/error.h"
 #include "pileplan/grounding/support_analysis.h"
@@ -450,9 +450,9 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   // An object already in the hand (put-away) needs no reaching.
   if (w.reach && !(action == Action::kPutAway)) {
     const Scene now = w.world.current_scene();
-    if (auto why = w.reach->unreachable(acting, target_now, approach,
-                                        secured_now ? &*secured_now : nullptr, &now,
-                                        planned_joints(step)))
+    if (auto why =
+            w.reach->unreachable(acting, target_now, approach,
+                                 secured_now ? &*secured_now : nullptr, &now, planned_joints(step)))
       throw StepFailure(StepFailure::Kind::kUnreachable, name + ": " + *why);
   }
 

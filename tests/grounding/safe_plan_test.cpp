@@ -492,8 +492,7 @@ TEST(SafePlanCli, AClearingPlanDoesWithoutPushes) {
   EXPECT_EQ(without.err.find("left out of this task"), std::string::npos) << without.err;
   ASSERT_EQ(with.exit_code, 0) << with.err;
   EXPECT_NE(with.out.find("(push box_8 box_9 "), std::string::npos) << with.out;
-  const auto goal =
-      pileplan::test::run_cli(base + " --goal \"(pushed cyl_7)\"", "pushed_goal");
+  const auto goal = pileplan::test::run_cli(base + " --goal \"(pushed cyl_7)\"", "pushed_goal");
   ASSERT_EQ(goal.exit_code, 0) << goal.err;
   EXPECT_NE(goal.out.find("(push cyl_7 "), std::string::npos) << goal.out;
 }
