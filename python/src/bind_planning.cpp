@@ -156,6 +156,7 @@ struct SceneRequest {
   bool pile_clearance = true;
   bool check_reach = true;
   int ik_threads = 0;  // 0: one per core
+  bool clear_with_pushes = false;
 };
 
 PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, const PyRobot& robot) {
@@ -187,6 +188,7 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
   so.plugin.pile_obstacles = q.collision && q.pile_clearance;
   so.plugin.check_plain_steps = q.collision && q.check_reach;
   so.plugin.ik_threads = q.ik_threads;
+  if (q.clear_with_pushes) so.clear_left_out.clear();
   so.search = q.search;
   if (q.place_robot) {
     const grounding::RobotPlacement p =
@@ -377,7 +379,8 @@ void init_planning(py::module_& m) {
          const std::string& search, std::optional<double> time_limit,
          std::optional<std::size_t> memory_limit, std::optional<std::vector<double>> robot_pose,
          const std::string& hip, bool collision, double min_clearance, bool pile_clearance,
-         bool check_reach, bool place_robot, int ik_threads, const py::kwargs& kw) {
+         bool check_reach, bool place_robot, int ik_threads, bool clear_with_pushes,
+         const py::kwargs& kw) {
         SceneRequest q;
         q.domain = domain;
         q.problem = problem;
@@ -402,6 +405,7 @@ void init_planning(py::module_& m) {
         q.check_reach = check_reach;
         if (ik_threads < 0) argument_error("ik_threads", "expected 0 (one per core) or more");
         q.ik_threads = ik_threads;
+        q.clear_with_pushes = clear_with_pushes;
         grounding::hip_mode_from_string(hip);
         q.hip = hip;
         py::gil_scoped_release release;
@@ -412,7 +416,7 @@ void init_planning(py::module_& m) {
       py::arg("search"), py::arg("time_limit"), py::arg("memory_limit"),
       py::arg("robot_pose").none(true), py::arg("hip"), py::arg("collision"),
       py::arg("min_clearance"), py::arg("pile_clearance"), py::arg("check_reach"),
-      py::arg("place_robot"), py::arg("ik_threads"));
+      py::arg("place_robot"), py::arg("ik_threads"), py::arg("clear_with_pushes"));
 }
 
 }  // namespace pileplan::python

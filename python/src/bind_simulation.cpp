@@ -46,9 +46,10 @@ void init_simulation(py::module_& m) {
       [](const std::string& domain_in, const grounding::Scene& scene, const PyRobot& robot,
          const std::string& goal, const std::string& strategy, bool ud, const std::string& search,
          int max_replans, std::optional<double> time_limit, std::vector<double> robot_pose,
-         const std::string& hip, bool explain_falls, const py::kwargs& kw) {
+         const std::string& hip, bool explain_falls, bool clear_with_pushes, const py::kwargs& kw) {
         grounding::ClosedLoopOptions lo;
         lo.explain_falls = explain_falls;
+        if (clear_with_pushes) lo.planning.clear_left_out.clear();
         lo.execution.support = support_params(strategy, ud, kw);
         if (robot_pose.size() != 4) argument_error("robot_pose", "expected (x, y, z, yaw)");
         lo.planning.ik.hip = grounding::hip_mode_from_string(hip);
@@ -71,7 +72,8 @@ void init_simulation(py::module_& m) {
       },
       py::arg("domain"), py::arg("scene"), py::arg("robot"), py::arg("goal"), py::arg("strategy"),
       py::arg("ud"), py::arg("search"), py::arg("max_replans"), py::arg("time_limit"),
-      py::arg("robot_pose"), py::arg("hip"), py::arg("explain_falls"));
+      py::arg("robot_pose"), py::arg("hip"), py::arg("explain_falls"),
+      py::arg("clear_with_pushes"));
   m.attr("DEFAULT_MAX_REPLANS") = grounding::ClosedLoopOptions::kDefaultMaxReplans;
 }
 

@@ -101,6 +101,18 @@ def test_plan_scene_ik_threads_give_the_same_plan(robot):
     assert "ik_threads" in str(e.value)
 
 
+def test_plan_scene_clears_without_pushes_unless_told(robot):
+    # As the CLI (SafePlanCli.AClearingPlanDoesWithoutPushes): this pile's only clearing plan
+    # pushes box_8 while securing box_9.
+    pile = ROOT / "tests" / "data" / "scenes" / "mutual_pair_in_a_pile.json"
+    without = pileplan.plan_scene(str(DOMAIN), str(pile), robot, clear=True)
+    assert not without.solved
+    with_pushes = pileplan.plan_scene(str(DOMAIN), str(pile), robot, clear=True,
+                                      clear_with_pushes=True)
+    assert with_pushes.solved
+    assert any(s.action == "push" for s in with_pushes.steps)
+
+
 def test_plan_scene_names_what_can_never_be_lifted(robot):
     scene = {"objects": [
         {"id": "table", "shape": "box", "extents": [1.2, 0.8, 0.04], "position": [0.8, 0, 0.78],

@@ -1,7 +1,7 @@
 import pytest
 
 import pileplan
-from conftest import DOMAIN, SCENES
+from conftest import DOMAIN, ROOT, SCENES
 
 
 def test_generate_pile_is_seeded():
@@ -28,6 +28,16 @@ def test_closed_loop_clears_a_small_pile(robot):
     assert report["outcome"] == "goal-reached" and report["cleared"]
     assert report["unintended_falls"] == 0
     assert report["lifts"] >= 2
+
+
+def test_closed_loop_clears_without_pushes_unless_told(robot):
+    # The pile whose only clearing plan pushes box_8 while securing box_9 (sim run
+    # --clear-with-pushes): without pushes there is no plan; with them the push is executed.
+    pile = ROOT / "tests" / "data" / "scenes" / "mutual_pair_in_a_pile.json"
+    without = pileplan.run_closed_loop(str(DOMAIN), str(pile), robot)
+    assert without["outcome"] == "no-plan" and without["steps"] == []
+    with_pushes = pileplan.run_closed_loop(str(DOMAIN), str(pile), robot, clear_with_pushes=True)
+    assert any(s["action"] == "push" for s in with_pushes["steps"])
 
 
 def test_closed_loop_explains_a_fall(robot):
