@@ -162,7 +162,7 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
   // from one step to the next, and with them the answers of their safe steps' IK.
   SafeStepCache cache;
   // The graph the latest task was built on: what the plan knows at the next step (monitoring's
-  // lessons included), which a fall is explained against.
+  // lessons included), which a fall in that step is explained against (before the next build).
   SupportGraph planned_graph;
   // `rest`: the steps of the plan still to run, which the task's checks take first.
   auto build = [&](const std::vector<ScenePlanStep>& rest) {
@@ -281,11 +281,7 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
     ls.plan = plan_index;
     bool blocked = false;
     std::optional<Scene> before;
-    std::optional<SupportGraph> known;
-    if (o.explain_falls) {
-      before = x.world().current_scene();
-      known = planned_graph;
-    }
+    if (o.explain_falls) before = x.world().current_scene();
     try {
       ls.record = execute_in_reach(x, step, executed);
     } catch (const StepFailure& f) {
@@ -302,13 +298,12 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
       // Nothing moved; what is above the object goes first (the executor's graph says so now).
       blocked = true;
       ls.record.step = step;
+      ls.record.object = f.object();
       ls.record.scene_after = x.world().current_scene();
       if (retry) {
         out_of_reach = step.ipc();
-        ls.record.object = step.arguments.empty() ? "" : step.arguments.front();
         ls.replan = std::string("out of reach now: ") + f.what();
       } else {
-        ls.record.object = f.object();
         std::string ids;
         for (const auto& id : f.blockers()) ids += (ids.empty() ? "" : ", ") + id;
         ls.replan = "blocked: " + ids + " above " + ls.record.object;
@@ -321,7 +316,7 @@ ClosedLoopResult run_closed_loop(const planner::Domain& domain, const Scene& sce
     }
     if (before && !ls.record.unintended_falls.empty())
       ls.falls_explained =
-          explain_falls(*before, *known, ls.record.object, ls.record.unintended_falls);
+          explain_falls(*before, planned_graph, ls.record.object, ls.record.unintended_falls);
 
     // What the step taught or upset.
     const auto& m = ls.record.monitor;

@@ -453,7 +453,7 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
     if (auto why =
             w.reach->unreachable(acting, target_now, approach,
                                  secured_now ? &*secured_now : nullptr, &now, planned_joints(step)))
-      throw StepFailure(StepFailure::Kind::kUnreachable, name + ": " + *why);
+      throw StepFailure(StepFailure::Kind::kUnreachable, name + ": " + *why, {}, rec.object);
   }
 
   // Poses before the step, and the graph Algorithm 1 corrects.

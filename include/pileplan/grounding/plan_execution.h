@@ -110,7 +110,8 @@ class StepFailure : public std::runtime_error {
         object_(std::move(object)) {}
   Kind kind() const noexcept { return kind_; }
   const std::vector<std::string>& blockers() const noexcept { return blockers_; }
-  const std::string& object() const noexcept { return object_; }  // kBlocked: what was stuck
+  // kBlocked: what was stuck; kUnreachable: the object the hand could not reach
+  const std::string& object() const noexcept { return object_; }
 
  private:
   Kind kind_;
