@@ -464,10 +464,6 @@ planner::StepAnnotation PilePlugin::check_carry(const planner::StepQuery& q, con
 
 planner::StepAnnotation PilePlugin::answer_step(const planner::StepQuery& q, Arms& arms) {
   planner::StepAnnotation a;
-  if (options_.left_out_actions.count(q.action)) {
-    a.reason = "left out of this task (" + q.action + ")";
-    return a;
-  }
   a.applicable = true;
   const bool hand_known =
       q.acting_hand == options_.left_hand || q.acting_hand == options_.right_hand;
@@ -521,10 +517,6 @@ const PilePlugin::Solved& PilePlugin::solve(const Object& target, const Object& 
 
 planner::StepAnnotation PilePlugin::answer_safe_step(const planner::SafeStepQuery& q, Arms& arms) {
   planner::StepAnnotation a;
-  if (options_.left_out_actions.count(q.action)) {
-    a.reason = "left out of this task (" + q.action + ")";
-    return a;
-  }
   const Object* target = object(q.supporter);
   const Object* secured = object(q.secured);
   if (!target || !secured) {

@@ -104,17 +104,24 @@ std::string clear_goal(const Scene& scene) {
 SceneTask build_scene_task(const planner::Domain& domain, const Scene& scene,
                            const SupportGraph& graph, const RobotModel& robot,
                            const BimanualConfig& config, const ScenePlanningOptions& o) {
-  PilePluginOptions plugin_options = o.plugin;
-  if (o.clear)
-    plugin_options.left_out_actions.insert(o.clear_left_out.begin(), o.clear_left_out.end());
-  PilePlugin pile(scene, graph, robot, config, o.ik, o.base_in_world, plugin_options);
+  // A clearing task's domain without the actions it does without: no steps of them, no checks.
+  std::optional<planner::Domain> cleared;
+  if (o.clear && !o.clear_left_out.empty()) {
+    cleared = domain;
+    auto& acts = cleared->actions;
+    acts.erase(std::remove_if(acts.begin(), acts.end(),
+                              [&](const auto& a) { return o.clear_left_out.count(a.name) > 0; }),
+               acts.end());
+  }
+  const planner::Domain& task_domain = cleared ? *cleared : domain;
+  PilePlugin pile(scene, graph, robot, config, o.ik, o.base_in_world, o.plugin);
   std::optional<SceneCachingPlugin> cached;
   if (o.cache) cached.emplace(pile, scene, *o.cache);
   planner::CachingPlugin plugin(cached ? static_cast<planner::GroundingPlugin&>(*cached) : pile);
   SceneTask st;
   st.goal = o.clear ? clear_goal(scene) : o.goal;
   auto build = [&](planner::GroundingPlugin& p) {
-    return planner::build_plugin_task(domain, p, st.goal, "--goal", o.extra_problem_text,
+    return planner::build_plugin_task(task_domain, p, st.goal, "--goal", o.extra_problem_text,
                                       o.extra_problem_file, o.limits);
   };
   planner::PluginTask pt;
@@ -139,13 +146,6 @@ SceneTask build_scene_task(const planner::Domain& domain, const Scene& scene,
   }
   st.task = std::move(pt.task);
   st.expansion = std::move(pt.expansion);
-  // Steps of the actions the task does without are no news in its reasons.
-  auto& out = st.expansion.unreachable;
-  out.erase(std::remove_if(out.begin(), out.end(),
-                           [&](const auto& u) {
-                             return plugin_options.left_out_actions.count(u.first.action) > 0;
-                           }),
-            out.end());
   st.uncertain_facts = pt.uncertain.size();
   st.ik_solves = pile.ik_solves();
   return st;

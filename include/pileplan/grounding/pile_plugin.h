@@ -60,8 +60,6 @@ struct PilePluginOptions {
   // Threads that check the steps prepared together (prepare: a plan's unchecked steps), one IK
   // solver pair each; 0: one per core. The answers do not depend on it.
   int ik_threads = 0;
-  // Actions this task does without: their steps, plain and safe, are not applicable.
-  std::set<std::string> left_out_actions;
 };
 
 class PilePlugin : public planner::GroundingPlugin {

@@ -67,7 +67,8 @@ struct ScenePlanningOptions {
   // Deferred checks: a plan to check before any search (the rest of a plan being executed);
   // while it is a plan of the task, the task keeps its steps.
   std::vector<ScenePlanStep> candidate_plan;
-  // Actions a clearing task (`clear`) does without. In domains/pile.pddl a push only slides an
+  // Actions a clearing task (`clear`) does without: its domain has them not. In
+  // domains/pile.pddl a push only slides an
   // object on its supporter (its effect, pushed, is no goal of clearing), shoving what it meets;
   // a safe push served a clearing plan only as a way to have the secured object fall into the
   // other hand. Empty: every action of the domain.
