@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
+#include <tuple>
 
 #include "../common/test_paths.h"
 #include "pileplan/error.h"
@@ -174,49 +176,75 @@ TEST(ClosedLoop, SameSceneSameReport) {
             closed_loop_to_json(run(s, clear_options())));
 }
 
-// A mutual pair (eq: box_4 and box_11 each hold the other up): lifting one with the other
-// secured keeps the securing hand clear of the one lifted, which is there until the lift (the
-// support cycle once counted it as gone before its own lift, and the executor's reach check
-// then found the securing hand 11 cm inside it). What the plugin accepts, the executor's check
-// accepts in the same world, from the plan's own solution.
+// What the plugin accepts of a mutual pair's safe lifts (lifting one with the other secured),
+// the executor's reach check accepts in the same world, from the plan's own solution; the
+// securing hand keeps clear of the one lifted, which is there until the lift. The support cycle
+// once counted it as gone before its own lift: in box_4 <-> box_11 the plugin accepted a
+// securing pose 11 cm inside box_11, and the executor then stopped the run.
 TEST(ClosedLoop, TheSecuringHandKeepsClearOfTheObjectLiftedFromAMutualPair) {
-  const Scene s = load_scene(test::source_path("tests/data/scenes/mutual_pair_secured_under.json"));
   const Fixture& f = fixture();
-  SupportParams eq;
-  eq.strategy = SupportStrategy::kEquilibrium;
-  const SupportGraph g = planning_graph(analyse_support(s, eq));
-  ASSERT_TRUE(g.has_edge(g.find("box_4"), g.find("box_11")));
-  ASSERT_TRUE(g.has_edge(g.find("box_11"), g.find("box_4")));
   IkOptions ik;
   ik.hip = HipMode::kFull;
   const Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
-  PilePlugin plugin(s, g, f.robot, f.config, ik, base, {});
+  SupportParams eq;
+  eq.strategy = SupportStrategy::kEquilibrium;
   ReachCheck reach(f.robot, f.config, ik, base, {}, true);
-  auto object = [&](const std::string& id) {
-    return *std::find_if(s.objects.begin(), s.objects.end(),
-                         [&](const Object& o) { return o.id == id; });
+  // The safe lifts of the pair a <-> b the plugin accepts, each checked by the executor.
+  auto accepted = [&](const Scene& s, const SupportGraph& g, PilePlugin& plugin,
+                      const std::string& a, const std::string& b) {
+    auto object = [&](const std::string& id) {
+      return *std::find_if(s.objects.begin(), s.objects.end(),
+                           [&](const Object& o) { return o.id == id; });
+    };
+    int n = 0;
+    for (const auto& [lifted, secured] : {std::pair{a, b}, std::pair{b, a}})
+      for (const std::string h : {"left", "right"}) {
+        const std::string other = h == "left" ? "right" : "left";
+        const planner::SafeStepQuery q{"lift", {lifted, secured, h}, h, other, lifted, secured};
+        SCOPED_TRACE(q.ipc() + " securing " + secured);
+        const planner::StepAnnotation ann = plugin.check_safe_step(q);
+        if (!ann.applicable) continue;
+        ++n;
+        const auto d = nlohmann::json::parse(ann.details);
+        std::map<std::string, double> joints;
+        for (std::size_t i = 0; i < d["ik"]["joint_names"].size(); ++i)
+          joints[d["ik"]["joint_names"][i]] = d["ik"]["joint_values"][i];
+        // The world at the step: what it needs away is gone, and so is what the lifted object
+        // holds up other than the secured one (the lift's preconditions).
+        std::set<std::string> away;
+        for (const auto& fact : ann.needs) away.insert(fact.args.begin(), fact.args.end());
+        const int from = g.find(lifted);
+        for (const auto& e : g.edges())
+          if (e.from == from && g.name(e.to) != secured) away.insert(g.name(e.to));
+        Scene world = s;
+        std::erase_if(world.objects, [&](const Object& o) { return away.count(o.id) > 0; });
+        const Object target = object(lifted), held = object(secured);
+        const auto why = reach.unreachable(h == "left" ? Hand::kLeft : Hand::kRight, target,
+                                           Approach::kFromAbove, &held, &world, joints);
+        EXPECT_FALSE(why) << *why;
+      }
+    return n;
   };
-  for (const auto& [lifted, secured] : {std::pair{"box_11", "box_4"}, {"box_4", "box_11"}})
-    for (const std::string h : {"left", "right"}) {
-      const std::string other = h == "left" ? "right" : "left";
-      const planner::SafeStepQuery q{"lift", {lifted, secured, h}, h, other, lifted, secured};
-      SCOPED_TRACE(q.ipc() + " securing " + secured);
-      const planner::StepAnnotation a = plugin.check_safe_step(q);
-      if (!a.applicable) continue;
-      const auto d = nlohmann::json::parse(a.details);
-      std::map<std::string, double> joints;
-      for (std::size_t i = 0; i < d["ik"]["joint_names"].size(); ++i)
-        joints[d["ik"]["joint_names"][i]] = d["ik"]["joint_values"][i];
-      const Object target = object(lifted), held = object(secured);
-      const auto why = reach.unreachable(h == "left" ? Hand::kLeft : Hand::kRight, target,
-                                         Approach::kFromAbove, &held, &s, joints);
-      EXPECT_FALSE(why) << *why;
+  for (const auto& [file, a, b] : {std::tuple{"mutual_pair_beside", "box_2", "box_4"},
+                                   std::tuple{"mutual_pair_secured_under", "box_4", "box_11"}}) {
+    SCOPED_TRACE(file);
+    const Scene s =
+        load_scene(test::source_path(std::string("tests/data/scenes/") + file + ".json"));
+    const SupportGraph g = planning_graph(analyse_support(s, eq));
+    ASSERT_TRUE(g.has_edge(g.find(a), g.find(b)));
+    ASSERT_TRUE(g.has_edge(g.find(b), g.find(a)));
+    PilePlugin plugin(s, g, f.robot, f.config, ik, base, {});
+    const int n = accepted(s, g, plugin, a, b);
+    if (std::string(file) == "mutual_pair_beside") {
+      EXPECT_GT(n, 0);  // the lift that clears this pile
+    } else {
+      // The lift of box_11 by the right hand, the left securing box_4, was accepted through it.
+      const planner::StepAnnotation through = plugin.check_safe_step(
+          {"lift", {"box_11", "box_4", "right"}, "right", "left", "box_11", "box_4"});
+      EXPECT_FALSE(through.applicable);
+      EXPECT_NE(through.reason.find("box_11"), std::string::npos) << through.reason;
     }
-  // The lift of box_11 by the right hand, the left securing box_4, was accepted through box_11.
-  const planner::StepAnnotation through = plugin.check_safe_step(
-      {"lift", {"box_11", "box_4", "right"}, "right", "left", "box_11", "box_4"});
-  EXPECT_FALSE(through.applicable);
-  EXPECT_NE(through.reason.find("box_11"), std::string::npos) << through.reason;
+  }
 }
 
 }  // namespace
