@@ -14,6 +14,7 @@ add_library(pileplan_grounding
   safe_manipulation.cpp
   pile_plugin.cpp
   robot_placement.cpp
+  robot_stands.cpp
   scene_planning.cpp
   depth_camera.cpp
   pcd_io.cpp

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "json_util.h"
+#include "pileplan/grounding/robot_stands.h"
 #include "pileplan/planner/deferred_checks.h"
 #include "pileplan/planner/ground_validate.h"
 #include "pileplan/planner/plugin_task.h"
@@ -27,7 +28,7 @@ std::string lower(std::string s) {
 // the task.
 class SceneCachingPlugin : public planner::GroundingPlugin {
  public:
-  SceneCachingPlugin(PilePlugin& inner, const Scene& scene, SafeStepCache& cache)
+  SceneCachingPlugin(planner::GroundingPlugin& inner, const Scene& scene, SafeStepCache& cache)
       : inner_(inner), scene_(scene), cache_(cache) {}
   std::vector<planner::PluginObject> objects() const override { return inner_.objects(); }
   std::vector<planner::PluginFact> initial_facts() const override { return inner_.initial_facts(); }
@@ -86,7 +87,7 @@ class SceneCachingPlugin : public planner::GroundingPlugin {
     return k;
   }
 
-  PilePlugin& inner_;
+  planner::GroundingPlugin& inner_;
   const Scene& scene_;
   SafeStepCache& cache_;
 };
@@ -114,7 +115,11 @@ SceneTask build_scene_task(const planner::Domain& domain, const Scene& scene,
                acts.end());
   }
   const planner::Domain& task_domain = cleared ? *cleared : domain;
-  PilePlugin pile(scene, graph, robot, config, o.ik, o.base_in_world, o.plugin);
+  std::vector<Eigen::Isometry3d> stands{o.base_in_world};
+  stands.insert(stands.end(), o.other_stands.begin(), o.other_stands.end());
+  StandsPlugin pile(std::move(stands), [&](const Eigen::Isometry3d& base) {
+    return std::make_unique<PilePlugin>(scene, graph, robot, config, o.ik, base, o.plugin);
+  });
   std::optional<SceneCachingPlugin> cached;
   if (o.cache) cached.emplace(pile, scene, *o.cache);
   planner::CachingPlugin plugin(cached ? static_cast<planner::GroundingPlugin&>(*cached) : pile);
@@ -232,6 +237,15 @@ std::string scene_plan_to_text(const std::vector<ScenePlanStep>& steps, std::int
           << s.securing_hand << " hand secures " << s.secured << "; IK joints";
       for (double q : d["ik"]["joint_values"]) out << " " << std::round(q * 1e4) / 1e4;
       out << "\n";
+    }
+    if (!s.details.empty()) {
+      // A step from another side of the table (--walk-around): where the robot stands for it.
+      const auto d = nlohmann::json::parse(s.details, nullptr, false);
+      if (d.is_object() && d.contains("stand") && d["stand"].value("index", 0) > 0) {
+        out << "; from stand " << d["stand"]["index"] << ": base at";
+        for (double v : d["stand"]["base"]) out << " " << std::round(v * 1e4) / 1e4;
+        out << "\n";
+      }
     }
     out << s.ipc() << "\n";
   }

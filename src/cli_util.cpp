@@ -168,6 +168,9 @@ void add_robot_options(CLI::App* sub, RobotOptions& o, bool with_robot, CLI::Opt
   need(sub->add_flag("--clear-with-pushes", o.clear_pushes,
                      "let a clearing plan push too (left out by default: a push moves nothing "
                      "away, and what it shoves may fall)"));
+  need(sub->add_flag("--walk-around", o.walk_around,
+                     "a step the robot cannot take from its base may be taken from another side "
+                     "of the table (a robot that walks around it; the step's details say where)"));
   need(sub->add_option("--ik-threads", o.ik_threads,
                        "threads that check a plan's steps by IK (0: one per core); the plan "
                        "does not depend on it")
@@ -194,6 +197,7 @@ LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene) {
   r.check_plain_steps = o.check_reach && !o.no_collision;
   r.defer_checks = !o.check_every_step;
   r.clear_pushes = o.clear_pushes;
+  r.walk_around = o.walk_around;
   if (o.place) {
     if (!scene) throw Error(SourceLocation{"", 0, 0, "--place-robot"}, "needs a scene");
     const grounding::RobotPlacement p = grounding::place_robot(*scene, r.model, r.config, r.ik);
@@ -208,6 +212,19 @@ LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene) {
     r.base = grounding::to_isometry(*scene->robot_pose);
   }
   return r;
+}
+
+void apply_robot(const LoadedRobot& r, const grounding::Scene& scene,
+                 grounding::ScenePlanningOptions& so) {
+  so.ik = r.ik;
+  so.base_in_world = r.base;
+  so.plugin.pile_obstacles = r.pile_obstacles;
+  so.plugin.check_plain_steps = r.check_plain_steps;
+  so.plugin.ik_threads = r.ik_threads;
+  so.defer_checks = r.defer_checks;
+  if (r.clear_pushes) so.clear_left_out.clear();
+  if (r.walk_around)
+    so.other_stands = grounding::other_stands(scene, r.base, r.model, r.config, r.ik);
 }
 
 Eigen::Vector3d gravity_vector(const std::vector<double>& g) {

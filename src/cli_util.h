@@ -7,6 +7,7 @@
 #include "pileplan/grounding/bimanual_ik.h"
 #include "pileplan/grounding/fall_detection.h"
 #include "pileplan/grounding/robot_model.h"
+#include "pileplan/grounding/scene_planning.h"
 #include "pileplan/grounding/support_analysis.h"
 
 namespace pileplan::cli {
@@ -34,6 +35,7 @@ struct RobotOptions {
   bool place = false;                    // --place-robot: at the scene's table (place_robot)
   int ik_threads = 0;                    // threads for the IK checks (0: one per core)
   bool clear_pushes = false;             // a clearing plan may push too
+  bool walk_around = false;              // steps from the table's other sides too
 };
 // Registers --robot (when `with_robot`), --config, --robot-pose, --place-robot (when
 // `with_placement`: commands with a scene) and --hip; all but --hip need `needs` when given.
@@ -52,11 +54,19 @@ struct LoadedRobot {
   // --clear-with-pushes: a clearing task keeps every action (ScenePlanningOptions::clear_left_out
   // emptied)
   bool clear_pushes = false;
+  // --walk-around: a step the robot cannot take from its base may be taken from another side
+  // of the table (other_stands).
+  bool walk_around = false;
 };
 // Reads the URDF and its config (beside it unless --config); throws pileplan::Error. The base
 // is --robot-pose, else placed at the scene's table (--place-robot), else the scene's
 // robot_pose (when `scene` has one), else the origin.
 LoadedRobot load_robot(const RobotOptions& o, const grounding::Scene* scene = nullptr);
+
+// The scene planning options the robot options ask for: IK, base, the plugin's checks, deferred
+// checks, pushes in clearing and (walk_around) the other stands at `scene`'s table.
+void apply_robot(const LoadedRobot& r, const grounding::Scene& scene,
+                 grounding::ScenePlanningOptions& so);
 
 // Registers --short-window, --long-window, --threshold and --gravity (fall detection).
 void add_fall_detector_options(CLI::App* sub, grounding::FallDetectorParams& params,

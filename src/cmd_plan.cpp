@@ -114,13 +114,7 @@ TaskSource load_scene_task(const PlanOptions& o, Clock::time_point start) {
   const LoadedRobot robot = load_robot(o.robot, &scene);
   if (!robot.placement.empty()) std::cerr << "; " << robot.placement << "\n";
   grounding::ScenePlanningOptions so;
-  so.ik = robot.ik;
-  so.base_in_world = robot.base;
-  so.plugin.pile_obstacles = robot.pile_obstacles;
-  so.plugin.check_plain_steps = robot.check_plain_steps;
-  so.plugin.ik_threads = robot.ik_threads;
-  so.defer_checks = robot.defer_checks;
-  if (robot.clear_pushes) so.clear_left_out.clear();
+  apply_robot(robot, scene, so);
   so.goal = o.goal;
   so.clear = o.clear;
   const auto t1 = Clock::now();

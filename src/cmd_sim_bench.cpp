@@ -232,14 +232,9 @@ int run_bench(const BenchOptions& o) {
     for (std::size_t k = 0; k < strategies.size(); ++k) {
       grounding::ClosedLoopOptions lo;
       lo.execution.support = strategies[k].support;
-      lo.planning.ik = robot.ik;
-      lo.planning.base_in_world = robot.base;
-      lo.planning.plugin.pile_obstacles = robot.pile_obstacles;
-      lo.planning.plugin.check_plain_steps = robot.check_plain_steps;
+      apply_robot(robot, pile.scene, lo.planning);
       // The worker processes have the cores already.
       lo.planning.plugin.ik_threads = robot.ik_threads > 0 ? robot.ik_threads : jobs > 1 ? 1 : 0;
-      lo.planning.defer_checks = robot.defer_checks;
-      if (robot.clear_pushes) lo.planning.clear_left_out.clear();
       lo.planning.clear = true;
       lo.time_limit_seconds = o.time_limit;
       lo.search.time_limit_seconds = o.search_time_limit;

@@ -134,14 +134,8 @@ int run_loop(const SimRunOptions& o) {
   if (!robot.placement.empty()) std::cerr << "; " << robot.placement << "\n";
   grounding::ClosedLoopOptions lo;
   lo.execution.support = o.support;
-  lo.planning.ik = robot.ik;
-  lo.planning.base_in_world = robot.base;
+  apply_robot(robot, scene, lo.planning);
   lo.planning.goal = o.goal;
-  lo.planning.plugin.pile_obstacles = robot.pile_obstacles;
-  lo.planning.plugin.check_plain_steps = robot.check_plain_steps;
-  lo.planning.plugin.ik_threads = robot.ik_threads;
-  lo.planning.defer_checks = robot.defer_checks;
-  if (robot.clear_pushes) lo.planning.clear_left_out.clear();
   lo.planning.clear = o.goal.empty();
   lo.search.search = o.search;
   lo.max_replans = o.max_replans;

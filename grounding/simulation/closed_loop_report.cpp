@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "pileplan/grounding/closed_loop.h"
+#include "pileplan/grounding/safe_manipulation.h"
 #include "pileplan/grounding/support_graph_io.h"
 
 namespace pileplan::grounding {
@@ -34,6 +35,12 @@ nlohmann::ordered_json step_json(const LoopStep& ls, std::size_t index) {
   j["supporter"] = r.monitor ? nlohmann::ordered_json(r.monitor->supporter) : nullptr;
   j["secured"] = r.monitor ? nlohmann::ordered_json(r.monitor->secured) : nullptr;
   j["object"] = r.object;
+  if (r.stand) {
+    const Eigen::Vector3d t = r.stand->translation();
+    j["stand"] = {round6(t.x()), round6(t.y()), round6(t.z()), round6(yaw_of(*r.stand))};
+  } else {
+    j["stand"] = nullptr;
+  }
   j["exit_path"] = nlohmann::ordered_json::array();
   for (const auto& l : r.exit_path)
     j["exit_path"].push_back({round6(l.x()), round6(l.y()), round6(l.z())});
@@ -96,6 +103,11 @@ std::string closed_loop_to_text(const ClosedLoopResult& r) {
     const LoopStep& ls = r.steps[i];
     const StepRecord& s = ls.record;
     out << "step " << i + 1 << " " << s.step.ipc();
+    if (s.stand) {
+      const Eigen::Vector3d t = s.stand->translation();
+      out << " from the stand at " << round6(t.x()) << " " << round6(t.y()) << " yaw "
+          << round6(yaw_of(*s.stand));
+    }
     if (s.monitor) {
       const auto& m = *s.monitor;
       out << ": " << s.acting_hand << " hand acts, " << m.securing_hand << " hand secures "

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "pileplan/error.h"
+#include "pileplan/grounding/robot_stands.h"
 #include "pileplan/grounding/support_analysis.h"
 #include "pileplan/grounding/vertical_extent.h"
 #include "pileplan/grounding/way_out.h"
@@ -441,18 +442,24 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   rec.object = w.obj(object).id;
   const Approach approach = action == Action::kPush ? Approach::kFromFront : Approach::kFromAbove;
   const Object target_now = w.now(object);
-  rec.acting_target = target_pose(target_now, approach, w.base, w.params.manipulation);
+  // Where the plan has the robot stand for the step (a robot that walks around the table).
+  const std::optional<Eigen::Isometry3d> stand = step_stand(step.details);
+  const Eigen::Isometry3d base = stand.value_or(w.base);
+  if (stand && ((stand->translation() - w.base.translation()).norm() > 1e-6 ||
+                !stand->linear().isApprox(w.base.linear(), 1e-6)))
+    rec.stand = stand;  // the report names a stand other than the base only
+  rec.acting_target = target_pose(target_now, approach, base, w.params.manipulation);
   std::optional<Object> secured_now;
   if (securing) {
     secured_now = w.now(secured);
-    rec.securing_target = secure_pose(*secured_now, w.base, w.params.manipulation);
+    rec.securing_target = secure_pose(*secured_now, base, w.params.manipulation);
   }
   // An object already in the hand (put-away) needs no reaching.
   if (w.reach && !(action == Action::kPutAway)) {
     const Scene now = w.world.current_scene();
-    if (auto why =
-            w.reach->unreachable(acting, target_now, approach,
-                                 secured_now ? &*secured_now : nullptr, &now, planned_joints(step)))
+    if (auto why = w.reach->unreachable(acting, target_now, approach,
+                                        secured_now ? &*secured_now : nullptr, &now,
+                                        planned_joints(step), stand))
       throw StepFailure(StepFailure::Kind::kUnreachable, name + ": " + *why, {}, rec.object);
   }
 

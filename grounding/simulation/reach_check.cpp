@@ -33,10 +33,12 @@ ReachCheck::~ReachCheck() = default;
 std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& target,
                                                    Approach approach, const Object* secured,
                                                    const Scene* world,
-                                                   const std::map<std::string, double>& planned) {
+                                                   const std::map<std::string, double>& planned,
+                                                   const std::optional<Eigen::Isometry3d>& stand) {
+  const Eigen::Isometry3d base = stand.value_or(base_);
   std::vector<ClearanceObstacle> obstacles;
   if (world && solver_->clearance()) {
-    const Eigen::Isometry3d to_base = base_.inverse();
+    const Eigen::Isometry3d to_base = base.inverse();
     for (const Object& o : world->objects) {
       if (!o.is_static && !pile_obstacles_) continue;
       ClearanceObstacle c;
@@ -52,11 +54,11 @@ std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& ta
     }
   }
   solver_->set_obstacles(std::move(obstacles));
-  const HandTarget act = pre_pose(target_pose(target, approach, base_, params_), params_);
-  const IkTarget a = to_ik_target(act, base_);
+  const HandTarget act = pre_pose(target_pose(target, approach, base, params_), params_);
+  const IkTarget a = to_ik_target(act, base);
   IkTarget b;
   if (secured) {
-    b = to_ik_target(secure_pose(*secured, base_, params_), base_);
+    b = to_ik_target(secure_pose(*secured, base, params_), base);
   } else {
     // The idle hand stays where the rest posture puts it (position only: it may turn).
     const Eigen::VectorXd& rest = solver_->rest_posture();

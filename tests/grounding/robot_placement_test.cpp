@@ -5,11 +5,14 @@
 
 #include <cmath>
 #include <numbers>
+#include <set>
+#include <string>
 
 #include "../common/run_cli.h"
 #include "../common/test_paths.h"
 #include "pileplan/error.h"
 #include "pileplan/grounding/robot_clearance.h"
+#include "pileplan/grounding/robot_stands.h"
 #include "pileplan/grounding/safe_manipulation.h"
 #include "pileplan/grounding/scene_frames.h"
 
@@ -92,6 +95,70 @@ TEST(RobotPlacement, FacesTheTableFromTheCamerasSideJustClearOfIt) {
     closer.translation() -= q * Eigen::Vector3d(0.01, 0, 0);
     EXPECT_LT(clearance_at(closer), ik.min_clearance);
   }
+}
+
+// A robot that walks around the table: its other stands are at the table's three other sides,
+// each facing across its edge, in line with the boxes, just clear of the table (as place_robot
+// stands it), the nearest to the boxes first; at the base's height.
+TEST(RobotPlacement, TheOtherStandsAreAtTheTablesOtherSidesNearestFirst) {
+  for (const double yaw : {0.0, 0.7}) {
+    const Scene s = table_scene(yaw);
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+    IkOptions ik;
+    const RobotPlacement p = place_robot(s, armar().robot, armar().config, ik);  // at -x
+    const auto stands = other_stands(s, p.base, armar().robot, armar().config, ik);
+    ASSERT_EQ(stands.size(), 3U) << yaw;
+    const Eigen::Vector2d boxes(0.3, 0.0);  // their centroid in the table's frame
+    double last = 0;
+    std::set<std::string> sides;
+    BimanualIkSolver solver(armar().robot, armar().config, ik);
+    for (const auto& b : stands) {
+      const Eigen::Vector3d local = q.inverse() * (b.translation() - s.objects[0].position);
+      EXPECT_NEAR(b.translation().z(), p.base.translation().z(), 1e-9);
+      const double d = (local.head<2>() - boxes).norm();
+      EXPECT_GE(d, last - 1e-9);
+      last = d;
+      // Beyond exactly one edge, in line with the boxes, facing the table across it.
+      std::string side;
+      double facing = 0;
+      if (local.x() > 0.5) {
+        side = "+x";
+        facing = std::numbers::pi;
+        EXPECT_NEAR(local.y(), 0, 1e-9);
+      } else if (local.y() > 0.3) {
+        side = "+y";
+        facing = -std::numbers::pi / 2;
+        EXPECT_NEAR(local.x(), 0.3, 1e-9);
+      } else if (local.y() < -0.3) {
+        side = "-y";
+        facing = std::numbers::pi / 2;
+        EXPECT_NEAR(local.x(), 0.3, 1e-9);
+      }
+      ASSERT_FALSE(side.empty()) << local.transpose();
+      sides.insert(side);
+      EXPECT_NEAR(angle_between(yaw_of(b), yaw + facing), 0, 1e-9) << side;
+      solver.set_obstacles({{in_frame(s.objects[0], b.inverse()), {}}});
+      EXPECT_GE(solver.clearance()->closest(solver.rest_posture()).distance, ik.min_clearance);
+      const double beyond = side == "+x" ? local.x() - 0.5 : std::abs(local.y()) - 0.3;
+      EXPECT_LT(beyond, 0.40) << side;  // just clear: the platform's radius and a little
+    }
+    EXPECT_EQ(sides.size(), 3U);
+    EXPECT_EQ(*sides.begin(), "+x");
+  }
+}
+
+// The executor reads where a step is taken from out of its details; anything else is no stand
+// (the robot's base).
+TEST(RobotStands, AStepsStandIsReadFromItsDetailsOrNone) {
+  const auto s = step_stand(R"({"ik": {}, "stand": {"index": 2, "base": [1.2, -0.96, 0, 1.5]}})");
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(s->translation().x(), 1.2, 1e-12);
+  EXPECT_NEAR(s->translation().y(), -0.96, 1e-12);
+  EXPECT_NEAR(yaw_of(*s), 1.5, 1e-12);
+  for (const char* d : {"", "{", "[]", R"({"ik": {}})", R"({"stand": {"index": 1}})",
+                        R"({"stand": {"base": [1, 2, 3]}})",
+                        R"({"stand": {"base": [1, 2, 3, "a"]}})", R"({"stand": 5})"})
+    EXPECT_FALSE(step_stand(d).has_value()) << d;
 }
 
 // Without a camera the origin is the viewpoint; without a table or objects there is nothing to

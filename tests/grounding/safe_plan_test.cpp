@@ -2,8 +2,10 @@
 // container, an unreachable securing pose, clearing a pile, α10S unknown edges.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <set>
 
 #include "../common/random_pile.h"
@@ -597,4 +599,44 @@ TEST(SafePlanCli, ClearingAnUnsupportedObjectIsNamedAtOnce) {
   EXPECT_NE(r.err.find("cannot clear the pile: ghost: nothing supports it"), std::string::npos)
       << r.err;
   EXPECT_EQ(r.err.find("search space exhausted"), std::string::npos) << r.err;
+}
+
+// A robot that may walk around the table (--walk-around) takes what it cannot reach from its
+// base from another side: the box at the far edge of a deep table is out of reach from the
+// origin (no plan clears it), and the plan's steps on it name the stand, at one of the table's
+// other sides, facing it; the box in front is taken from the base.
+TEST(SafePlanCli, AWalkingRobotTakesTheFarBoxFromAnotherSideOfTheTable) {
+  const std::string base =
+      plan_args(source_path("tests/data/scenes/box_at_the_far_edge.json")) + " --clear";
+  const auto stays = pileplan::test::run_cli(base, "far_box_base");
+  EXPECT_EQ(stays.exit_code, 10) << stays.err;
+  EXPECT_NE(stays.err.find("far_box"), std::string::npos) << stays.err;
+  const auto walks = pileplan::test::run_cli(base + " --walk-around --format json", "far_box_walk");
+  ASSERT_EQ(walks.exit_code, 0) << walks.err;
+  const auto plan = nlohmann::json::parse(walks.out);
+  int far_steps = 0;
+  for (const auto& s : plan["steps"]) {
+    const bool far = s["arguments"][0] == "far_box" || s["arguments"][1] == "far_box";
+    if (!far) {
+      // The base's own steps: stand 0 (or no stand at all).
+      if (s.contains("details") && s["details"].contains("stand")) {
+        EXPECT_EQ(s["details"]["stand"]["index"], 0) << s.dump();
+      }
+      continue;
+    }
+    ++far_steps;
+    ASSERT_TRUE(s.contains("details") && s["details"].contains("stand")) << s.dump();
+    const auto& stand = s["details"]["stand"];
+    EXPECT_GE(stand["index"].get<int>(), 1);
+    const double x = stand["base"][0], y = stand["base"][1], yaw = stand["base"][3];
+    // Off the table (x 0.4 .. 2.0, y -0.6 .. 0.6), at its +y, -y or +x side, facing it.
+    EXPECT_TRUE(std::abs(y) > 0.6 || x > 2.0) << stand.dump();
+    const double to_table = std::atan2(0.0 - y, 1.2 - x);
+    EXPECT_LT(std::abs(std::remainder(yaw - to_table, 2 * std::numbers::pi)), 0.8) << stand.dump();
+  }
+  EXPECT_EQ(far_steps, 2) << walks.out;  // its lift and its put-away
+  // The text plan says where the robot stands for such a step.
+  const auto text = pileplan::test::run_cli(base + " --walk-around", "far_box_walk_text");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("; from stand "), std::string::npos) << text.out;
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -257,6 +258,34 @@ TEST(SimCli, BenchTakesTheSupportOptions) {
       run_cli("sim bench --piles 1 --strategy eq --eq-margin -1" + kRobot + kDomain, "sim_bench_m");
   EXPECT_EQ(margin.exit_code, 2) << margin.err;
   EXPECT_NE(margin.err.find("--eq-margin"), std::string::npos) << margin.err;
+}
+
+// A robot that walks around the table clears what it cannot reach from its base: the executor
+// checks reach and places the hands from the stand the plan names (from the base the far box is
+// out of reach, and the executor's check would stop the run).
+TEST(SimCli, AWalkingRobotClearsTheFarBoxFromTheStandItsPlanNames) {
+  const std::string base = "sim run --scene " +
+                           source_path("tests/data/scenes/box_at_the_far_edge.json") + kRobot +
+                           kDomain + " --clear --format json";
+  const auto stays = run_cli(base, "sim_far_box_base");
+  EXPECT_EQ(stays.exit_code, 10) << stays.err;
+  const auto walks = run_cli(base + " --walk-around", "sim_far_box_walk");
+  ASSERT_EQ(walks.exit_code, 0) << walks.err;
+  const auto j = nlohmann::json::parse(walks.out);
+  EXPECT_TRUE(j["cleared"].get<bool>());
+  EXPECT_EQ(j["unintended_falls"], 0);
+  bool far_lift = false;
+  for (const auto& s : j["steps"]) {
+    if (s["action"] != "lift") continue;
+    if (s["object"] == "far_box") {
+      far_lift = true;
+      ASSERT_TRUE(s["stand"].is_array()) << s.dump();
+      EXPECT_GT(std::abs(s["stand"][1].get<double>()) + s["stand"][0].get<double>(), 0.6);
+    } else {
+      EXPECT_TRUE(s["stand"].is_null()) << s.dump();  // from the base
+    }
+  }
+  EXPECT_TRUE(far_lift) << walks.out;
 }
 
 }  // namespace

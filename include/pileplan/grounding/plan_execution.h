@@ -85,7 +85,10 @@ struct StepRecord {
   std::string object;                         // scene id of the object the acting hand moved
   HandTarget acting_target;                   // where the acting hand took the object (world frame)
   std::optional<HandTarget> securing_target;  // safe steps: the secure pose
-  std::optional<MonitorRecord> monitor;       // safe steps
+  // Where the robot stood for the step when the plan has it walk (robot_stands.h); nullopt: at
+  // its base.
+  std::optional<Eigen::Isometry3d> stand;
+  std::optional<MonitorRecord> monitor;  // safe steps
   // lift, put-away of a caught object: the way the hand took the object out, as legs (offsets in
   // the world frame, one after the other; see way_out.h); empty otherwise
   std::vector<Eigen::Vector3d> exit_path;

@@ -35,11 +35,14 @@ class ReachCheck {
   // min_clearance is kept (the plan kept all of it; objects creep by millimetres between
   // planning and the step). `planned` (joint name -> value): the plan's own solution for the
   // step, the first start (objects move by millimetres, and from it a solution is near; a
-  // fresh start can miss one that exists). nullopt when IK finds a solution, else the reason.
+  // fresh start can miss one that exists). `stand`: where the robot stands for the step (the
+  // plan's, robot_stands.h), else at the base it was made with. nullopt when IK finds a
+  // solution, else the reason.
   std::optional<std::string> unreachable(Hand acting, const Object& target, Approach approach,
                                          const Object* secured = nullptr,
                                          const Scene* world = nullptr,
-                                         const std::map<std::string, double>& planned = {});
+                                         const std::map<std::string, double>& planned = {},
+                                         const std::optional<Eigen::Isometry3d>& stand = {});
 
  private:
   Eigen::Isometry3d base_;

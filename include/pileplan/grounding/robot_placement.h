@@ -4,6 +4,7 @@
 #pragma once
 #include <Eigen/Geometry>
 #include <string>
+#include <vector>
 
 #include "pileplan/grounding/bimanual_ik.h"
 #include "pileplan/grounding/robot_model.h"
@@ -32,5 +33,15 @@ bool on_top_of(const Object& o, const Eigen::Vector3d& point, double tolerance);
 
 RobotPlacement place_robot(const Scene& scene, const RobotModel& robot,
                            const BimanualConfig& config, const IkOptions& ik);
+
+// The robot's other stands at the same table, for a robot that may walk around it: one per side
+// of the table but the one `base` stands at (the side it lies furthest beyond), each placed as
+// place_robot places it (facing across the edge, in line with the pile's centroid, as close as
+// the link shapes allow) at `base`'s height; nearest to the pile's centroid first. A side with
+// no clear place within 1.5 m is left out. Throws pileplan::Error (field "robot_pose") as
+// place_robot does when there is no movable object or no table.
+std::vector<Eigen::Isometry3d> other_stands(const Scene& scene, const Eigen::Isometry3d& base,
+                                            const RobotModel& robot, const BimanualConfig& config,
+                                            const IkOptions& ik);
 
 }  // namespace pileplan::grounding

@@ -49,6 +49,10 @@ struct ScenePlanStep {
 struct ScenePlanningOptions {
   IkOptions ik;  // of the safe steps' feasibility checks
   Eigen::Isometry3d base_in_world = Eigen::Isometry3d::Identity();
+  // Where else the robot may stand for a step it cannot take from base_in_world (a robot that
+  // walks around the table: other_stands, robot_placement.h), in the order tried
+  // (StandsPlugin, robot_stands.h). Empty: it acts from its base only.
+  std::vector<Eigen::Isometry3d> other_stands;
   // A PDDL goal over the plugin's object names (lower-case scene ids), or clear: every movable
   // object away (clear_goal). An extra problem may add goals, then `goal` may be empty.
   std::string goal;
