@@ -184,7 +184,8 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
                robot_pose: Union[Sequence[float], str, None] = None, hip: str = "full",
                collision: bool = True, min_clearance: float = 0.01,
                pile_clearance: bool = True, check_reach: bool = True, ik_threads: int = 0,
-               clear_with_pushes: bool = False, **support: float) -> ScenePlan:
+               clear_with_pushes: bool = False, walk_around: bool = False,
+               **support: float) -> ScenePlan:
     """A plan for a pile scene with a robot, as ``pileplan plan --scene``.
 
     clear=True (the default when no goal is given) puts every movable object away; goal is a
@@ -202,7 +203,9 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
     unchecked steps on ik_threads threads (0: one per core; the plan does not depend on it).
     memory_limit [MB]: by default half of the machine's memory (as the CLI), 0 for none.
     A clearing plan does without pushes unless clear_with_pushes (the CLI's
-    --clear-with-pushes). strategy: the support analysis, static equilibrium by default (as the CLI's plan --scene;
+    --clear-with-pushes). walk_around=True (the CLI's --walk-around): a step the robot cannot
+    take from its base may be taken from another side of the table; the step's
+    ``details["stand"]`` says where (index and base x, y, z, yaw). strategy: the support analysis, static equilibrium by default (as the CLI's plan --scene;
     support_graph's default is the paper's a10n). support: the keyword arguments of
     :func:`support_graph`.
     """
@@ -222,7 +225,7 @@ def plan_scene(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[str, 
         time_limit, memory_limit,
         list(robot_pose) if robot_pose is not None and not place else None, hip,
         bool(collision), float(min_clearance), bool(pile_clearance), bool(check_reach), place,
-        int(ik_threads), bool(clear_with_pushes), **support)
+        int(ik_threads), bool(clear_with_pushes), bool(walk_around), **support)
 
 
 # --- perception -------------------------------------------------------------------------------
@@ -275,16 +278,18 @@ def run_closed_loop(domain: PathOrText, scene: Union[Scene, PathOrText, Mapping[
                     time_limit: Optional[float] = None,
                     robot_pose: Sequence[float] = (0.0, 0.0, 0.0, 0.0), hip: str = "full",
                     explain_falls: bool = False, clear_with_pushes: bool = False,
-                    **support: float) -> dict:
+                    walk_around: bool = False, **support: float) -> dict:
     """Plan, execute in the physics simulation, replan, as ``pileplan sim run``.
 
     Clears the pile unless a goal is given; strategy eq by default, as the CLI. Returns the report of ``sim run --format json``
     (outcome, steps, unintended_falls, cleared, ...) as a dict; with ``explain_falls`` each
     step's ``falls_explained`` says what the removal truth and the planning graph said of each
     fall (as ``sim run --explain-falls``). Clearing plans do without pushes unless
-    clear_with_pushes (``--clear-with-pushes``).
+    clear_with_pushes (``--clear-with-pushes``). walk_around=True (``--walk-around``): the robot
+    may take a step from another side of the table; such a step's ``stand`` in the report says
+    where (x, y, z, yaw).
     """
     return _json.loads(_pileplan._run_closed_loop(
         _text_or_path(domain), _scene(scene), _robot(robot), goal or "", strategy, ud, search,
         max_replans, time_limit, list(robot_pose), hip, explain_falls, bool(clear_with_pushes),
-        **support))
+        bool(walk_around), **support))

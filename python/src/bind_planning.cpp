@@ -157,6 +157,7 @@ struct SceneRequest {
   bool check_reach = true;
   int ik_threads = 0;  // 0: one per core
   bool clear_with_pushes = false;
+  bool walk_around = false;  // steps from the table's other sides too (other_stands)
 };
 
 PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, const PyRobot& robot) {
@@ -202,6 +203,9 @@ PyScenePlan plan_scene(const SceneRequest& q, const grounding::Scene& scene, con
   } else if (scene.robot_pose) {
     so.base_in_world = grounding::to_isometry(*scene.robot_pose);
   }
+  if (q.walk_around)
+    so.other_stands =
+        grounding::other_stands(scene, so.base_in_world, robot.model, robot.config, so.ik);
   so.goal = q.goal;
   so.clear = q.clear;
   if (!q.problem.empty()) {
@@ -380,7 +384,7 @@ void init_planning(py::module_& m) {
          std::optional<std::size_t> memory_limit, std::optional<std::vector<double>> robot_pose,
          const std::string& hip, bool collision, double min_clearance, bool pile_clearance,
          bool check_reach, bool place_robot, int ik_threads, bool clear_with_pushes,
-         const py::kwargs& kw) {
+         bool walk_around, const py::kwargs& kw) {
         SceneRequest q;
         q.domain = domain;
         q.problem = problem;
@@ -406,6 +410,7 @@ void init_planning(py::module_& m) {
         if (ik_threads < 0) argument_error("ik_threads", "expected 0 (one per core) or more");
         q.ik_threads = ik_threads;
         q.clear_with_pushes = clear_with_pushes;
+        q.walk_around = walk_around;
         grounding::hip_mode_from_string(hip);
         q.hip = hip;
         py::gil_scoped_release release;
@@ -416,7 +421,8 @@ void init_planning(py::module_& m) {
       py::arg("search"), py::arg("time_limit"), py::arg("memory_limit"),
       py::arg("robot_pose").none(true), py::arg("hip"), py::arg("collision"),
       py::arg("min_clearance"), py::arg("pile_clearance"), py::arg("check_reach"),
-      py::arg("place_robot"), py::arg("ik_threads"), py::arg("clear_with_pushes"));
+      py::arg("place_robot"), py::arg("ik_threads"), py::arg("clear_with_pushes"),
+      py::arg("walk_around"));
 }
 
 }  // namespace pileplan::python

@@ -5,6 +5,7 @@
 #include "pileplan/grounding/closed_loop.h"
 #include "pileplan/grounding/pile_generator.h"
 #include "pileplan/grounding/removal_truth.h"
+#include "pileplan/grounding/robot_placement.h"
 #include "pileplan/grounding/safe_manipulation.h"
 #include "pileplan/planner/pddl.h"
 
@@ -46,7 +47,8 @@ void init_simulation(py::module_& m) {
       [](const std::string& domain_in, const grounding::Scene& scene, const PyRobot& robot,
          const std::string& goal, const std::string& strategy, bool ud, const std::string& search,
          int max_replans, std::optional<double> time_limit, std::vector<double> robot_pose,
-         const std::string& hip, bool explain_falls, bool clear_with_pushes, const py::kwargs& kw) {
+         const std::string& hip, bool explain_falls, bool clear_with_pushes, bool walk_around,
+         const py::kwargs& kw) {
         grounding::ClosedLoopOptions lo;
         lo.explain_falls = explain_falls;
         if (clear_with_pushes) lo.planning.clear_left_out.clear();
@@ -55,6 +57,9 @@ void init_simulation(py::module_& m) {
         lo.planning.ik.hip = grounding::hip_mode_from_string(hip);
         lo.planning.base_in_world =
             grounding::robot_pose(robot_pose[0], robot_pose[1], robot_pose[2], robot_pose[3]);
+        if (walk_around)
+          lo.planning.other_stands = grounding::other_stands(
+              scene, lo.planning.base_in_world, robot.model, robot.config, lo.planning.ik);
         lo.planning.goal = goal;
         lo.planning.clear = goal.empty();
         lo.search.search = search;
@@ -72,8 +77,8 @@ void init_simulation(py::module_& m) {
       },
       py::arg("domain"), py::arg("scene"), py::arg("robot"), py::arg("goal"), py::arg("strategy"),
       py::arg("ud"), py::arg("search"), py::arg("max_replans"), py::arg("time_limit"),
-      py::arg("robot_pose"), py::arg("hip"), py::arg("explain_falls"),
-      py::arg("clear_with_pushes"));
+      py::arg("robot_pose"), py::arg("hip"), py::arg("explain_falls"), py::arg("clear_with_pushes"),
+      py::arg("walk_around"));
   m.attr("DEFAULT_MAX_REPLANS") = grounding::ClosedLoopOptions::kDefaultMaxReplans;
 }
 

@@ -113,6 +113,23 @@ def test_plan_scene_clears_without_pushes_unless_told(robot):
     assert any(s.action == "push" for s in with_pushes.steps)
 
 
+def test_plan_scene_walks_around_the_table_when_told(robot):
+    # As the CLI (SafePlanCli.AWalkingRobotTakesTheFarBoxFromAnotherSideOfTheTable): the box
+    # at the far edge of a deep table is out of reach from the origin.
+    scene = ROOT / "tests" / "data" / "scenes" / "box_at_the_far_edge.json"
+    stays = pileplan.plan_scene(str(DOMAIN), str(scene), robot, clear=True)
+    assert not stays.solved
+    walks = pileplan.plan_scene(str(DOMAIN), str(scene), robot, clear=True, walk_around=True)
+    assert walks.solved
+    far = [s for s in walks.steps if "far_box" in s.arguments]
+    assert len(far) == 2
+    for s in far:
+        stand = s.details["stand"]
+        assert stand["index"] >= 1
+        x, y = stand["base"][0], stand["base"][1]
+        assert abs(y) > 0.6 or x > 2.0  # beyond one of the table's other edges
+
+
 def test_plan_scene_names_what_can_never_be_lifted(robot):
     scene = {"objects": [
         {"id": "table", "shape": "box", "extents": [1.2, 0.8, 0.04], "position": [0.8, 0, 0.78],

@@ -40,6 +40,16 @@ def test_closed_loop_clears_without_pushes_unless_told(robot):
     assert any(s["action"] == "push" for s in with_pushes["steps"])
 
 
+def test_closed_loop_walks_around_the_table_when_told(robot):
+    scene = ROOT / "tests" / "data" / "scenes" / "box_at_the_far_edge.json"
+    stays = pileplan.run_closed_loop(str(DOMAIN), str(scene), robot)
+    assert stays["outcome"] == "no-plan"
+    walks = pileplan.run_closed_loop(str(DOMAIN), str(scene), robot, walk_around=True)
+    assert walks["cleared"] and walks["unintended_falls"] == 0
+    lifts = {s["object"]: s["stand"] for s in walks["steps"] if s["action"] == "lift"}
+    assert lifts["near_box"] is None and lifts["far_box"] is not None
+
+
 def test_closed_loop_explains_a_fall(robot):
     # Fig. 1 without UD: the filters are lifted off the container they lean on, and it falls.
     report = pileplan.run_closed_loop(str(DOMAIN), str(SCENES / "fig1_coffee_filters.json"),
