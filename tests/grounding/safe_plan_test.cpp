@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <set>
+#include <vector>
 
 #include "../common/random_pile.h"
 #include "../common/run_cli.h"
@@ -639,4 +640,28 @@ TEST(SafePlanCli, AWalkingRobotTakesTheFarBoxFromAnotherSideOfTheTable) {
   const auto text = pileplan::test::run_cli(base + " --walk-around", "far_box_walk_text");
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("; from stand "), std::string::npos) << text.out;
+}
+
+// A stand's answer that needs nothing away beats the base's that does: from the origin the arm
+// reaching the cup passes where the board in front of it is (the board goes first), from the
+// table's side it does not, and a walking robot takes the cup alone from there.
+TEST(SafePlanCli, AWalkingRobotTakesTheCupFromWhereNothingIsInTheWay) {
+  const std::string base = plan_args(source_path("tests/data/scenes/cup_behind_a_wall.json")) +
+                           " --goal \"(away cup)\" --format json";
+  const auto stays = pileplan::test::run_cli(base, "cup_base");
+  const auto walks = pileplan::test::run_cli(base + " --walk-around", "cup_walk");
+  ASSERT_EQ(stays.exit_code, 0) << stays.err;
+  ASSERT_EQ(walks.exit_code, 0) << walks.err;
+  auto lifts = [](const std::string& out) {
+    std::vector<std::string> ids;
+    const auto plan = nlohmann::json::parse(out);  // kept: the loop runs over a part of it
+    for (const auto& s : plan["steps"])
+      if (s["action"] == "lift") ids.push_back(s["arguments"][0]);
+    return ids;
+  };
+  EXPECT_EQ(lifts(stays.out), (std::vector<std::string>{"wall", "cup"})) << stays.out;
+  EXPECT_EQ(lifts(walks.out), (std::vector<std::string>{"cup"})) << walks.out;
+  const auto walked = nlohmann::json::parse(walks.out);
+  for (const auto& s : walked["steps"])
+    EXPECT_GE(s["details"]["stand"]["index"].get<int>(), 1) << s.dump();
 }
