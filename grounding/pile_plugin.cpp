@@ -353,21 +353,38 @@ const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach appr
                                              Arms& arms) {
   const auto key = std::make_tuple(target.id, static_cast<int>(approach), static_cast<int>(acting));
   return solve_once(cache_mutex_, cache_solved_, step_cache_, step_busy_, key, [&] {
-    Reached s;
-    s.target_pose = target_pose(target, approach, base_, options_.manipulation);
-    s.pre_pose = pre_pose(s.target_pose, options_.manipulation);
+    const auto obstacles_here = obstacles(&target, acting, nullptr);
+    const HandTarget at = target_pose(target, approach, base_, options_.manipulation);
     const IkTarget idle = idle_hand(acting);
-    std::vector<std::pair<IkTarget, IkTarget>> targets;
-    for (const HandTarget* pose : {&s.pre_pose, &s.target_pose}) {
-      const IkTarget a = to_ik_target(*pose, base_);
-      targets.push_back(acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a});
+    auto reach_at = [&](int grasp, const Eigen::Vector3d& offset) {
+      Reached s;
+      s.grasp = grasp;
+      s.target_pose = at;
+      s.target_pose.position += offset;
+      s.pre_pose = pre_pose(s.target_pose, options_.manipulation);
+      std::vector<std::pair<IkTarget, IkTarget>> targets;
+      for (const HandTarget* pose : {&s.pre_pose, &s.target_pose}) {
+        const IkTarget a = to_ik_target(*pose, base_);
+        targets.push_back(acting == Hand::kLeft ? std::pair{a, idle} : std::pair{idle, a});
+      }
+      const auto results = solve_around(targets, obstacles_here, {target.id}, s.blockers, arms);
+      s.pre = results[0];
+      // A failed pre-pose leaves the target pose unsolved: report the pre-pose's result for both.
+      s.at = results.size() > 1 ? results[1] : results[0];
+      return s;
+    };
+    auto clear_answer = [](const Reached& s) {
+      return s.pre.feasible && s.at.feasible && s.blockers.empty();
+    };
+    Reached centre = reach_at(0, Eigen::Vector3d::Zero());
+    if (approach != Approach::kFromAbove || clear_answer(centre)) return centre;
+    // Another point of the top (as for safe steps, solve).
+    const auto offsets = grasp_offsets(target);
+    for (std::size_t k = 1; k < offsets.size(); ++k) {
+      Reached s = reach_at(static_cast<int>(k), offsets[k]);
+      if (clear_answer(s)) return s;
     }
-    const auto results =
-        solve_around(targets, obstacles(&target, acting, nullptr), {target.id}, s.blockers, arms);
-    s.pre = results[0];
-    // A failed pre-pose leaves the target pose unsolved: report the pre-pose's result for both.
-    s.at = results.size() > 1 ? results[1] : results[0];
-    return s;
+    return centre;
   });
 }
 
@@ -488,6 +505,7 @@ planner::StepAnnotation PilePlugin::answer_step(const planner::StepQuery& q, Arm
   d["acting_hand"] = to_string(acting);
   d["target"] = target->id;
   d["approach"] = it->second == Approach::kFromAbove ? "from-above" : "from-front";
+  d["grasp"] = s.grasp;
   d["pre_pose"] = pose_json(s.pre_pose);
   d["target_pose"] = pose_json(s.target_pose);
   d["clearance"] = {{"pre_pose", clearance_json(s.pre)}, {"target_pose", clearance_json(s.at)}};
@@ -502,16 +520,33 @@ const PilePlugin::Solved& PilePlugin::solve(const Object& target, const Object& 
   const auto key =
       std::make_tuple(target.id, secured.id, static_cast<int>(approach), static_cast<int>(acting));
   return solve_once(cache_mutex_, cache_solved_, ik_cache_, ik_busy_, key, [&] {
-    Solved s;
-    s.acting_pose = pre_pose(target_pose(target, approach, base_, options_.manipulation),
-                             options_.manipulation);
-    s.securing_pose = secure_pose(secured, base_, options_.manipulation);
-    const IkTarget a = to_ik_target(s.acting_pose, base_), b = to_ik_target(s.securing_pose, base_);
-    s.ik = solve_around({acting == Hand::kLeft ? std::pair{a, b} : std::pair{b, a}},
-                        obstacles(&target, acting, &secured), {target.id, secured.id}, s.blockers,
-                        arms)
-               .front();
-    return s;
+    const auto obstacles_here = obstacles(&target, acting, &secured);
+    const HandTarget at = target_pose(target, approach, base_, options_.manipulation);
+    auto solve_at = [&](int grasp, const Eigen::Vector3d& offset) {
+      Solved s;
+      s.grasp = grasp;
+      HandTarget t = at;
+      t.position += offset;
+      s.acting_pose = pre_pose(t, options_.manipulation);
+      s.securing_pose = secure_pose(secured, base_, options_.manipulation);
+      const IkTarget a = to_ik_target(s.acting_pose, base_),
+                     b = to_ik_target(s.securing_pose, base_);
+      s.ik = solve_around({acting == Hand::kLeft ? std::pair{a, b} : std::pair{b, a}},
+                          obstacles_here, {target.id, secured.id}, s.blockers, arms)
+                 .front();
+      return s;
+    };
+    Solved centre = solve_at(0, Eigen::Vector3d::Zero());
+    if (approach != Approach::kFromAbove || (centre.ik.feasible && centre.blockers.empty()))
+      return centre;
+    // Another point of the top, where the centre has a neighbour in the hand's way; none that
+    // needs nothing away: the centre's answer.
+    const auto offsets = grasp_offsets(target);
+    for (std::size_t k = 1; k < offsets.size(); ++k) {
+      Solved s = solve_at(static_cast<int>(k), offsets[k]);
+      if (s.ik.feasible && s.blockers.empty()) return s;
+    }
+    return centre;
   });
 }
 
@@ -566,6 +601,7 @@ planner::StepAnnotation PilePlugin::answer_safe_step(const planner::SafeStepQuer
   d["target"] = target->id;
   d["secured"] = secured->id;
   d["approach"] = approach == Approach::kFromAbove ? "from-above" : "from-front";
+  d["grasp"] = s.grasp;
   d["acting_pre_pose"] = pose_json(s.acting_pose);
   d["secure_pose"] = pose_json(s.securing_pose);
   nlohmann::ordered_json ik;

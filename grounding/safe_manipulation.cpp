@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <vector>
 
 #include "pileplan/error.h"
 #include "pileplan/grounding/vertical_extent.h"
@@ -118,6 +120,36 @@ HandTarget target_pose(const Object& target, Approach approach,
     t.position = target.position - (reach_to_surface(target, d) + params.hand_standoff) * d;
   }
   return t;
+}
+
+std::vector<Eigen::Vector3d> grasp_offsets(const Object& target) {
+  std::vector<Eigen::Vector3d> out{Eigen::Vector3d::Zero()};
+  const Eigen::Matrix3d r = target.orientation.normalized().toRotationMatrix();
+  // (horizontal direction, quarter width along it) per axis that lies across the top.
+  std::vector<std::pair<Eigen::Vector3d, double>> along;
+  auto add = [&](int i, double extent) {
+    Eigen::Vector3d a = r.col(i);
+    a.z() = 0;
+    const double q = 0.25 * extent * a.norm();
+    if (q >= 0.015) along.emplace_back(a.normalized(), q);
+  };
+  if (target.shape == ShapeType::kBox) {
+    int up = 0;
+    for (int i = 1; i < 3; ++i)
+      if (std::abs(r(2, i)) > std::abs(r(2, up))) up = i;
+    for (int i = 0; i < 3; ++i)
+      if (i != up) add(i, target.extents[i]);
+    std::stable_sort(along.begin(), along.end(),
+                     [](const auto& a, const auto& b) { return a.second > b.second; });
+  } else if (target.shape == ShapeType::kCylinder &&
+             std::abs(r(2, 2)) < std::cos(std::numbers::pi / 4)) {
+    add(2, target.height);  // lying: along its axis
+  }
+  for (const auto& [dir, q] : along) {
+    out.push_back(q * dir);
+    out.push_back(-q * dir);
+  }
+  return out;
 }
 
 HandTarget pre_pose(const HandTarget& target, const ManipulationParams& params) {

@@ -382,19 +382,24 @@ ResolvedStep resolve(const std::map<std::string, int>& by_name, const Scene& sce
 
 // The joints of the plan's IK solution for a safe step (its details, as the pile plugin writes
 // them: ik.joint_names, ik.joint_values); empty when the details have none.
-std::map<std::string, double> planned_joints(const ScenePlanStep& step) {
-  std::map<std::string, double> out;
+// What the step's details say of how it is done (PlannedReach): the IK solution it was
+// checked with, the stand, the grasp point.
+PlannedReach planned_reach(const ScenePlanStep& step) {
+  PlannedReach out;
   if (step.details.empty()) return out;
+  out.stand = step_stand(step.details);
   const auto d = nlohmann::json::parse(step.details, nullptr, false);
-  if (d.is_discarded() || !d.is_object() || !d.contains("ik") || !d["ik"].is_object()) return out;
+  if (d.is_discarded() || !d.is_object()) return out;
+  if (d.contains("grasp") && d["grasp"].is_number_integer()) out.grasp = d["grasp"].get<int>();
+  if (!d.contains("ik") || !d["ik"].is_object()) return out;
   const auto& ik = d["ik"];
   if (!ik.contains("joint_names") || !ik.contains("joint_values")) return out;
   const auto& names = ik["joint_names"];
   const auto& values = ik["joint_values"];
-  if (!names.is_array() || !values.is_array() || names.size() != values.size()) return {};
+  if (!names.is_array() || !values.is_array() || names.size() != values.size()) return out;
   for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i].is_string() && values[i].is_number())
-      out[names[i].get<std::string>()] = values[i].get<double>();
+      out.joints[names[i].get<std::string>()] = values[i].get<double>();
   return out;
 }
 
@@ -442,13 +447,20 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   rec.object = w.obj(object).id;
   const Approach approach = action == Action::kPush ? Approach::kFromFront : Approach::kFromAbove;
   const Object target_now = w.now(object);
-  // Where the plan has the robot stand for the step (a robot that walks around the table).
-  const std::optional<Eigen::Isometry3d> stand = step_stand(step.details);
+  // Where the plan has the robot stand for the step (a robot that walks around the table), and
+  // which point of the object's top the hand takes.
+  const PlannedReach planned = planned_reach(step);
+  const std::optional<Eigen::Isometry3d>& stand = planned.stand;
   const Eigen::Isometry3d base = stand.value_or(w.base);
   if (stand && ((stand->translation() - w.base.translation()).norm() > 1e-6 ||
                 !stand->linear().isApprox(w.base.linear(), 1e-6)))
     rec.stand = stand;  // the report names a stand other than the base only
   rec.acting_target = target_pose(target_now, approach, base, w.params.manipulation);
+  if (approach == Approach::kFromAbove) {
+    const auto offsets = grasp_offsets(target_now);
+    if (planned.grasp > 0 && planned.grasp < static_cast<int>(offsets.size()))
+      rec.acting_target.position += offsets[static_cast<std::size_t>(planned.grasp)];
+  }
   std::optional<Object> secured_now;
   if (securing) {
     secured_now = w.now(secured);
@@ -458,8 +470,7 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   if (w.reach && !(action == Action::kPutAway)) {
     const Scene now = w.world.current_scene();
     if (auto why = w.reach->unreachable(acting, target_now, approach,
-                                        secured_now ? &*secured_now : nullptr, &now,
-                                        planned_joints(step), stand))
+                                        secured_now ? &*secured_now : nullptr, &now, planned))
       throw StepFailure(StepFailure::Kind::kUnreachable, name + ": " + *why, {}, rec.object);
   }
 

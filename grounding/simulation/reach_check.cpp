@@ -33,9 +33,8 @@ ReachCheck::~ReachCheck() = default;
 std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& target,
                                                    Approach approach, const Object* secured,
                                                    const Scene* world,
-                                                   const std::map<std::string, double>& planned,
-                                                   const std::optional<Eigen::Isometry3d>& stand) {
-  const Eigen::Isometry3d base = stand.value_or(base_);
+                                                   const PlannedReach& planned) {
+  const Eigen::Isometry3d base = planned.stand.value_or(base_);
   std::vector<ClearanceObstacle> obstacles;
   if (world && solver_->clearance()) {
     const Eigen::Isometry3d to_base = base.inverse();
@@ -54,7 +53,13 @@ std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& ta
     }
   }
   solver_->set_obstacles(std::move(obstacles));
-  const HandTarget act = pre_pose(target_pose(target, approach, base, params_), params_);
+  HandTarget at = target_pose(target, approach, base, params_);
+  if (approach == Approach::kFromAbove) {
+    const auto offsets = grasp_offsets(target);
+    if (planned.grasp > 0 && planned.grasp < static_cast<int>(offsets.size()))
+      at.position += offsets[static_cast<std::size_t>(planned.grasp)];
+  }
+  const HandTarget act = pre_pose(at, params_);
   const IkTarget a = to_ik_target(act, base);
   IkTarget b;
   if (secured) {
@@ -69,7 +74,8 @@ std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& ta
   Eigen::VectorXd start = solver_->rest_posture();
   const auto& names = solver_->variable_names();
   for (std::size_t i = 0; i < names.size(); ++i)
-    if (const auto it = planned.find(names[i]); it != planned.end() && std::isfinite(it->second))
+    if (const auto it = planned.joints.find(names[i]);
+        it != planned.joints.end() && std::isfinite(it->second))
       start[static_cast<Eigen::Index>(i)] = it->second;
   const IkResult r =
       acting == Hand::kLeft ? solver_->solve(a, b, start) : solver_->solve(b, a, start);

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "../common/test_paths.h"
 #include "pileplan/error.h"
 
@@ -66,8 +69,44 @@ TEST(SafeManipulation, LiftFromAbovePushFromTheFront) {
   EXPECT_LT(pre_pose(push).position.x(), push.position.x());
 }
 
+// Where a hand may take an object from above: the centre first, then a quarter of the way to
+// the edge either way along each horizontal axis (the longer first); a lying cylinder along its
+// axis; nothing but the centre for a top too small, a sphere or a standing cylinder.
+TEST(SafeManipulation, GraspPointsAreTheCentreThenAQuarterTowardsTheEdges) {
+  Object bar = box_at({0.6, 0, 0.8}, {0.08, 0.4, 0.05});
+  auto g = grasp_offsets(bar);
+  ASSERT_EQ(g.size(), 5U);
+  EXPECT_TRUE(g[0].isZero());
+  EXPECT_TRUE(g[1].isApprox(Eigen::Vector3d(0, 0.1, 0), 1e-12)) << g[1].transpose();
+  EXPECT_TRUE(g[2].isApprox(Eigen::Vector3d(0, -0.1, 0), 1e-12)) << g[2].transpose();
+  EXPECT_TRUE(g[3].isApprox(Eigen::Vector3d(0.02, 0, 0), 1e-12)) << g[3].transpose();
+  EXPECT_TRUE(g[4].isApprox(Eigen::Vector3d(-0.02, 0, 0), 1e-12)) << g[4].transpose();
+  // Turned about z by 90 degrees: the long axis now along x.
+  bar.orientation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()));
+  g = grasp_offsets(bar);
+  ASSERT_EQ(g.size(), 5U);
+  EXPECT_NEAR(std::abs(g[1].x()), 0.1, 1e-12);
+  EXPECT_NEAR(g[1].y(), 0, 1e-12);
+  EXPECT_EQ(grasp_offsets(box_at({0.6, 0, 0.8}, {0.05, 0.05, 0.05})).size(), 1U);
+  Object can;
+  can.shape = ShapeType::kCylinder;
+  can.radius = 0.04;
+  can.height = 0.2;
+  EXPECT_EQ(grasp_offsets(can).size(), 1U);  // standing
+  can.orientation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()));
+  g = grasp_offsets(can);  // lying along y
+  ASSERT_EQ(g.size(), 3U);
+  EXPECT_NEAR(std::abs(g[1].y()), 0.05, 1e-12);
+  Object ball;
+  ball.shape = ShapeType::kSphere;
+  ball.radius = 0.1;
+  EXPECT_EQ(grasp_offsets(ball).size(), 1U);
+}
+
 TEST(SafeManipulation, IkTargetsAreInTheBaseFrame) {
-  const auto base = robot_pose(1.0, 0.5, 0, M_PI / 2);
+  const auto base = robot_pose(1.0, 0.5, 0, std::numbers::pi / 2);
   HandTarget t;
   t.position = {1.0, 1.2, 0.9};  // 0.7 m in front of the robot (its x is world y)
   t.approach = {0, 1, 0};

@@ -522,9 +522,9 @@ TEST(SafePlanCli, ScenePlanningAnalysesWithStaticEquilibriumByDefault) {
     }
     ++i;
   }
-  ASSERT_GE(lift_b8, 0);
   ASSERT_GE(lift_b6, 0);
-  EXPECT_TRUE(lift_b8 < lift_b6 || b6_secures_b8) << def.out;
+  // A box_8 secured by box_6's lift is in the hand then: it is put away, not lifted.
+  EXPECT_TRUE(b6_secures_b8 || (lift_b8 >= 0 && lift_b8 < lift_b6)) << def.out;
 }
 
 // A perceived pile with the robot placed so that its platform touches the perceived table: FCL's
@@ -664,4 +664,27 @@ TEST(SafePlanCli, AWalkingRobotTakesTheCupFromWhereNothingIsInTheWay) {
   const auto walked = nlohmann::json::parse(walks.out);
   for (const auto& s : walked["steps"])
     EXPECT_GE(s["details"]["stand"]["index"].get<int>(), 1) << s.dump();
+}
+
+// A hand takes an object from above away from its centre where a neighbour is in the way there:
+// the arm reaching the bar's centre passes where the post in front of it is; a point a quarter
+// of the bar's length from its centre is clear, so the bar goes alone (the plan before grasp
+// points put the post away first).
+TEST(SafePlanCli, AHandTakesTheBarNearItsEndWhereThePostIsNotInTheWay) {
+  const auto r =
+      pileplan::test::run_cli(plan_args(source_path("tests/data/scenes/bar_behind_a_post.json")) +
+                                  " --goal \"(away bar)\" --format json",
+                              "bar_grasp");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto plan = nlohmann::json::parse(r.out);
+  ASSERT_EQ(plan["steps"].size(), 2U) << r.out;
+  const auto& lift = plan["steps"][0];
+  EXPECT_EQ(lift["action"], "lift");
+  EXPECT_EQ(lift["arguments"][0], "bar");
+  const int grasp = lift["details"]["grasp"];
+  EXPECT_GE(grasp, 1);
+  // The bar (0.44 m long along y, centred at y = -0.1): the hand a quarter of it, 0.11 m, off.
+  const auto& p = lift["details"]["target_pose"]["position"];
+  EXPECT_NEAR(p[0].get<double>(), 0.64, 1e-9);
+  EXPECT_NEAR(std::abs(p[1].get<double>() + 0.1), 0.11, 1e-9) << p.dump();
 }

@@ -219,8 +219,11 @@ TEST(ClosedLoop, TheSecuringHandKeepsClearOfTheObjectLiftedFromAMutualPair) {
         Scene world = s;
         std::erase_if(world.objects, [&](const Object& o) { return away.count(o.id) > 0; });
         const Object target = object(lifted), held = object(secured);
+        PlannedReach planned;
+        planned.joints = joints;
+        if (d.contains("grasp")) planned.grasp = d["grasp"];
         const auto why = reach.unreachable(h == "left" ? Hand::kLeft : Hand::kRight, target,
-                                           Approach::kFromAbove, &held, &world, joints);
+                                           Approach::kFromAbove, &held, &world, planned);
         EXPECT_FALSE(why) << *why;
       }
     return n;
@@ -256,12 +259,29 @@ namespace {
 // A box far to the robot's right: unchecked, the plan lifts it with the left hand, which cannot
 // reach it; the right hand can, and the loop takes it with that one instead of giving up. With
 // the plan's reach checks, the plan says right from the start.
+// The executor's hand takes the object where the plan's grasp point is: the bar behind the post
+// at a quarter of its length from its centre, with no replan.
+TEST(ClosedLoop, TheHandTakesTheBarAtThePlansGraspPoint) {
+  ClosedLoopOptions o = clear_options();
+  o.planning.clear = false;
+  o.planning.goal = "(away bar)";
+  const ClosedLoopResult r =
+      run(load_scene(test::source_path("tests/data/scenes/bar_behind_a_post.json")), o);
+  ASSERT_FALSE(r.steps.empty()) << r.message;
+  EXPECT_EQ(r.outcome, LoopOutcome::kGoalReached) << r.message;
+  EXPECT_EQ(r.replans, 0);
+  const StepRecord& lift = r.steps.front().record;
+  EXPECT_EQ(lift.step.ipc().rfind("(lift bar ", 0), 0U) << lift.step.ipc();
+  EXPECT_NEAR(std::abs(lift.acting_target.position.y() + 0.1), 0.11, 2e-3);
+  EXPECT_EQ(r.unintended_falls, 0);
+}
+
 TEST(ClosedLoop, WhatThePlannedHandCannotReachTheOtherHandLifts) {
   const Scene s = parse_scene(R"({"objects": [
     {"id": "table", "shape": "box", "extents": [0.8, 1.2, 0.04], "position": [0.8, 0, 0.78], "static": true},
-    {"id": "box", "shape": "box", "extents": [0.06, 0.06, 0.08], "position": [0.55, -0.55, 0.84]}
+    {"id": "box", "shape": "box", "extents": [0.05, 0.05, 0.08], "position": [0.55, -0.55, 0.84]}
   ]})",
-                              "far_right");
+                              "far_right");  // too small a top for a grasp off its centre
   const ClosedLoopResult checked = run(s, clear_options());
   ASSERT_FALSE(checked.steps.empty()) << checked.message;
   EXPECT_TRUE(checked.cleared);

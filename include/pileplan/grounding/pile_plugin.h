@@ -76,6 +76,9 @@ class PilePlugin : public planner::GroundingPlugin {
 
   std::vector<planner::PluginObject> objects() const override;
   std::vector<planner::PluginFact> initial_facts() const override;
+  // An acting hand that takes its object from above takes it at the centre of its top, or,
+  // where a neighbour is in the way there, at the first other point of grasp_offsets that
+  // needs nothing away (details: "grasp", the index).
   // Feasible when the acting hand's pre-pose and the securing hand's secure pose have a
   // bimanual IK solution that keeps the clearance (IkOptions) from the scene's objects, the
   // hands excepted from the objects they act on and secure; the details are JSON: hands,
@@ -109,6 +112,7 @@ class PilePlugin : public planner::GroundingPlugin {
   planner::StepAnnotation answer_step(const planner::StepQuery& query, Arms& arms);
   planner::StepAnnotation answer_safe_step(const planner::SafeStepQuery& query, Arms& arms);
   struct Solved {
+    int grasp = 0;  // the point of the target's top the acting hand takes (grasp_offsets)
     HandTarget acting_pose, securing_pose;
     IkResult ik;
     std::vector<std::string> blockers;  // movable objects in the way: put away first
@@ -116,6 +120,7 @@ class PilePlugin : public planner::GroundingPlugin {
   const Solved& solve(const Object& target, const Object& secured, Approach approach, Hand acting,
                       Arms& arms);
   struct Reached {
+    int grasp = 0;  // as Solved's
     HandTarget pre_pose, target_pose;
     IkResult pre, at;                   // the acting hand at the pre-pose and at the target pose
     std::vector<std::string> blockers;  // movable objects in the way: put away first

@@ -17,6 +17,16 @@
 
 namespace pileplan::grounding {
 
+// What a plan step's details say of how the step is done: the plan's own IK solution of it
+// (joint name -> value), where the robot stands for it (robot_stands.h; nullopt: the base
+// this check was made with), which point of the target's top the hand takes from above
+// (grasp_offsets; 0 the centre).
+struct PlannedReach {
+  std::map<std::string, double> joints;
+  std::optional<Eigen::Isometry3d> stand;
+  int grasp = 0;
+};
+
 class ReachCheck {
  public:
   // `pile_obstacles`: the movable objects are obstacles too (as the pile plugin's option),
@@ -33,16 +43,13 @@ class ReachCheck {
   // position it has in the rest posture. `world` (world frame, may be null): the objects to keep
   // clear of; the acting hand may touch `target`, the other hand `secured`; half the options'
   // min_clearance is kept (the plan kept all of it; objects creep by millimetres between
-  // planning and the step). `planned` (joint name -> value): the plan's own solution for the
-  // step, the first start (objects move by millimetres, and from it a solution is near; a
-  // fresh start can miss one that exists). `stand`: where the robot stands for the step (the
-  // plan's, robot_stands.h), else at the base it was made with. nullopt when IK finds a
-  // solution, else the reason.
+  // planning and the step). `planned`: the stand and the grasp point as the plan has them, and
+  // its joints as the first start (objects move by millimetres, and from it a solution is near;
+  // a fresh start can miss one that exists). nullopt when IK finds a solution, else the reason.
   std::optional<std::string> unreachable(Hand acting, const Object& target, Approach approach,
                                          const Object* secured = nullptr,
                                          const Scene* world = nullptr,
-                                         const std::map<std::string, double>& planned = {},
-                                         const std::optional<Eigen::Isometry3d>& stand = {});
+                                         const PlannedReach& planned = {});
 
  private:
   Eigen::Isometry3d base_;

@@ -66,6 +66,13 @@ HandTarget secure_pose(const Object& secured, const Eigen::Isometry3d& base_in_w
 HandTarget target_pose(const Object& target, Approach approach,
                        const Eigen::Isometry3d& base_in_world,
                        const ManipulationParams& params = {});
+// Where on its top a hand may take `target` from above: offsets of target_pose's position
+// (world frame, horizontal), the centre first, then a quarter of the way to the edge either
+// way along each horizontal axis of a box (the longer first) or along a lying cylinder's axis:
+// the points tried when a neighbour is in the way of the hand at the centre. Points less than
+// 1.5 cm from the centre are left out; a sphere or a standing cylinder has the centre only.
+std::vector<Eigen::Vector3d> grasp_offsets(const Object& target);
+
 // The target pose moved back against its approach direction by `approach_distance`.
 HandTarget pre_pose(const HandTarget& target, const ManipulationParams& params = {});
 
