@@ -382,8 +382,10 @@ const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach appr
     const auto offsets = grasp_offsets(target);
     for (std::size_t k = 1; k < offsets.size(); ++k) {
       Reached s = reach_at(static_cast<int>(k), offsets[k]);
+      s.points = static_cast<int>(k) + 1;
       if (clear_answer(s)) return s;
     }
+    centre.points = static_cast<int>(offsets.size());
     return centre;
   });
 }
@@ -544,8 +546,10 @@ const PilePlugin::Solved& PilePlugin::solve(const Object& target, const Object& 
     const auto offsets = grasp_offsets(target);
     for (std::size_t k = 1; k < offsets.size(); ++k) {
       Solved s = solve_at(static_cast<int>(k), offsets[k]);
+      s.points = static_cast<int>(k) + 1;
       if (s.ik.feasible && s.blockers.empty()) return s;
     }
+    centre.points = static_cast<int>(offsets.size());
     return centre;
   });
 }
@@ -706,7 +710,9 @@ void PilePlugin::prepare(const std::vector<planner::StepQuery>& plain,
 
 std::size_t PilePlugin::ik_solves() const {
   const std::lock_guard<std::mutex> lock(cache_mutex_);
-  std::size_t n = ik_cache_.size() + 2 * step_cache_.size();
+  std::size_t n = 0;
+  for (const auto& [key, s] : ik_cache_) n += static_cast<std::size_t>(s.points);
+  for (const auto& [key, r] : step_cache_) n += 2 * static_cast<std::size_t>(r.points);
   for (const auto& [key, c] : carry_cache_) n += static_cast<std::size_t>(c.solves);
   return n;
 }

@@ -671,9 +671,10 @@ TEST(SafePlanCli, AWalkingRobotTakesTheCupFromWhereNothingIsInTheWay) {
 // of the bar's length from its centre is clear, so the bar goes alone (the plan before grasp
 // points put the post away first).
 TEST(SafePlanCli, AHandTakesTheBarNearItsEndWhereThePostIsNotInTheWay) {
+  const std::string stats = ::testing::TempDir() + "bar_grasp_stats.json";
   const auto r =
       pileplan::test::run_cli(plan_args(source_path("tests/data/scenes/bar_behind_a_post.json")) +
-                                  " --goal \"(away bar)\" --format json",
+                                  " --goal \"(away bar)\" --format json --stats " + stats,
                               "bar_grasp");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto plan = nlohmann::json::parse(r.out);
@@ -687,4 +688,9 @@ TEST(SafePlanCli, AHandTakesTheBarNearItsEndWhereThePostIsNotInTheWay) {
   const auto& p = lift["details"]["target_pose"]["position"];
   EXPECT_NEAR(p[0].get<double>(), 0.64, 1e-9);
   EXPECT_NEAR(std::abs(p[1].get<double>() + 0.1), 0.11, 1e-9) << p.dump();
+  // Every point tried is counted: two IK problems each (pre-pose and target pose), and the
+  // put-away's carry pose.
+  std::ifstream in(stats);
+  const auto st = nlohmann::json::parse(in);
+  EXPECT_GE(st["time"]["ik_solves"].get<int>(), 2 * (grasp + 1) + 1) << st.dump();
 }

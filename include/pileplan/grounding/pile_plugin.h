@@ -112,7 +112,8 @@ class PilePlugin : public planner::GroundingPlugin {
   planner::StepAnnotation answer_step(const planner::StepQuery& query, Arms& arms);
   planner::StepAnnotation answer_safe_step(const planner::SafeStepQuery& query, Arms& arms);
   struct Solved {
-    int grasp = 0;  // the point of the target's top the acting hand takes (grasp_offsets)
+    int grasp = 0;   // the point of the target's top the acting hand takes (grasp_offsets)
+    int points = 1;  // grasp points tried (each one IK problem)
     HandTarget acting_pose, securing_pose;
     IkResult ik;
     std::vector<std::string> blockers;  // movable objects in the way: put away first
@@ -120,7 +121,7 @@ class PilePlugin : public planner::GroundingPlugin {
   const Solved& solve(const Object& target, const Object& secured, Approach approach, Hand acting,
                       Arms& arms);
   struct Reached {
-    int grasp = 0;  // as Solved's
+    int grasp = 0, points = 1;  // as Solved's (each point two IK problems)
     HandTarget pre_pose, target_pose;
     IkResult pre, at;                   // the acting hand at the pre-pose and at the target pose
     std::vector<std::string> blockers;  // movable objects in the way: put away first
