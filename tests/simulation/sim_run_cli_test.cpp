@@ -161,11 +161,15 @@ TEST(SimCli, ARobotThatCannotReachIsAClearError) {
   EXPECT_NE(r.err.find("no IK solution"), std::string::npos) << r.err;
 }
 
+// Time limits no run reaches, even in a sanitizer build beside other tests: a search's limit
+// counts the IK checks made between its rounds, and a run that reaches one ends otherwise.
+const std::string kNoLimits = " --time-limit 900 --search-time-limit 600";
+
 TEST(SimCli, BenchTableAsJson) {
   const auto r = run_cli(
       "sim bench --piles 2 --seed 3 --objects 3-4 --strategy a10n+ud "
       "--strategy a0 --jobs 2 --format json" +
-          kRobot + kDomain,
+          kNoLimits + kRobot + kDomain,
       "sim_bench");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::ordered_json::parse(r.out);
@@ -190,7 +194,7 @@ TEST(SimCli, BenchTableAsJson) {
   const auto again = run_cli(
       "sim bench --piles 2 --seed 3 --objects 3-4 --strategy a10n+ud "
       "--strategy a0 --jobs 1 --format json" +
-          kRobot + kDomain,
+          kNoLimits + kRobot + kDomain,
       "sim_bench_again");
   const auto k = nlohmann::ordered_json::parse(again.out);
   auto strip = [](nlohmann::ordered_json d) {
