@@ -107,12 +107,6 @@ std::size_t StandsPlugin::ik_solves() const {
   return n;
 }
 
-std::size_t StandsPlugin::stands_used() const {
-  std::size_t n = 0;
-  for (const auto& p : plugins_) n += p != nullptr;
-  return n;
-}
-
 std::optional<Eigen::Isometry3d> step_stand(const std::string& details) {
   if (details.empty()) return std::nullopt;
   const auto d = nlohmann::json::parse(details, nullptr, false);

@@ -152,6 +152,18 @@ std::vector<Eigen::Vector3d> grasp_offsets(const Object& target) {
   return out;
 }
 
+HandTarget grasp_target(const Object& target, Approach approach,
+                        const Eigen::Isometry3d& base_in_world, const ManipulationParams& params,
+                        int grasp) {
+  HandTarget t = target_pose(target, approach, base_in_world, params);
+  if (approach == Approach::kFromAbove && grasp > 0) {
+    const auto offsets = grasp_offsets(target);
+    if (grasp < static_cast<int>(offsets.size()))
+      t.position += offsets[static_cast<std::size_t>(grasp)];
+  }
+  return t;
+}
+
 HandTarget pre_pose(const HandTarget& target, const ManipulationParams& params) {
   params.validate();
   HandTarget p = target;

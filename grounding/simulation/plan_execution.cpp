@@ -455,12 +455,8 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   if (stand && ((stand->translation() - w.base.translation()).norm() > 1e-6 ||
                 !stand->linear().isApprox(w.base.linear(), 1e-6)))
     rec.stand = stand;  // the report names a stand other than the base only
-  rec.acting_target = target_pose(target_now, approach, base, w.params.manipulation);
-  if (approach == Approach::kFromAbove) {
-    const auto offsets = grasp_offsets(target_now);
-    if (planned.grasp > 0 && planned.grasp < static_cast<int>(offsets.size()))
-      rec.acting_target.position += offsets[static_cast<std::size_t>(planned.grasp)];
-  }
+  rec.acting_target =
+      grasp_target(target_now, approach, base, w.params.manipulation, planned.grasp);
   std::optional<Object> secured_now;
   if (securing) {
     secured_now = w.now(secured);

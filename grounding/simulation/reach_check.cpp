@@ -53,13 +53,8 @@ std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& ta
     }
   }
   solver_->set_obstacles(std::move(obstacles));
-  HandTarget at = target_pose(target, approach, base, params_);
-  if (approach == Approach::kFromAbove) {
-    const auto offsets = grasp_offsets(target);
-    if (planned.grasp > 0 && planned.grasp < static_cast<int>(offsets.size()))
-      at.position += offsets[static_cast<std::size_t>(planned.grasp)];
-  }
-  const HandTarget act = pre_pose(at, params_);
+  const HandTarget act =
+      pre_pose(grasp_target(target, approach, base, params_, planned.grasp), params_);
   const IkTarget a = to_ik_target(act, base);
   IkTarget b;
   if (secured) {

@@ -35,8 +35,7 @@ class StandsPlugin : public planner::GroundingPlugin {
   void prepare(const std::vector<planner::StepQuery>& plain,
                const std::vector<planner::SafeStepQuery>& safe) override;
 
-  std::size_t ik_solves() const;    // over all stands
-  std::size_t stands_used() const;  // stands whose plugin was made
+  std::size_t ik_solves() const;  // over all stands
 
  private:
   PilePlugin& at(std::size_t i);

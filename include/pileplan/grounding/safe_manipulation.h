@@ -72,6 +72,12 @@ HandTarget target_pose(const Object& target, Approach approach,
 // the points tried when a neighbour is in the way of the hand at the centre. Points less than
 // 1.5 cm from the centre are left out; a sphere or a standing cylinder has the centre only.
 std::vector<Eigen::Vector3d> grasp_offsets(const Object& target);
+// target_pose at grasp point `grasp` of grasp_offsets (from above; the centre for an index out
+// of range, and for any other approach): where a plan step's hand goes on the object as it
+// lies now.
+HandTarget grasp_target(const Object& target, Approach approach,
+                        const Eigen::Isometry3d& base_in_world, const ManipulationParams& params,
+                        int grasp);
 
 // The target pose moved back against its approach direction by `approach_distance`.
 HandTarget pre_pose(const HandTarget& target, const ManipulationParams& params = {});
