@@ -245,9 +245,22 @@ int run_bench(const BenchOptions& o) {
       std::ostringstream line;
       line << k << " " << r.cleared << " " << r.lifts << " " << r.safe_steps << " " << r.replans
            << " " << r.unintended_falls << " " << s << " " << to_string(r.outcome) << "\n";
-      for (const auto& ls : r.steps)
+      for (std::size_t n = 0; n < r.steps.size(); ++n) {
+        const grounding::LoopStep& ls = r.steps[n];
         for (const auto& e : ls.falls_explained)
           line << "E " << k << " " << to_string(e.truth) << " " << to_string(e.graph) << "\n";
+        if (ls.record.unintended_falls.empty()) continue;
+        // Which step dropped what, for the pile's line on stderr.
+        line << "F " << k << " step " << n + 1 << " (" << ls.record.step.action;
+        for (const auto& a : ls.record.step.arguments) line << " " << a;
+        line << "):";
+        for (const auto& id : ls.record.unintended_falls) {
+          line << " " << id;
+          for (const auto& e : ls.falls_explained)
+            if (e.id == id) line << " (" << to_string(e.truth) << "/" << to_string(e.graph) << ")";
+        }
+        line << "\n";
+      }
       emit(line.str());
     }
   };
@@ -259,6 +272,8 @@ int run_bench(const BenchOptions& o) {
     const JobResult& jr = results[static_cast<std::size_t>(i)];
     const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
     std::vector<bool> seen(strategies.size(), false);
+    std::vector<std::string> falls_of(strategies.size());  // "step n (...): ids" per strategy
+    std::vector<std::string> outcomes(strategies.size());
     std::istringstream lines(jr.output);
     std::string text;
     while (std::getline(lines, text)) {
@@ -267,6 +282,15 @@ int run_bench(const BenchOptions& o) {
       int cleared, lifts, safe, replans, falls;
       double secs;
       std::string outcome;
+      if (text.rfind("F ", 0) == 0) {
+        std::string f;
+        if (in >> f >> k && k < strategies.size()) {
+          std::string rest;
+          std::getline(in, rest);
+          falls_of[k] += (falls_of[k].empty() ? "" : ";") + rest;
+        }
+        continue;
+      }
       if (text.rfind("E ", 0) == 0) {
         std::string e, truth, graph;
         if (in >> e >> k >> truth >> graph && k < strategies.size())
@@ -284,10 +308,14 @@ int run_bench(const BenchOptions& o) {
       t.falls += falls;
       t.seconds += secs;
       seen[k] = true;
-      if (outcome != "goal-reached")
-        std::cerr << "pileplan sim bench: pile " << i << " (seed " << seed << "), "
-                  << strategies[k].name << ": " << outcome << "\n";
+      outcomes[k] = outcome;
     }
+    // The piles worth a look: not cleared, or something fell that the plan did not move.
+    for (std::size_t s = 0; s < strategies.size(); ++s)
+      if (seen[s] && (outcomes[s] != "goal-reached" || !falls_of[s].empty()))
+        std::cerr << "pileplan sim bench: pile " << i << " (seed " << seed << "), "
+                  << strategies[s].name << ": " << outcomes[s]
+                  << (falls_of[s].empty() ? "" : "; unintended falls at") << falls_of[s] << "\n";
     if (!jr.finished && jr.output.empty() && !jr.killed) {
       // The pile itself could not be made (or the run failed before any result): not counted.
       std::cerr << "pileplan sim bench: pile " << i << " (seed " << seed

@@ -249,6 +249,12 @@ TEST(SimCli, FallsAreExplainedOnRequest) {
   EXPECT_NE(text.out.find("unintended falls by removal truth / planning graph:\na10n: falls/"),
             std::string::npos)
       << text.out;
+  // The pile that dropped something is named on stderr, with the step and what fell.
+  EXPECT_NE(text.err.find("pile 0 (seed 6), a10n: goal-reached; unintended falls at step "),
+            std::string::npos)
+      << text.err;
+  EXPECT_NE(text.err.find(" (lift "), std::string::npos) << text.err;
+  EXPECT_NE(text.err.find(" (falls/"), std::string::npos) << text.err;
 }
 
 // The support options reach every strategy of the bench, checked as everywhere else.
