@@ -1,6 +1,8 @@
 // pileplan sim execute: a plan of `pileplan plan --scene --format json` executed in the physics
 // simulation. pileplan sim run: the closed loop of support analysis, planning, execution,
 // monitoring and replanning.
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -8,6 +10,7 @@
 
 #include "cli_util.h"
 #include "cmd_sim.h"
+#include "pileplan/error.h"
 #include "pileplan/exit_codes.h"
 #include "pileplan/grounding/closed_loop.h"
 #include "pileplan/grounding/reach_check.h"
@@ -19,7 +22,7 @@ namespace pileplan::cli {
 namespace {
 
 struct SimRunOptions {
-  std::string scene, plan, domain, goal, format = "text", output, storyboard;
+  std::string scene, plan, domain, goal, format = "text", output, storyboard, scenes;
   RobotOptions robot;
   bool clear = false;
   grounding::SupportParams support;
@@ -96,7 +99,44 @@ grounding::StepObserver storyboard_observer(const SimRunOptions& o, const ground
   };
 }
 
+// The scene after every executed step in --scenes DIR (DIR/step_001.json, ...): present objects
+// at their settled poses, to be analysed again (pileplan support, sim truth) or planned from.
+grounding::StepObserver scenes_observer(const SimRunOptions& o, const grounding::Scene& scene) {
+  if (o.scenes.empty()) return {};
+  std::error_code ec;
+  std::filesystem::create_directories(o.scenes, ec);
+  if (ec || !std::filesystem::is_directory(o.scenes))
+    throw Error(o.scenes + ": cannot make the scenes directory" +
+                (ec ? " (" + ec.message() + ")" : ""));
+  auto count = std::make_shared<int>(0);
+  const std::string dir = o.scenes;
+  const auto robot_pose = scene.robot_pose;  // where the robot stands, as in the input
+  return [dir, count, robot_pose](const grounding::LoopStep& ls, const grounding::PlanExecutor&) {
+    char name[32];
+    std::snprintf(name, sizeof name, "step_%03d.json", ++*count);
+    grounding::Scene after = ls.record.scene_after;
+    if (!after.robot_pose) after.robot_pose = robot_pose;
+    write_output((std::filesystem::path(dir) / name).string(), grounding::scene_to_json(after));
+  };
+}
+
+// Both of the run's observers, in that order.
+grounding::StepObserver observers(const SimRunOptions& o, const grounding::Scene& scene,
+                                  const Eigen::Isometry3d& base) {
+  auto board = storyboard_observer(o, scene, base);
+  auto scenes = scenes_observer(o, scene);
+  if (!scenes) return board;
+  if (!board) return scenes;
+  return [board, scenes](const grounding::LoopStep& ls, const grounding::PlanExecutor& e) {
+    board(ls, e);
+    scenes(ls, e);
+  };
+}
+
 void add_output_options(CLI::App* sub, SimRunOptions& o) {
+  sub->add_option("--scenes", o.scenes,
+                  "write the scene after every step here (DIR/step_001.json, ...): present "
+                  "objects at their settled poses");
   sub->add_option("--storyboard", o.storyboard,
                   "write one picture per step here (DIR/step_001.png, ...)");
   sub->add_option("--format", o.format, "report format")
@@ -121,10 +161,10 @@ int run_execute(const SimRunOptions& o) {
         std::make_unique<grounding::ReachCheck>(robot->model, robot->config, robot->ik, robot->base,
                                                 params.manipulation, robot->pile_obstacles);
   }
-  return report("execute",
-                grounding::execute_plan(scene, plan, base, params, reach.get(),
-                                        storyboard_observer(o, scene, base)),
-                o);
+  return report(
+      "execute",
+      grounding::execute_plan(scene, plan, base, params, reach.get(), observers(o, scene, base)),
+      o);
 }
 
 int run_loop(const SimRunOptions& o) {
@@ -145,7 +185,7 @@ int run_loop(const SimRunOptions& o) {
   if (o.search_time_limit > 0) lo.search.time_limit_seconds = o.search_time_limit;
   return report("run",
                 grounding::run_closed_loop(domain, scene, robot.model, robot.config, lo,
-                                           storyboard_observer(o, scene, robot.base)),
+                                           observers(o, scene, robot.base)),
                 o);
 }
 

@@ -105,6 +105,51 @@ TEST(SimCli, RunWritesAStoryboardPagePerStep) {
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
 }
 
+// --scenes DIR: the scene after every step, a scene file that the support analysis reads; each
+// has the objects still there (the one lifted in it gone, a carried one out of the world).
+TEST(SimCli, RunWritesTheSceneAfterEveryStep) {
+  const std::string dir = ::testing::TempDir() + "sim_run_scenes";
+  std::filesystem::remove_all(dir);
+  const auto r = run_cli("sim run --scene " + scene("fig3b_top_down") + kRobot + kDomain +
+                             " --clear --format json --scenes " + dir,
+                         "sim_run_scenes");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto steps = nlohmann::json::parse(r.out)["steps"];
+  const auto input = nlohmann::json::parse(std::ifstream(scene("fig3b_top_down")));
+  std::size_t movable = 0;
+  for (const auto& o : input["objects"]) movable += o.value("static", false) ? 0 : 1;
+  std::size_t previous = movable;
+  for (std::size_t k = 1; k <= steps.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/step_%03zu.json", k);
+    std::ifstream f(dir + name);
+    ASSERT_TRUE(f) << name;
+    const auto j = nlohmann::json::parse(f);
+    std::size_t present = 0;
+    bool has_lifted = false;
+    for (const auto& o : j["objects"]) {
+      present += o.value("static", false) ? 0 : 1;
+      if (steps[k - 1]["action"] == "lift" && o["id"] == steps[k - 1]["object"]) has_lifted = true;
+    }
+    EXPECT_FALSE(has_lifted) << name;
+    EXPECT_LE(present, previous) << name;
+    previous = present;
+    EXPECT_EQ(j.contains("robot_pose"), input.contains("robot_pose")) << name;
+  }
+  EXPECT_EQ(previous, 0u);  // cleared: only the table is left
+  EXPECT_FALSE(std::filesystem::exists(dir + "/step_000.json"));
+  const auto first = run_cli("support " + dir + "/step_001.json --strategy eq", "sim_run_scene_1");
+  EXPECT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(first.out.find("->"), std::string::npos) << first.out;
+  // A directory that cannot be made is bad input, before anything runs.
+  const std::string file = write_temp("sim_run_scenes_file", "x");
+  const auto bad = run_cli("sim run --scene " + scene("fig3b_top_down") + kRobot + kDomain +
+                               " --clear --scenes " + file + "/sub",
+                           "sim_run_scenes_bad");
+  EXPECT_EQ(bad.exit_code, 3) << bad.err;
+  EXPECT_NE(bad.err.find("cannot make the scenes directory"), std::string::npos) << bad.err;
+}
+
 TEST(SimCli, AGoalOverSceneIds) {
   const auto r = run_cli(
       "sim run --scene " + scene("fig3a_stack") + kRobot + kDomain + " --goal \"(away box_b)\"",
