@@ -2,6 +2,7 @@
 // in forked workers (Ipopt's MUMPS is not thread-safe), summed up per strategy.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -245,6 +246,12 @@ int run_bench(const BenchOptions& o) {
       std::ostringstream line;
       line << k << " " << r.cleared << " " << r.lifts << " " << r.safe_steps << " " << r.replans
            << " " << r.unintended_falls << " " << s << " " << to_string(r.outcome) << "\n";
+      if (r.outcome != grounding::LoopOutcome::kGoalReached) {
+        // Why, on one line, for the pile's line on stderr.
+        std::string why = r.message;
+        std::replace(why.begin(), why.end(), '\n', ' ');
+        line << "M " << k << " " << why << "\n";
+      }
       for (std::size_t n = 0; n < r.steps.size(); ++n) {
         const grounding::LoopStep& ls = r.steps[n];
         for (const auto& e : ls.falls_explained)
@@ -274,6 +281,7 @@ int run_bench(const BenchOptions& o) {
     std::vector<bool> seen(strategies.size(), false);
     std::vector<std::string> falls_of(strategies.size());  // "step n (...): ids" per strategy
     std::vector<std::string> outcomes(strategies.size());
+    std::vector<std::string> messages(strategies.size());  // why a run did not clear the pile
     std::istringstream lines(jr.output);
     std::string text;
     while (std::getline(lines, text)) {
@@ -282,6 +290,14 @@ int run_bench(const BenchOptions& o) {
       int cleared, lifts, safe, replans, falls;
       double secs;
       std::string outcome;
+      if (text.rfind("M ", 0) == 0) {
+        std::string m;
+        if (in >> m >> k && k < strategies.size()) {
+          std::getline(in, messages[k]);
+          if (!messages[k].empty() && messages[k][0] == ' ') messages[k].erase(0, 1);
+        }
+        continue;
+      }
       if (text.rfind("F ", 0) == 0) {
         std::string f;
         if (in >> f >> k && k < strategies.size()) {
@@ -315,6 +331,7 @@ int run_bench(const BenchOptions& o) {
       if (seen[s] && (outcomes[s] != "goal-reached" || !falls_of[s].empty()))
         std::cerr << "pileplan sim bench: pile " << i << " (seed " << seed << "), "
                   << strategies[s].name << ": " << outcomes[s]
+                  << (messages[s].empty() ? "" : " (" + messages[s] + ")")
                   << (falls_of[s].empty() ? "" : "; unintended falls at") << falls_of[s] << "\n";
     if (!jr.finished && jr.output.empty() && !jr.killed) {
       // The pile itself could not be made (or the run failed before any result): not counted.

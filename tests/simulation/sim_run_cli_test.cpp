@@ -249,6 +249,21 @@ TEST(SimCli, BenchTableAsJson) {
   EXPECT_EQ(strip(j), strip(k));
 }
 
+// A pile not cleared is named on stderr with the run's outcome and why.
+TEST(SimCli, BenchSaysWhyAPileWasNotCleared) {
+  const auto r = run_cli(
+      "sim bench --piles 1 --seed 3 --objects 3-4 --strategy a10n+ud --jobs 1 --time-limit 0.001" +
+          kRobot + kDomain,
+      "sim_bench_why");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string head = "pile 0 (seed 3), a10n+ud: time-limit (";
+  const auto at = r.err.find(head);
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const std::string why = r.err.substr(at + head.size(), r.err.find('\n', at) - at - head.size());
+  EXPECT_NE(why.find("time limit"), std::string::npos) << why;  // the run's own message
+  EXPECT_EQ(why.back(), ')') << why;
+}
+
 TEST(SimCli, BadBenchStrategyIsAUsageError) {
   const auto r = run_cli("sim bench --piles 1 --strategy a20" + kRobot + kDomain, "sim_bench_bad");
   EXPECT_EQ(r.exit_code, 3);
