@@ -119,7 +119,6 @@ DeferredTask build_with_deferred_checks(const std::function<PluginTask(Grounding
                                         GroundingPlugin& plugin, const SearchOptions& search,
                                         const CandidatePlan& candidate) {
   using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
   auto seconds_since = [](Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
   };
@@ -143,7 +142,9 @@ DeferredTask build_with_deferred_checks(const std::function<PluginTask(Grounding
       // The searches of the optimistic tasks share a budget: a task whose search space is
       // large (or has no plan but a relaxed one) is searched once, fully checked, below.
       SearchOptions s = search;
-      const double left = search.time_limit_seconds - seconds_since(start);
+      // The rounds' searches share the search's time limit; the checks between them (IK, for a
+      // scene) do not count, so that a slow or busy machine does not turn a plan into none.
+      const double left = search.time_limit_seconds - optimistic_seconds;
       const double budget = kOptimisticSearchSeconds - optimistic_seconds;
       s.time_limit_seconds = std::min(left, budget);
       r.status = PlanStatus::kTimeLimit;

@@ -3,7 +3,9 @@
 // and a candidate plan that holds is kept without a search.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <set>
+#include <thread>
 
 #include "pileplan/planner/deferred_checks.h"
 #include "pileplan/planner/ground_validate.h"
@@ -173,6 +175,27 @@ TEST(DeferredChecks, APlansUncheckedStepsArePreparedTogetherBeforeTheAsks) {
   const std::vector<std::string> asked = asks(none);
   EXPECT_EQ(prepared, std::multiset<std::string>(asked.begin(), asked.end()));
   EXPECT_EQ(std::set<std::string>(asked.begin(), asked.end()).size(), asked.size());
+}
+
+// The search's time limit bounds the searches, not the checks between them: a check slower than
+// the whole limit (IK on a busy machine) does not end the rounds before a plan of checked steps.
+TEST(DeferredChecks, TheSearchTimeLimitDoesNotCountTheChecks) {
+  struct SlowPlugin : CountingPlugin {
+    StepAnnotation check_step(const StepQuery& q) override {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      return CountingPlugin::check_step(q);
+    }
+  } plugin;
+  plugin.unreachable = {"scoop pan g1"};
+  const Domain domain = parse_domain(kDomain, "kitchen.pddl");
+  auto build = [&](GroundingPlugin& p) { return build_plugin_task(domain, p, "(gone pan)"); };
+  SearchOptions search;
+  search.time_limit_seconds = 0.25;
+  const DeferredTask d = build_with_deferred_checks(build, plugin, search);
+  EXPECT_EQ(d.searches, 3);  // g1 (left out), g2, and the plan of checked steps only
+  const PlanResult r = plan(d.task.task);
+  ASSERT_EQ(r.status, PlanStatus::kSolved);
+  EXPECT_EQ(plan_steps(d.task.task, r.plan), std::vector<std::string>{"(scoop pan g2)"});
 }
 
 // A cache in front of the plugin passes on only what it cannot answer.

@@ -206,8 +206,8 @@ TEST(SimCli, ARobotThatCannotReachIsAClearError) {
   EXPECT_NE(r.err.find("no IK solution"), std::string::npos) << r.err;
 }
 
-// Time limits no run reaches, even in a sanitizer build beside other tests: a search's limit
-// counts the IK checks made between its rounds, and a run that reaches one ends otherwise.
+// Time limits no run reaches, even in a sanitizer build beside other tests: a run that reaches
+// one ends otherwise, and the two runs compared must end alike.
 const std::string kNoLimits = " --time-limit 900 --search-time-limit 600";
 
 TEST(SimCli, BenchTableAsJson) {

@@ -73,7 +73,8 @@ using CandidatePlan =
 // any plan of the returned task is checked. When the task is unsolvable, or its searches take
 // more than kOptimisticSearchSeconds, every step is checked and the task is the fully checked
 // one, with every reason; at the caller's limits (time, memory) the unchecked steps are left
-// out. A `candidate` plan is checked first and kept while it is a
+// out. `search.time_limit_seconds` bounds the rounds' searches together, not the plugin's
+// checks between them. A `candidate` plan is checked first and kept while it is a
 // plan of the task; once it is not, the searches take over. Throws what `build` throws.
 DeferredTask build_with_deferred_checks(const std::function<PluginTask(GroundingPlugin&)>& build,
                                         GroundingPlugin& plugin, const SearchOptions& search,
