@@ -18,6 +18,7 @@
 #include "pileplan/error.h"
 #include "pileplan/exit_codes.h"
 #include "pileplan/grounding/closed_loop.h"
+#include "pileplan/grounding/fall_explanation.h"
 #include "pileplan/grounding/pile_generator.h"
 #include "pileplan/planner/pddl.h"
 #include "worker_pool.h"
@@ -106,6 +107,7 @@ struct Totals {
   double seconds = 0;
   // (removal truth, planning graph) -> falls (--explain-falls)
   std::map<std::pair<std::string, std::string>, int> explained;
+  int shifted = 0, toppled = 0, lost = 0;  // the unintended falls by size (fall_size)
 };
 
 void progress(int done, int n) {
@@ -143,6 +145,8 @@ std::string table(const std::vector<Strategy>& strategies, const std::vector<Tot
            {"safe_steps", t[k].safe_steps},
            {"replans", t[k].replans},
            {"unintended_falls", t[k].falls},
+           {"falls_by_size",
+            {{"shifted", t[k].shifted}, {"toppled", t[k].toppled}, {"lost", t[k].lost}}},
            {"seconds", std::round(t[k].seconds * 100) / 100}};
       if (explain) {
         s["falls_explained"] = nlohmann::ordered_json::array();
@@ -169,6 +173,15 @@ std::string table(const std::vector<Strategy>& strategies, const std::vector<Tot
                     secs.str()});
   }
   std::ostringstream why_out;
+  bool any_falls = false;
+  for (const Totals& x : t) any_falls = any_falls || x.falls > 0;
+  if (any_falls) {
+    why_out << "\nunintended falls by size (shifted: < 30 deg and < 5 cm; toppled; lost: off the "
+               "table):\n";
+    for (std::size_t k = 0; k < strategies.size(); ++k)
+      why_out << strategies[k].name << ": shifted " << t[k].shifted << " toppled " << t[k].toppled
+              << " lost " << t[k].lost << "\n";
+  }
   if (explain) {
     // Why each unintended fall happened: the removal truth of the scene before the step, and
     // what the planning graph said of acting object -> fallen one.
@@ -256,6 +269,10 @@ int run_bench(const BenchOptions& o) {
         const grounding::LoopStep& ls = r.steps[n];
         for (const auto& e : ls.falls_explained)
           line << "E " << k << " " << to_string(e.truth) << " " << to_string(e.graph) << "\n";
+        for (const auto& m : ls.record.moved)
+          if (m.unintended)
+            line << "S " << k << " " << to_string(grounding::fall_size(m.displacement, m.lost))
+                 << "\n";
         if (ls.record.unintended_falls.empty()) continue;
         // Which step dropped what, for the pile's line on stderr.
         line << "F " << k << " step " << n + 1 << " (" << ls.record.step.action;
@@ -290,6 +307,14 @@ int run_bench(const BenchOptions& o) {
       int cleared, lifts, safe, replans, falls;
       double secs;
       std::string outcome;
+      if (text.rfind("S ", 0) == 0) {
+        std::string tag, size;
+        if (in >> tag >> k >> size && k < strategies.size())
+          ++(size == "lost"      ? totals[k].lost
+             : size == "toppled" ? totals[k].toppled
+                                 : totals[k].shifted);
+        continue;
+      }
       if (text.rfind("M ", 0) == 0) {
         std::string m;
         if (in >> m >> k && k < strategies.size()) {

@@ -39,6 +39,23 @@ const char* to_string(FallGraph g) {
   return "none";
 }
 
+FallSize fall_size(const Displacement& d, bool lost) {
+  if (lost) return FallSize::kLost;
+  return d.angle_deg > 30 || d.distance > 0.05 ? FallSize::kToppled : FallSize::kShifted;
+}
+
+const char* to_string(FallSize s) {
+  switch (s) {
+    case FallSize::kShifted:
+      return "shifted";
+    case FallSize::kToppled:
+      return "toppled";
+    case FallSize::kLost:
+      return "lost";
+  }
+  return "shifted";
+}
+
 RemovalTruthParams FallExplanationParams::loose_truth_params() {
   RemovalTruthParams p;
   p.rest.limits.distance = 0.02;

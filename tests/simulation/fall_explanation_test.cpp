@@ -64,4 +64,22 @@ TEST(FallExplanation, AScenePhysicsCannotTestIsUnknown) {
 }
 
 }  // namespace
+// A fall's size: off the table is lost whatever it did; over 30° or 5 cm toppled; less shifted.
+TEST(FallSize, ShiftedToppledOrLost) {
+  auto d = [](double distance, double angle) {
+    Displacement x;
+    x.distance = distance;
+    x.angle_deg = angle;
+    return x;
+  };
+  EXPECT_EQ(fall_size(d(0.008, 5.5), false), FallSize::kShifted);  // a board settling flat
+  EXPECT_EQ(fall_size(d(0.049, 29), false), FallSize::kShifted);
+  EXPECT_EQ(fall_size(d(0.01, 31), false), FallSize::kToppled);
+  EXPECT_EQ(fall_size(d(0.06, 1), false), FallSize::kToppled);  // slid or rolled away
+  EXPECT_EQ(fall_size(d(0.008, 5.5), true), FallSize::kLost);
+  EXPECT_STREQ(to_string(FallSize::kShifted), "shifted");
+  EXPECT_STREQ(to_string(FallSize::kToppled), "toppled");
+  EXPECT_STREQ(to_string(FallSize::kLost), "lost");
+}
+
 }  // namespace pileplan::grounding

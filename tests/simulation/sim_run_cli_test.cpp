@@ -227,7 +227,11 @@ TEST(SimCli, BenchTableAsJson) {
     std::vector<std::string> keys;
     for (const auto& [k, v] : t.items()) keys.push_back(k);
     EXPECT_EQ(keys, (std::vector<std::string>{"piles", "cleared", "lifts", "safe_steps", "replans",
-                                              "unintended_falls", "seconds"}))
+                                              "unintended_falls", "falls_by_size", "seconds"}))
+        << name;
+    const auto& size = t["falls_by_size"];
+    EXPECT_EQ(size["shifted"].get<int>() + size["toppled"].get<int>() + size["lost"].get<int>(),
+              t["unintended_falls"].get<int>())
         << name;
     EXPECT_EQ(t["piles"], 2);
     EXPECT_LE(t["cleared"].get<int>(), 2);
@@ -301,12 +305,20 @@ TEST(SimCli, FallsAreExplainedOnRequest) {
   for (const auto& e : t["falls_explained"]) counted += e["falls"].get<int>();
   EXPECT_GE(t["unintended_falls"].get<int>(), 1) << b.out;
   EXPECT_EQ(counted, t["unintended_falls"].get<int>()) << b.out;
+  const auto& size = t["falls_by_size"];
+  EXPECT_EQ(size["shifted"].get<int>() + size["toppled"].get<int>() + size["lost"].get<int>(),
+            t["unintended_falls"].get<int>())
+      << b.out;
   const auto text = run_cli(
       "sim bench --piles 1 --seed 6 --objects 3-5 --strategy a10n "
       "--explain-falls --jobs 1" +
           kRobot + kDomain,
       "sim_bench_explain_text");
   EXPECT_NE(text.out.find("unintended falls by removal truth / planning graph:\na10n: falls/"),
+            std::string::npos)
+      << text.out;
+  EXPECT_NE(text.out.find("unintended falls by size (shifted: < 30 deg and < 5 cm; toppled; lost: "
+                          "off the table):\na10n: shifted "),
             std::string::npos)
       << text.out;
   // The pile that dropped something is named on stderr, with the step and what fell.

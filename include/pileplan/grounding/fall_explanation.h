@@ -27,9 +27,17 @@ enum class FallGraph {
   kReversed,   // only Y -> X (Y was thought to hold X up)
   kNone,       // nothing joins them
 };
-// "falls", "knocked-on", "stays", "unknown"; "certain", "uncertain", "path", "reversed", "none".
+// How far an unintended fall went: a shift that leaves the object about where it was (a board
+// that settles flat, a creep: turned less than 30° and moved less than 5 cm), over or down
+// (toppled: more), or off the table (lost).
+enum class FallSize { kShifted, kToppled, kLost };
+FallSize fall_size(const Displacement& d, bool lost);
+
+// "falls", "knocked-on", "stays", "unknown"; "certain", "uncertain", "path", "reversed", "none";
+// "shifted", "toppled", "lost".
 const char* to_string(FallTruth t);
 const char* to_string(FallGraph g);
+const char* to_string(FallSize s);
 
 struct FallExplanation {
   std::string id;  // the object that fell
