@@ -280,6 +280,8 @@ int run_bench(const BenchOptions& o) {
         line << "):";
         for (const auto& id : ls.record.unintended_falls) {
           line << " " << id;
+          for (const auto& m : ls.record.moved)
+            if (m.id == id) line << " " << to_string(grounding::fall_size(m.displacement, m.lost));
           for (const auto& e : ls.falls_explained)
             if (e.id == id) line << " (" << to_string(e.truth) << "/" << to_string(e.graph) << ")";
         }

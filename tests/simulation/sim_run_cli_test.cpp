@@ -327,6 +327,10 @@ TEST(SimCli, FallsAreExplainedOnRequest) {
       << text.err;
   EXPECT_NE(text.err.find(" (lift "), std::string::npos) << text.err;
   EXPECT_NE(text.err.find(" (falls/"), std::string::npos) << text.err;
+  const bool sized = text.err.find(" shifted (") != std::string::npos ||
+                     text.err.find(" toppled (") != std::string::npos ||
+                     text.err.find(" lost (") != std::string::npos;
+  EXPECT_TRUE(sized) << text.err;
 }
 
 // The support options reach every strategy of the bench, checked as everywhere else.
