@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <sstream>
 #include <string>
 
 #include "pileplan/planner/instantiate.h"
@@ -38,10 +39,14 @@ class Budget {
   void check_time() const {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    if (elapsed >= limits_.time_limit_seconds)
-      throw LimitReached(PlanStatus::kTimeLimit, "instantiation reached the time limit of " +
-                                                     std::to_string(limits_.time_limit_seconds) +
-                                                     " s");
+    if (elapsed >= limits_.time_limit_seconds) {
+      // Three significant digits: a closed loop's last seconds read "0.000412 s", not "0.000000".
+      std::ostringstream limit;
+      limit.precision(3);
+      limit << limits_.time_limit_seconds;
+      throw LimitReached(PlanStatus::kTimeLimit,
+                         "instantiation reached the time limit of " + limit.str() + " s");
+    }
   }
 
   // The largest estimate checked so far: a memory limit of at least this lets the same

@@ -534,13 +534,14 @@ double seconds_since(Clock::time_point t) {
 
 // Runs instantiate() under `limits`, expecting it to stop with `status` within `within` s.
 void expect_stop(const Domain& d, const Problem& p, const InstantiateLimits& limits,
-                 PlanStatus status, double within) {
+                 PlanStatus status, double within, const std::string& says = "") {
   const auto t0 = Clock::now();
   try {
     instantiate(d, p, nullptr, limits);
     ADD_FAILURE() << "instantiation was expected to stop at a limit";
   } catch (const LimitReached& e) {
     EXPECT_EQ(e.status(), status) << e.what();
+    EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
   }
   EXPECT_LT(seconds_since(t0), within);
 }
@@ -554,7 +555,10 @@ TEST(InstantiateLimits, TimeLimitStopsABindingBlowUp) {
   const Problem p = objects_problem(d, 20);
   InstantiateLimits limits;
   limits.time_limit_seconds = 0.3;
-  expect_stop(d, p, limits, PlanStatus::kTimeLimit, 0.3 + 0.7);
+  expect_stop(d, p, limits, PlanStatus::kTimeLimit, 0.3 + 0.7,
+              "instantiation reached the time limit of 0.3 s");
+  limits.time_limit_seconds = 0.000412;  // what is left of a closed loop's time, say
+  expect_stop(d, p, limits, PlanStatus::kTimeLimit, 0.5, "the time limit of 0.000412 s");
 }
 
 TEST(InstantiateLimits, TimeLimitStopsBindingsThatAreNeverTrue) {
@@ -589,7 +593,7 @@ TEST(InstantiateLimits, NoTimeLeftStopsAtOnce) {
   const Problem p = load_problem(test::ipc("blocks/probBLOCKS-4-0.pddl"), d);
   InstantiateLimits limits;
   limits.time_limit_seconds = 0;
-  expect_stop(d, p, limits, PlanStatus::kTimeLimit, 0.5);
+  expect_stop(d, p, limits, PlanStatus::kTimeLimit, 0.5, "the time limit of 0 s");
 }
 
 // The memory estimate depends on the task only: a limit of exactly the reported estimate lets
