@@ -101,7 +101,7 @@ grounding::StepObserver storyboard_observer(const SimRunOptions& o, const ground
 
 // The scene after every executed step in --scenes DIR (DIR/step_001.json, ...): present objects
 // at their settled poses, to be analysed again (pileplan support, sim truth) or planned from.
-grounding::StepObserver scenes_observer(const SimRunOptions& o, const grounding::Scene& scene) {
+grounding::StepObserver scenes_observer(const SimRunOptions& o) {
   if (o.scenes.empty()) return {};
   std::error_code ec;
   std::filesystem::create_directories(o.scenes, ec);
@@ -110,13 +110,11 @@ grounding::StepObserver scenes_observer(const SimRunOptions& o, const grounding:
                 (ec ? " (" + ec.message() + ")" : ""));
   auto count = std::make_shared<int>(0);
   const std::string dir = o.scenes;
-  const auto robot_pose = scene.robot_pose;  // where the robot stands, as in the input
-  return [dir, count, robot_pose](const grounding::LoopStep& ls, const grounding::PlanExecutor&) {
+  return [dir, count](const grounding::LoopStep& ls, const grounding::PlanExecutor&) {
     char name[32];
     std::snprintf(name, sizeof name, "step_%03d.json", ++*count);
-    grounding::Scene after = ls.record.scene_after;
-    if (!after.robot_pose) after.robot_pose = robot_pose;
-    write_output((std::filesystem::path(dir) / name).string(), grounding::scene_to_json(after));
+    write_output((std::filesystem::path(dir) / name).string(),
+                 grounding::scene_to_json(ls.record.scene_after));
   };
 }
 
@@ -124,7 +122,7 @@ grounding::StepObserver scenes_observer(const SimRunOptions& o, const grounding:
 grounding::StepObserver observers(const SimRunOptions& o, const grounding::Scene& scene,
                                   const Eigen::Isometry3d& base) {
   auto board = storyboard_observer(o, scene, base);
-  auto scenes = scenes_observer(o, scene);
+  auto scenes = scenes_observer(o);
   if (!scenes) return board;
   if (!board) return scenes;
   return [board, scenes](const grounding::LoopStep& ls, const grounding::PlanExecutor& e) {

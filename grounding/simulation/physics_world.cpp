@@ -297,6 +297,7 @@ Scene PhysicsWorld::current_scene() const {
   Scene s;
   s.description = impl_->scene.description;
   s.camera_pose = impl_->scene.camera_pose;
+  s.robot_pose = impl_->scene.robot_pose;
   for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
     if (!impl_->bodies[i].present) continue;
     Object o = impl_->scene.objects[i];

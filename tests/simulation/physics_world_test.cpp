@@ -94,6 +94,16 @@ TEST(PhysicsWorld, RemovingTheLowerBoxDropsTheUpperOne) {
   EXPECT_NEAR(w.pose(2).position.z(), 0.84, 2e-3);  // the upper box now lies on the table
   const Scene now = w.current_scene();
   ASSERT_EQ(now.objects.size(), 2u);
+  EXPECT_FALSE(now.robot_pose);  // none in, none out
+  // Where the robot stands is the scene's, whatever moved: a scene written from the world is
+  // planned from the same base.
+  Scene with_robot = pileplan::test::two_box_stack();
+  Pose base;
+  base.position = {-0.2, 0.1, 0};
+  with_robot.robot_pose = base;
+  const PhysicsWorld v(with_robot);
+  ASSERT_TRUE(v.current_scene().robot_pose);
+  EXPECT_EQ(v.current_scene().robot_pose->position, base.position);
   EXPECT_EQ(now.objects[1].id, "upper");
   EXPECT_EQ(now.objects[1].position, w.pose(2).position);
   w.remove(1);  // again: nothing happens

@@ -110,12 +110,16 @@ TEST(SimCli, RunWritesAStoryboardPagePerStep) {
 TEST(SimCli, RunWritesTheSceneAfterEveryStep) {
   const std::string dir = ::testing::TempDir() + "sim_run_scenes";
   std::filesystem::remove_all(dir);
-  const auto r = run_cli("sim run --scene " + scene("fig3b_top_down") + kRobot + kDomain +
-                             " --clear --format json --scenes " + dir,
-                         "sim_run_scenes");
+  // Fig. 3b with the robot's stand in the file (at the origin, where it stands without one).
+  auto input = nlohmann::json::parse(std::ifstream(scene("fig3b_top_down")));
+  input["robot_pose"] = {{"position", {0, 0, 0}},
+                         {"orientation", {{"w", 1}, {"x", 0}, {"y", 0}, {"z", 0}}}};
+  const std::string file = write_temp("fig3b_with_robot_pose.json", input.dump());
+  const auto r = run_cli(
+      "sim run --scene " + file + kRobot + kDomain + " --clear --format json --scenes " + dir,
+      "sim_run_scenes");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto steps = nlohmann::json::parse(r.out)["steps"];
-  const auto input = nlohmann::json::parse(std::ifstream(scene("fig3b_top_down")));
   std::size_t movable = 0;
   for (const auto& o : input["objects"]) movable += o.value("static", false) ? 0 : 1;
   std::size_t previous = movable;
@@ -134,7 +138,7 @@ TEST(SimCli, RunWritesTheSceneAfterEveryStep) {
     EXPECT_FALSE(has_lifted) << name;
     EXPECT_LE(present, previous) << name;
     previous = present;
-    EXPECT_EQ(j.contains("robot_pose"), input.contains("robot_pose")) << name;
+    EXPECT_EQ(j["robot_pose"], input["robot_pose"]) << name;
   }
   EXPECT_EQ(previous, 0u);  // cleared: only the table is left
   EXPECT_FALSE(std::filesystem::exists(dir + "/step_000.json"));
@@ -142,9 +146,9 @@ TEST(SimCli, RunWritesTheSceneAfterEveryStep) {
   EXPECT_EQ(first.exit_code, 0) << first.err;
   EXPECT_NE(first.out.find("->"), std::string::npos) << first.out;
   // A directory that cannot be made is bad input, before anything runs.
-  const std::string file = write_temp("sim_run_scenes_file", "x");
+  const std::string not_dir = write_temp("sim_run_scenes_file", "x");
   const auto bad = run_cli("sim run --scene " + scene("fig3b_top_down") + kRobot + kDomain +
-                               " --clear --scenes " + file + "/sub",
+                               " --clear --scenes " + not_dir + "/sub",
                            "sim_run_scenes_bad");
   EXPECT_EQ(bad.exit_code, 3) << bad.err;
   EXPECT_NE(bad.err.find("cannot make the scenes directory"), std::string::npos) << bad.err;
