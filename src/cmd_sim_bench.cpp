@@ -256,37 +256,40 @@ int run_bench(const BenchOptions& o) {
       const auto t0 = Clock::now();
       const auto r = grounding::run_closed_loop(domain, pile.scene, robot.model, robot.config, lo);
       const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+      // Each unintended fall once: its size for the totals, and for the pile's line on stderr
+      // the step that dropped it (how far, and with --explain-falls truth/graph).
+      int sizes[3] = {0, 0, 0};  // FallSize order: shifted, toppled, lost
+      std::ostringstream steps;
+      for (std::size_t n = 0; n < r.steps.size(); ++n) {
+        const grounding::LoopStep& ls = r.steps[n];
+        for (const auto& e : ls.falls_explained)
+          steps << "E " << k << " " << to_string(e.truth) << " " << to_string(e.graph) << "\n";
+        std::ostringstream fell;
+        for (const auto& m : ls.record.moved) {
+          if (!m.unintended) continue;
+          const grounding::FallSize size = grounding::fall_size(m.displacement, m.lost);
+          ++sizes[static_cast<int>(size)];
+          fell << " " << m.id << " " << to_string(size);
+          for (const auto& e : ls.falls_explained)
+            if (e.id == m.id)
+              fell << " (" << to_string(e.truth) << "/" << to_string(e.graph) << ")";
+        }
+        if (fell.tellp() == 0) continue;
+        steps << "F " << k << " step " << n + 1 << " (" << ls.record.step.action;
+        for (const auto& a : ls.record.step.arguments) steps << " " << a;
+        steps << "):" << fell.str() << "\n";
+      }
       std::ostringstream line;
       line << k << " " << r.cleared << " " << r.lifts << " " << r.safe_steps << " " << r.replans
-           << " " << r.unintended_falls << " " << s << " " << to_string(r.outcome) << "\n";
+           << " " << r.unintended_falls << " " << sizes[0] << " " << sizes[1] << " " << sizes[2]
+           << " " << s << " " << to_string(r.outcome) << "\n";
       if (r.outcome != grounding::LoopOutcome::kGoalReached) {
         // Why, on one line, for the pile's line on stderr.
         std::string why = r.message;
         std::replace(why.begin(), why.end(), '\n', ' ');
         line << "M " << k << " " << why << "\n";
       }
-      for (std::size_t n = 0; n < r.steps.size(); ++n) {
-        const grounding::LoopStep& ls = r.steps[n];
-        for (const auto& e : ls.falls_explained)
-          line << "E " << k << " " << to_string(e.truth) << " " << to_string(e.graph) << "\n";
-        for (const auto& m : ls.record.moved)
-          if (m.unintended)
-            line << "S " << k << " " << to_string(grounding::fall_size(m.displacement, m.lost))
-                 << "\n";
-        if (ls.record.unintended_falls.empty()) continue;
-        // Which step dropped what, for the pile's line on stderr.
-        line << "F " << k << " step " << n + 1 << " (" << ls.record.step.action;
-        for (const auto& a : ls.record.step.arguments) line << " " << a;
-        line << "):";
-        for (const auto& id : ls.record.unintended_falls) {
-          line << " " << id;
-          for (const auto& m : ls.record.moved)
-            if (m.id == id) line << " " << to_string(grounding::fall_size(m.displacement, m.lost));
-          for (const auto& e : ls.falls_explained)
-            if (e.id == id) line << " (" << to_string(e.truth) << "/" << to_string(e.graph) << ")";
-        }
-        line << "\n";
-      }
+      line << steps.str();
       emit(line.str());
     }
   };
@@ -306,17 +309,9 @@ int run_bench(const BenchOptions& o) {
     while (std::getline(lines, text)) {
       std::istringstream in(text);
       std::size_t k;
-      int cleared, lifts, safe, replans, falls;
+      int cleared, lifts, safe, replans, falls, shifted, toppled, lost;
       double secs;
       std::string outcome;
-      if (text.rfind("S ", 0) == 0) {
-        std::string tag, size;
-        if (in >> tag >> k >> size && k < strategies.size())
-          ++(size == "lost"      ? totals[k].lost
-             : size == "toppled" ? totals[k].toppled
-                                 : totals[k].shifted);
-        continue;
-      }
       if (text.rfind("M ", 0) == 0) {
         std::string m;
         if (in >> m >> k && k < strategies.size()) {
@@ -340,7 +335,9 @@ int run_bench(const BenchOptions& o) {
           ++totals[k].explained[{truth, graph}];
         continue;
       }
-      if (!(in >> k >> cleared >> lifts >> safe >> replans >> falls >> secs >> outcome)) break;
+      if (!(in >> k >> cleared >> lifts >> safe >> replans >> falls >> shifted >> toppled >> lost >>
+            secs >> outcome))
+        break;
       if (k >= strategies.size()) break;
       Totals& t = totals[k];
       ++t.piles;
@@ -349,6 +346,9 @@ int run_bench(const BenchOptions& o) {
       t.safe_steps += safe;
       t.replans += replans;
       t.falls += falls;
+      t.shifted += shifted;
+      t.toppled += toppled;
+      t.lost += lost;
       t.seconds += secs;
       seen[k] = true;
       outcomes[k] = outcome;
