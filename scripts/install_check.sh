@@ -29,6 +29,11 @@ step "configure examples/embed" cmake -S examples/embed -B "$tmp/embed" \
   -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$tmp/prefix"
 step "build examples/embed" cmake --build "$tmp/embed" -j2
 
+# The installed programs: pileplan plans PDDL itself and hands scene commands to pileplan-scene.
+echo "install check: <tmp>/bin/pileplan plan (PDDL) and support (handed to pileplan-scene)"
+step "installed pileplan plan" "$tmp/prefix/bin/pileplan" plan \
+  --domain tests/data/pddl/ipc/blocks/domain.pddl --problem tests/data/pddl/ipc/blocks/probBLOCKS-4-0.pddl
+step "installed pileplan support" "$tmp/prefix/bin/pileplan" support examples/scenes/fig1_coffee_filters.json
 echo "install check: plan_pddl on blocks probBLOCKS-4-0"
 plan=$("$tmp/embed/plan_pddl" tests/data/pddl/ipc/blocks/domain.pddl \
   tests/data/pddl/ipc/blocks/probBLOCKS-4-0.pddl 2>>"$log")

@@ -8,10 +8,12 @@
 
 namespace pileplan::cli {
 
-int run_main(CLI::App& app, const CommandTable& table, int argc, char** argv) {
+int run_main(CLI::App& app, const CommandTable& table, int argc, char** argv,
+             const std::function<int()>& on_parse_error) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (on_parse_error && e.get_exit_code() != 0) return on_parse_error();
     const int rc = app.exit(e);
     return rc == 0 ? kExitOk : kExitUsage;
   }

@@ -1,9 +1,10 @@
-// Small pieces shared by the subcommands: output files and the support-analysis options.
+// Small pieces shared by the subcommands: the support-analysis, robot and fall-detector options.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "output_file.h"
 #include "pileplan/grounding/bimanual_ik.h"
 #include "pileplan/grounding/fall_detection.h"
 #include "pileplan/grounding/robot_model.h"
@@ -11,10 +12,6 @@
 #include "pileplan/grounding/support_analysis.h"
 
 namespace pileplan::cli {
-
-// Writes `text` to `path` (stdout when empty or "-"). A file is written beside its final name
-// and renamed, so a failure never leaves a half-written output behind.
-void write_output(const std::string& path, const std::string& text);
 
 // Registers --strategy, --ud/--no-ud, --alpha-max, --margin, --min-support-ratio,
 // --polygon-sides on `sub`; the values land in `params` when parsed. `with_strategy` false

@@ -28,7 +28,6 @@ void register_eval(CLI::App& app, CommandTable& table);
 void register_ik(CLI::App& app, CommandTable& table);
 void register_monitor(CLI::App& app, CommandTable& table);
 void register_correct(CLI::App& app, CommandTable& table);
-void register_plan(CLI::App& app, CommandTable& table);
 void register_validate(CLI::App& app, CommandTable& table);
 void register_render(CLI::App& app, CommandTable& table);
 void register_sim(CLI::App& app, CommandTable& table);  // cmd_sim.cpp: the group `sim`

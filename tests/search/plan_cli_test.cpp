@@ -292,5 +292,72 @@ TEST(PlanCommand, SameInputSamePlan) {
   EXPECT_EQ(a.out, b.out);
 }
 
+// A PDDL task is planned by pileplan itself: none of the libraries that scene commands need is
+// loaded (LD_DEBUG=libs names every shared object the process loads, across an exec too).
+TEST(PlanCommand, APddlTaskLoadsNoGeometryLibrary) {
+  const CliResult r = run_cli("plan --domain " + ipc("blocks/domain.pddl") + " --problem " +
+                                  ipc("blocks/probBLOCKS-4-0.pddl"),
+                              "plan_libs_reference");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string base = ::testing::TempDir() + "pileplan_plan_libs";
+  const std::string cmd =
+      "LD_DEBUG=libs " + pileplan_binary() + " plan --domain " + ipc("blocks/domain.pddl") +
+      " --problem " + ipc("blocks/probBLOCKS-4-0.pddl") + " >" + base + ".out 2>" + base + ".err";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(slurp(base + ".out"), r.out);
+  const std::string loaded = slurp(base + ".err");
+  ASSERT_NE(loaded.find("libstdc++"), std::string::npos) << "LD_DEBUG printed nothing";
+  for (const char* lib : {"libfcl", "libipopt", "libClp", "libBullet", "libcairo", "liburdfdom"})
+    EXPECT_EQ(loaded.find(lib), std::string::npos) << lib << " was loaded";
+  // A scene command loads them: the check above can see a library.
+  const std::string scene_cmd = "LD_DEBUG=libs " + pileplan_binary() + " support " +
+                                source_path("examples/scenes/fig1_coffee_filters.json") + " >" +
+                                base + "_scene.out 2>" + base + "_scene.err";
+  ASSERT_EQ(std::system(scene_cmd.c_str()), 0);
+  EXPECT_NE(slurp(base + "_scene.err").find("libfcl"), std::string::npos);
+}
+
+// Scene commands run in pileplan-scene, beside pileplan: a pileplan alone still plans PDDL
+// tasks and says what is missing for the rest.
+TEST(PlanCommand, ScenePlanningNeedsPileplanSceneBesideIt) {
+  const std::string dir = ::testing::TempDir() + "pileplan_alone";
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir + " && cp " + pileplan_binary() +
+                         " " + dir + "/pileplan")
+                            .c_str()),
+            0);
+  const std::string alone = dir + "/pileplan";
+  const std::string out = dir + "/out", err = dir + "/err";
+  const auto run = [&](const std::string& args) {
+    const int status = std::system((alone + " " + args + " >" + out + " 2>" + err).c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  EXPECT_EQ(run("plan --domain " + ipc("blocks/domain.pddl") + " --problem " +
+                ipc("blocks/probBLOCKS-4-0.pddl")),
+            0)
+      << slurp(err);
+  EXPECT_NE(slurp(out).find("(stack"), std::string::npos);
+  EXPECT_EQ(
+      run("plan --domain " + source_path("domains/pile.pddl") + " --scene " +
+          source_path("examples/scenes/fig1_coffee_filters.json") + " --robot r.urdf --clear"),
+      5);
+  EXPECT_NE(slurp(err).find("needs the program " + dir + "/pileplan-scene"), std::string::npos)
+      << slurp(err);
+  EXPECT_EQ(run("support x.json"), 5);
+}
+
+// An option of scene planning without a scene is pileplan-scene's to reject, with its message.
+TEST(PlanCommand, SceneOptionsWithoutASceneAreUsageErrors) {
+  const CliResult r = run_cli("plan --domain " + ipc("blocks/domain.pddl") + " --problem " +
+                                  ipc("blocks/probBLOCKS-4-0.pddl") + " --goal '(on a b)'",
+                              "plan_goal_no_scene");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--goal requires --scene"), std::string::npos) << r.err;
+  const CliResult unknown = run_cli("plan --domain " + ipc("blocks/domain.pddl") + " --problem " +
+                                        ipc("blocks/probBLOCKS-4-0.pddl") + " --no-such-option",
+                                    "plan_unknown_option");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("--no-such-option"), std::string::npos) << unknown.err;
+}
+
 }  // namespace
 }  // namespace pileplan::test
