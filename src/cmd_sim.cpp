@@ -38,7 +38,7 @@ void register_sim_pile(CLI::App& sim, CommandTable& table) {
       "pile", "Make a pile at rest: random objects dropped and settled, or a hand-shaped kind");
   sub->add_option("--seed", o->params.seed,
                   "seed of the generator; if its pile does not stand, "
-                  "the next seeds are tried")
+                  "retry seeds mixed from it are tried (never seed + 1, the next pile's)")
       ->capture_default_str();
   sub->add_option("--objects", o->params.objects, "movable objects (the table comes on top)")
       ->capture_default_str();

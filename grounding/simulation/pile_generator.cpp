@@ -338,10 +338,20 @@ void PileParams::validate() const {
     throw Error("region: its size must be positive, its centre finite");
 }
 
+std::uint64_t pile_retry_seed(std::uint64_t seed, int attempt) {
+  if (attempt <= 0) return seed;
+  // splitmix64 of (seed, attempt): seed + 1 would be the next pile's own seed in a run over
+  // seeds S, S + 1, ..., which then counted one pile twice.
+  std::uint64_t z = seed ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(attempt));
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
 Pile generate_pile(const PileParams& params, const PileLog& log) {
   params.validate();
   for (int attempt = 0; attempt < params.max_attempts; ++attempt) {
-    const std::uint64_t seed = params.seed + static_cast<std::uint64_t>(attempt);
+    const std::uint64_t seed = pile_retry_seed(params.seed, attempt);
     Random rnd(seed);
     std::string why;
     const std::optional<Scene> built =
@@ -381,13 +391,16 @@ Pile generate_pile(const PileParams& params, const PileLog& log) {
     }
     if (log)
       log("seed " + std::to_string(seed) + ": " + why +
-          (attempt + 1 < params.max_attempts ? "; trying seed " + std::to_string(seed + 1)
-                                             : std::string()));
+          (attempt + 1 < params.max_attempts
+               ? "; trying seed " + std::to_string(pile_retry_seed(params.seed, attempt + 1))
+               : std::string()));
   }
   throw NoPileError("no " + std::string(to_string(params.kind)) + " pile of " +
-                    std::to_string(params.objects) + " objects at rest from seeds " +
-                    std::to_string(params.seed) + " to " +
-                    std::to_string(params.seed + std::uint64_t(params.max_attempts) - 1));
+                    std::to_string(params.objects) + " objects at rest from seed " +
+                    std::to_string(params.seed) +
+                    (params.max_attempts > 1
+                         ? " and its " + std::to_string(params.max_attempts - 1) + " retry seeds"
+                         : std::string()));
 }
 
 }  // namespace pileplan::grounding

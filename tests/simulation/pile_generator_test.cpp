@@ -55,7 +55,7 @@ void expect_invariants(const Pile& pile, int objects, std::uint64_t seed) {
                             << rest.motion.distance << " m";
   EXPECT_TRUE(find_overlaps(s, 0.001).empty());
   EXPECT_GE(pile.attempts, 1);
-  EXPECT_EQ(pile.seed, seed + std::uint64_t(pile.attempts - 1));
+  EXPECT_EQ(pile.seed, pile_retry_seed(seed, pile.attempts - 1));
 }
 
 std::set<std::pair<std::string, std::string>> truth_set(const Scene& s) {
@@ -139,9 +139,27 @@ TEST(PileGenerator, GivesUpAfterTheAttemptsNamingTheSeeds) {
     generate_pile(p, [&](const std::string& line) { log.push_back(line); });
     FAIL() << "a pile passed an impossible rest check";
   } catch (const NoPileError& e) {
-    EXPECT_NE(std::string(e.what()).find("seeds 40 to 41"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("from seed 40 and its 1 retry seeds"), std::string::npos)
+        << e.what();
   }
   ASSERT_EQ(log.size(), 2u);
   EXPECT_NE(log[0].find("seed 40:"), std::string::npos) << log[0];
-  EXPECT_NE(log[0].find("trying seed 41"), std::string::npos) << log[0];
+  const std::string retry = std::to_string(pile_retry_seed(40, 1));
+  EXPECT_NE(log[0].find("trying seed " + retry), std::string::npos) << log[0];
+  EXPECT_NE(log[1].find("seed " + retry + ":"), std::string::npos) << log[1];
+}
+
+// A run over seeds S, S + 1, ... (sim bench, the accuracy script) makes each pile once: the
+// retries of one seed are none of the next seeds'.
+TEST(PileGenerator, RetrySeedsAreNotTheNextPilesSeeds) {
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t s = 1000; s < 1200; ++s) {
+    EXPECT_EQ(pile_retry_seed(s, 0), s);
+    for (int k = 1; k < 50; ++k) {
+      const std::uint64_t r = pile_retry_seed(s, k);
+      EXPECT_TRUE(r < 1000 || r >= 1200) << s << " retry " << k << " is seed " << r;
+      EXPECT_TRUE(seen.insert(r).second) << "retry seed " << r << " twice";
+    }
+  }
+  EXPECT_EQ(pile_retry_seed(1000, 3), pile_retry_seed(1000, 3));  // reproducible
 }

@@ -279,8 +279,8 @@ TEST(SimCli, BadBenchStrategyIsAUsageError) {
 }
 
 // Fig. 1 without UD drops the container (lifting the filters it was thought to hold up): the
-// step's JSON says why, and the bench counts it (seed 6's 3-5 objects pile drops one the same
-// way under a10n).
+// step's JSON says why, and the bench counts it (seed 29's 3-5 objects pile drops two under
+// a10n, which misses what held them up).
 TEST(SimCli, FallsAreExplainedOnRequest) {
   const auto r = run_cli("sim run --scene " + scene("fig1_coffee_filters") + kDomain + kRobot +
                              " --clear --strategy a10n --no-ud --explain-falls --format json",
@@ -299,7 +299,7 @@ TEST(SimCli, FallsAreExplainedOnRequest) {
   }
   EXPECT_EQ(explained, 1) << r.out;
   const auto b = run_cli(
-      "sim bench --piles 1 --seed 6 --objects 3-5 --strategy a10n "
+      "sim bench --piles 1 --seed 29 --objects 3-5 --strategy a10n "
       "--explain-falls --jobs 1 --format json" +
           kRobot + kDomain,
       "sim_bench_explain");
@@ -314,7 +314,7 @@ TEST(SimCli, FallsAreExplainedOnRequest) {
             t["unintended_falls"].get<int>())
       << b.out;
   const auto text = run_cli(
-      "sim bench --piles 1 --seed 6 --objects 3-5 --strategy a10n "
+      "sim bench --piles 1 --seed 29 --objects 3-5 --strategy a10n "
       "--explain-falls --jobs 1" +
           kRobot + kDomain,
       "sim_bench_explain_text");
@@ -326,7 +326,7 @@ TEST(SimCli, FallsAreExplainedOnRequest) {
             std::string::npos)
       << text.out;
   // The pile that dropped something is named on stderr, with the step and what fell.
-  EXPECT_NE(text.err.find("pile 0 (seed 6), a10n: goal-reached; unintended falls at step "),
+  EXPECT_NE(text.err.find("pile 0 (seed 29), a10n: goal-reached; unintended falls at step "),
             std::string::npos)
       << text.err;
   EXPECT_NE(text.err.find(" (lift "), std::string::npos) << text.err;

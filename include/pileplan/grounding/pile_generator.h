@@ -35,7 +35,7 @@ struct PileParams {
   PileKind kind = PileKind::kRandom;
   int objects = 8;  // movable objects; the table comes on top
   std::uint64_t seed = 1;
-  int max_attempts = 50;  // seeds tried: seed, seed + 1, ...
+  int max_attempts = 50;  // seeds tried: seed, then pile_retry_seed(seed, 1), ...
   PhysicsParams physics;
   RestParams rest;             // the written pile must pass this check
   double max_overlap = 0.001;  // [m] and no two objects may penetrate deeper
@@ -63,6 +63,10 @@ struct Pile {
   int attempts = 0;        // seeds tried, the successful one included
   RestCheck rest;          // the check it passed
 };
+
+// The seed of a pile's attempt: `seed` itself first (attempt 0), then seeds mixed from it and
+// the attempt, so that the retries of seed S never make the pile of seed S + 1.
+std::uint64_t pile_retry_seed(std::uint64_t seed, int attempt);
 
 // Progress for people: a line when a seed is given up and why.
 using PileLog = std::function<void(const std::string& line)>;
