@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include "../contacts.h"
 
@@ -56,8 +57,21 @@ WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
       near.push_back(scene.objects[i]);
       index_of.push_back(static_cast<int>(i));
     }
-  const IntersectionTest obstacles(near, 0.0);
-  Object probe = shrunk(moved, params.clearance);
+  // What the object touches now (within the clearance) is tested against the object shrunk by
+  // it: what it lies on or leans against is no obstacle to moving off it. Anything else is
+  // tested against its full size: a shrunk sweep may pass within the clearance of it, and a
+  // kinematic body that grazes an object flings it (a board lifted past the overhanging end of
+  // a box on its neighbour sent the box off the table).
+  std::vector<Object> touching_now, apart;
+  std::vector<int> touching_index, apart_index;
+  for (std::size_t i = 0; i < near.size(); ++i) {
+    const bool touches =
+        !IntersectionTest({near[i]}, params.clearance / 2).hits(moved, true).empty();
+    (touches ? touching_now : apart).push_back(near[i]);
+    (touches ? touching_index : apart_index).push_back(index_of[i]);
+  }
+  const IntersectionTest touching_test(touching_now, 0.0), apart_test(apart, 0.0);
+  Object probe = shrunk(moved, params.clearance), full = moved;
 
   // Whether the straight leg from `from` by `offset` meets nothing; with `met`, every object it
   // meets (the whole leg is tested), else it stops at the first.
@@ -66,12 +80,15 @@ WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
     const int n = std::max(1, static_cast<int>(std::ceil(offset.norm() / params.sample)));
     bool free = true;
     for (int k = 1; k <= n; ++k) {
-      probe.position = from + offset * (static_cast<double>(k) / n);
-      const std::vector<int> hit = obstacles.hits(probe, met == nullptr);
-      if (hit.empty()) continue;
-      if (!met) return false;
-      free = false;
-      for (int h : hit) met->push_back(index_of[static_cast<std::size_t>(h)]);
+      probe.position = full.position = from + offset * (static_cast<double>(k) / n);
+      for (const auto& [test, moving, index] : {std::tuple{&touching_test, &probe, &touching_index},
+                                                std::tuple{&apart_test, &full, &apart_index}}) {
+        const std::vector<int> hit = test->hits(*moving, met == nullptr);
+        if (hit.empty()) continue;
+        if (!met) return false;
+        free = false;
+        for (int h : hit) met->push_back((*index)[static_cast<std::size_t>(h)]);
+      }
     }
     return free;
   };

@@ -26,9 +26,11 @@ Scene base() {
   return s;
 }
 
-// Sampled along the legs, the object (shrunk as way_out shrinks it) meets nothing.
-bool path_is_free(Scene s, int object, const std::vector<Eigen::Vector3d>& legs) {
-  s.objects[static_cast<std::size_t>(object)].extents.array() -= 0.006;
+// Sampled along the legs, the object (shrunk by `shrink` on each side, as way_out shrinks it
+// against what it touches) meets nothing.
+bool path_is_free(Scene s, int object, const std::vector<Eigen::Vector3d>& legs,
+                  double shrink = 0.003) {
+  s.objects[static_cast<std::size_t>(object)].extents.array() -= 2 * shrink;
   Eigen::Vector3d at = s.objects[static_cast<std::size_t>(object)].position;
   for (const auto& leg : legs) {
     for (int k = 1; k <= 100; ++k) {
@@ -85,6 +87,19 @@ TEST(WayOut, WhatRestsOnItBlocksEveryWayButUpUnlessHeld) {
   ASSERT_EQ(secured.legs.size(), 2u);
   EXPECT_NEAR(secured.legs[0].z(), 0, 1e-9);  // slides out from under the held board
   EXPECT_TRUE(path_is_free(s, 1, secured.legs));
+}
+
+// A shelf 3 cm above the box overhangs its top by 2 mm, less than the 3 mm the sweep shrinks
+// the box by: shrunk, the box would go straight up; at its full size it grazes the shelf (a
+// kinematic body flings what it grazes). What it does not touch now is cleared at full size.
+TEST(WayOut, WhatItDoesNotTouchIsClearedAtItsFullSize) {
+  Scene s = base();  // the low box spans x 0.57 to 0.63, its top at 0.86
+  s.objects.push_back(box("shelf", {0.2, 0.3, 0.02}, {0.572 - 0.1, 0, 0.90}, true));
+  const WayOut w = way_out(s, 1, {1, 0});
+  ASSERT_EQ(w.legs.size(), 2u);
+  EXPECT_EQ(w.above, std::vector<int>{2});
+  EXPECT_GT(w.legs[0].x(), 0);  // out, away from the shelf
+  EXPECT_TRUE(path_is_free(s, 1, w.legs, 0.0));
 }
 
 }  // namespace

@@ -15,8 +15,9 @@ namespace pileplan::grounding {
 struct WayOutParams {
   double distance = 0.3;  // how far up the object is carried at the end [m]
   double sample = 0.005;  // the path is tested every this [m]
-  double clearance =
-      0.003;  // the object shrunk by this, so that what it touches now is no obstacle
+  // Against what it touches now (within this), the object is shrunk by this, so that what it
+  // lies on or leans against is no obstacle; against anything else it keeps its size [m].
+  double clearance = 0.003;
   std::vector<double> out = {0.03, 0.06, 0.1, 0.15, 0.2};  // how far out first, tried in order [m]
   // What rests on the object is dragged along when it is pulled out from under: an object above
   // that touches it (within this) blocks every way but up [m].
