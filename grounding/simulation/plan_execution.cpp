@@ -424,9 +424,16 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   // The world must allow the step now.
   const bool present = w.world.present(object);
   const auto holder = w.hand_holding(object);
+  // A lift from the hand that carries the object (the domain lets a hand take it from the
+  // other one): a hand-over.
+  const bool hand_over = action == Action::kLift && !present && holder && *holder != acting &&
+                         w.state(*holder).carries() && !securing &&
+                         hand_of(step.arguments[1]) == holder && w.state(acting).object < 0;
   if (action == Action::kPutAway) {
     if (holder != acting)
       fail("the " + std::string(to_string(acting)) + " hand does not hold " + w.obj(object).id);
+  } else if (hand_over) {
+    // The object is passed from one hand to the other: nothing in the world moves.
   } else {
     if (!present) fail(w.obj(object).id + " is no longer in the world");
     if (holder == acting) fail("the " + std::string(to_string(acting)) + " hand holds it already");
@@ -463,7 +470,7 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
     rec.securing_target = secure_pose(*secured_now, base, w.params.manipulation);
   }
   // An object already in the hand (put-away) needs no reaching.
-  if (w.reach && !(action == Action::kPutAway)) {
+  if (w.reach && !(action == Action::kPutAway) && !hand_over) {
     const Scene now = w.world.current_scene();
     if (auto why = w.reach->unreachable(acting, target_now, approach,
                                         secured_now ? &*secured_now : nullptr, &now, planned))
@@ -484,7 +491,8 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   // A lifted object leaves without passing through another one (the secured one included):
   // a kinematic body pushed through the pile would fling it.
   std::vector<Eigen::Vector3d> exit;
-  if (action == Action::kLift || (action == Action::kPutAway && w.world.present(object))) {
+  if ((action == Action::kLift && !hand_over) ||
+      (action == Action::kPutAway && w.world.present(object))) {
     // Held objects stay put when it is pulled out from under them: the secured one, and what a
     // hand caught earlier.
     std::vector<int> held;
@@ -524,7 +532,10 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   }
   switch (action) {
     case Action::kLift:
-      w.take_away(object, exit, secured, monitor);
+      if (hand_over)
+        w.state(*holder) = {};
+      else
+        w.take_away(object, exit, secured, monitor);
       w.state(acting) = {object, false};
       break;
     case Action::kPutAway:

@@ -170,6 +170,23 @@ TEST(PlanExecution, AStepTheWorldNoLongerAllowsFails) {
   EXPECT_THROW(x.execute(lift("box_b", "box_a", "right"), "step 2"), StepFailure);  // busy hand
 }
 
+// The domain lets a hand take what the other one carries (lift X from the hand): a hand-over,
+// in which nothing in the world moves; the other hand is free then.
+TEST(PlanExecution, AHandTakesWhatTheOtherOneCarries) {
+  PlanExecutor x(example("fig3a_stack"), Eigen::Isometry3d::Identity());
+  x.execute(lift("box_c", "box_b", "right"), "step 1");
+  const StepRecord r = x.execute(lift("box_c", "right", "left"), "step 2");
+  EXPECT_TRUE(r.exit_path.empty());
+  EXPECT_TRUE(r.unintended_falls.empty());
+  ScenePlanStep put;
+  put.action = "put-away";
+  put.arguments = {"right", "box_c"};
+  EXPECT_THROW(x.execute(put, "step 3"), StepFailure);  // the right hand gave it away
+  put.arguments = {"left", "box_c"};
+  EXPECT_NO_THROW(x.execute(put, "step 3"));
+  EXPECT_NO_THROW(x.execute(lift("box_b", "box_a", "right"), "step 4"));  // the right is free
+}
+
 TEST(PlanExecution, SameStepsSamePoses) {
   auto run = [] {
     PlanExecutor x(example("fig1_coffee_filters"), Eigen::Isometry3d::Identity());
