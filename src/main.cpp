@@ -2,7 +2,6 @@
 // the planner, and hands every other command line to pileplan-scene, installed beside it: the
 // geometry, IK, LP and physics libraries that scene commands need take most of a tiny task's
 // time just to load (about 15 ms of relocations and page faults for some 50 shared libraries).
-#include <cstring>
 #include <string_view>
 
 #include "cli_main.h"
@@ -30,8 +29,8 @@ bool planner_alone(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace pileplan;
-  const auto hand_over = [&] { return cli::run_program_beside("pileplan-scene", argc, argv); };
-  if (!planner_alone(argc, argv)) return hand_over();
+  const auto run_scene_program = [&] { return cli::run_program_beside("pileplan-scene", argc, argv); };
+  if (!planner_alone(argc, argv)) return run_scene_program();
   CLI::App app{"pileplan: support relations and safe bimanual manipulation planning for piles",
                "pileplan"};
   app.require_subcommand(1);
@@ -41,5 +40,5 @@ int main(int argc, char** argv) {
   cli::register_validate(app, table);
   // An option of scene planning (--robot, --goal, ...) or a mistake: pileplan-scene parses
   // it again and says which.
-  return cli::run_main(app, table, argc, argv, hand_over);
+  return cli::run_main(app, table, argc, argv, run_scene_program);
 }
