@@ -29,7 +29,9 @@ bool planner_alone(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace pileplan;
-  const auto run_scene_program = [&] { return cli::run_program_beside("pileplan-scene", argc, argv); };
+  const auto run_scene_program = [&] {
+    return cli::run_program_beside("pileplan-scene", argc, argv);
+  };
   if (!planner_alone(argc, argv)) return run_scene_program();
   CLI::App app{"pileplan: support relations and safe bimanual manipulation planning for piles",
                "pileplan"};
