@@ -1,8 +1,6 @@
 #include "cli_util.h"
 
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>

@@ -28,10 +28,6 @@ using planner::PlanResult;
 using planner::PlanStatus;
 using Clock = PlanClock;
 
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 // `start`: when the run began, which --time-limit counts from. Instantiation throws
 // planner::LimitReached at the limits.
 TaskSource load_pddl_task(const PlanOptions& o, Clock::time_point start) {

@@ -7,9 +7,7 @@
 #include <sstream>
 
 #include "cli_util.h"
-#include "pileplan/grounding/pile_plugin.h"
 #include "pileplan/grounding/plan_storyboard.h"
-#include "pileplan/grounding/robot_model.h"
 #include "pileplan/grounding/scene_planning.h"
 #include "pileplan/grounding/support_analysis.h"
 #include "pileplan/grounding/support_deadlocks.h"
@@ -30,10 +28,6 @@ struct ScenePlanOptions {
   bool clear = false;
   grounding::SupportParams support;
 };
-
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 TaskSource load_scene_task(const ScenePlanOptions& s, const PlanOptions& o,
                            Clock::time_point start) {

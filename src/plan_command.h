@@ -21,6 +21,10 @@ namespace pileplan::cli {
 
 using PlanClock = std::chrono::steady_clock;
 
+inline double seconds_since(PlanClock::time_point t) {
+  return std::chrono::duration<double>(PlanClock::now() - t).count();
+}
+
 struct PlanOptions {
   std::string domain, problem;
   std::string search = planner::SearchOptions{}.search;

@@ -428,12 +428,14 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   // other one): a hand-over.
   const bool hand_over = action == Action::kLift && !present && holder && *holder != acting &&
                          w.state(*holder).carries() && !securing &&
-                         hand_of(step.arguments[1]) == holder && w.state(acting).object < 0;
+                         hand_of(step.arguments[1]) == holder;
   if (action == Action::kPutAway) {
     if (holder != acting)
       fail("the " + std::string(to_string(acting)) + " hand does not hold " + w.obj(object).id);
   } else if (hand_over) {
     // The object is passed from one hand to the other: nothing in the world moves.
+    if (w.state(acting).object >= 0)
+      fail("the " + std::string(to_string(acting)) + " hand is not free");
   } else {
     if (!present) fail(w.obj(object).id + " is no longer in the world");
     if (holder == acting) fail("the " + std::string(to_string(acting)) + " hand holds it already");

@@ -62,13 +62,14 @@ WayOut way_out(const Scene& scene, int object, const Eigen::Vector2d& outward,
   // tested against its full size: a shrunk sweep may pass within the clearance of it, and a
   // kinematic body that grazes an object flings it (a board lifted past the overhanging end of
   // a box on its neighbour sent the box off the table).
+  std::vector<char> touches(near.size(), 0);
+  for (int t : IntersectionTest(near, params.clearance / 2).hits(moved))
+    touches[static_cast<std::size_t>(t)] = 1;  // both grown by half: within the clearance
   std::vector<Object> touching_now, apart;
   std::vector<int> touching_index, apart_index;
   for (std::size_t i = 0; i < near.size(); ++i) {
-    const bool touches =
-        !IntersectionTest({near[i]}, params.clearance / 2).hits(moved, true).empty();
-    (touches ? touching_now : apart).push_back(near[i]);
-    (touches ? touching_index : apart_index).push_back(index_of[i]);
+    (touches[i] ? touching_now : apart).push_back(near[i]);
+    (touches[i] ? touching_index : apart_index).push_back(index_of[i]);
   }
   const IntersectionTest touching_test(touching_now, 0.0), apart_test(apart, 0.0);
   Object probe = shrunk(moved, params.clearance), full = moved;

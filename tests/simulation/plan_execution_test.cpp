@@ -185,6 +185,15 @@ TEST(PlanExecution, AHandTakesWhatTheOtherOneCarries) {
   put.arguments = {"left", "box_c"};
   EXPECT_NO_THROW(x.execute(put, "step 3"));
   EXPECT_NO_THROW(x.execute(lift("box_b", "box_a", "right"), "step 4"));  // the right is free
+  EXPECT_NO_THROW(x.execute(lift("box_a", "table", "left"), "step 5"));
+  // No hand-over into a hand that holds something.
+  try {
+    x.execute(lift("box_b", "right", "left"), "step 6");
+    ADD_FAILURE() << "a busy hand took an object";
+  } catch (const StepFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("the left hand is not free"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(PlanExecution, SameStepsSamePoses) {
