@@ -1,7 +1,9 @@
 #include "pileplan/grounding/robot_stands.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
 
 #include "pileplan/grounding/safe_manipulation.h"
@@ -14,7 +16,60 @@ bool unconditional(const planner::StepAnnotation& a) {
   return a.applicable && a.needs.empty();
 }
 
+// The facts of a way's conditions, to compare ways by.
+std::set<std::pair<std::string, std::vector<std::string>>> fact_set(
+    const std::vector<planner::PluginFact>& needs) {
+  std::set<std::pair<std::string, std::vector<std::string>>> out;
+  for (const auto& f : needs) out.insert({f.predicate, f.args});
+  return out;
+}
+
+// The details with the stand they are taken from (details that are no JSON object as they are).
+std::string with_stand(const std::string& details, const Eigen::Isometry3d& base,
+                       std::size_t index) {
+  if (details.empty()) return details;
+  auto d = nlohmann::ordered_json::parse(details, nullptr, false);
+  if (!d.is_object()) return details;
+  const Eigen::Vector3d t = base.translation();
+  d["stand"] = {{"index", index}, {"base", {t.x(), t.y(), t.z(), yaw_of(base)}}};
+  return d.dump();
+}
+
 }  // namespace
+
+planner::StepAnnotation merge_stand_answers(std::vector<planner::StepAnnotation> answers,
+                                            const std::vector<Eigen::Isometry3d>& stands) {
+  if (answers.empty()) throw std::invalid_argument("merge_stand_answers: no answer");
+  if (stands.size() == 1) return std::move(answers.front());
+  // Feasible answers by the number of their conditions, the earlier stand first on a tie.
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < answers.size(); ++i)
+    if (answers[i].applicable) order.push_back(i);
+  if (order.empty()) {
+    planner::StepAnnotation out = std::move(answers.front());
+    out.reason += " (nor from the robot's " + std::to_string(stands.size() - 1) + " other stands)";
+    return out;
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return answers[a].needs.size() < answers[b].needs.size();
+  });
+  planner::StepAnnotation out = std::move(answers[order[0]]);
+  out.details = with_stand(out.details, stands[order[0]], order[0]);
+  // Another stand's way is worth a way of its own unless it needs all that one kept needs.
+  std::vector<std::set<std::pair<std::string, std::vector<std::string>>>> kept{fact_set(out.needs)};
+  for (std::size_t k = 1; k < order.size() && !out.needs.empty(); ++k) {
+    planner::StepAnnotation& a = answers[order[k]];
+    const auto facts = fact_set(a.needs);
+    const bool dominated = std::any_of(kept.begin(), kept.end(), [&](const auto& w) {
+      return std::includes(facts.begin(), facts.end(), w.begin(), w.end());
+    });
+    if (dominated) continue;
+    kept.push_back(facts);
+    out.alternatives.push_back(
+        {std::move(a.needs), with_stand(a.details, stands[order[k]], order[k]), a.reason});
+  }
+  return out;
+}
 
 StandsPlugin::StandsPlugin(std::vector<Eigen::Isometry3d> stands, MakePlugin make)
     : stands_(std::move(stands)), make_(std::move(make)) {
@@ -38,31 +93,11 @@ std::vector<planner::PluginFact> StandsPlugin::initial_facts() const {
 
 template <class Ask>
 planner::StepAnnotation StandsPlugin::choose(Ask ask) {
-  planner::StepAnnotation first = ask(at(0));
-  if (stands_.size() == 1) return first;
-  std::optional<std::pair<planner::StepAnnotation, std::size_t>> best;
-  if (first.applicable) best.emplace(first, 0);
-  for (std::size_t i = 1; i < stands_.size() && !unconditional(best ? best->first : first); ++i) {
-    planner::StepAnnotation a = ask(at(i));
-    if (a.applicable && (!best || a.needs.size() < best->first.needs.size()))
-      best.emplace(std::move(a), i);
-  }
-  if (!best) {
-    first.reason +=
-        " (nor from the robot's " + std::to_string(stands_.size() - 1) + " other stands)";
-    return first;
-  }
-  planner::StepAnnotation out = std::move(best->first);
-  if (!out.details.empty()) {
-    auto d = nlohmann::ordered_json::parse(out.details, nullptr, false);
-    if (d.is_object()) {
-      const Eigen::Isometry3d& b = stands_[best->second];
-      const Eigen::Vector3d t = b.translation();
-      d["stand"] = {{"index", best->second}, {"base", {t.x(), t.y(), t.z(), yaw_of(b)}}};
-      out.details = d.dump();
-    }
-  }
-  return out;
+  std::vector<planner::StepAnnotation> answers;
+  for (std::size_t i = 0; i < stands_.size() && (answers.empty() || !unconditional(answers.back()));
+       ++i)
+    answers.push_back(ask(at(i)));
+  return merge_stand_answers(std::move(answers), stands_);
 }
 
 planner::StepAnnotation StandsPlugin::check_safe_step(const planner::SafeStepQuery& q) {

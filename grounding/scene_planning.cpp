@@ -207,8 +207,7 @@ std::vector<ScenePlanStep> scene_plan_steps(const planner::GroundTask& task,
       s.supporter = v->supporter;
       s.secured = v->secured;
       s.details = v->details;
-    } else if (auto d = expansion.step_details.find(o.ipc_string());
-               d != expansion.step_details.end()) {
+    } else if (auto d = expansion.step_details.find(op); d != expansion.step_details.end()) {
       s.details = d->second;  // a plain step the plugin checked: its poses and clearance
     }
     steps.push_back(std::move(s));

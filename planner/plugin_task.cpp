@@ -110,9 +110,11 @@ PluginTask build_plugin_task(const Domain& domain, GroundingPlugin& plugin, cons
     if (auto it = ids.find(n); it != ids.end()) t.uncertain.push_back(it->second);
   SafeExpansion plain;
   check_plain_steps(t.task, domain, t.problem, plugin, plain);
-  t.expansion = expand_safe_variants(t.task, domain, t.problem, t.uncertain, plugin);
+  t.expansion =
+      expand_safe_variants(t.task, domain, t.problem, t.uncertain, plugin, plain.other_ways);
   t.expansion.unreachable = std::move(plain.unreachable);
   t.expansion.step_details = std::move(plain.step_details);
+  t.expansion.other_ways = std::move(plain.other_ways);
   t.expansion.conditions.insert(t.expansion.conditions.begin(), plain.conditions.begin(),
                                 plain.conditions.end());
   return t;

@@ -38,7 +38,7 @@ namespace {
 
 // Adds a plugin's required facts to an operator's precondition; false when one of them is not
 // a fact of the task (it can never hold, so neither can the operator run).
-bool add_requirements(Operator& op, const StepAnnotation& a,
+bool add_requirements(Operator& op, const StepAlternative& a,
                       const std::map<std::string, FactId>& fact_id, const std::string& what,
                       std::vector<std::string>& conditions) {
   if (a.needs.empty()) return true;
@@ -51,6 +51,13 @@ bool add_requirements(Operator& op, const StepAnnotation& a,
   }
   conditions.push_back(what + " needs " + need + ": " + a.reason);
   return true;
+}
+
+// Every way the plugin can take a step: its answer's own, then its alternatives.
+std::vector<StepAlternative> ways(const StepAnnotation& a) {
+  std::vector<StepAlternative> w{{a.needs, a.details, a.reason}};
+  w.insert(w.end(), a.alternatives.begin(), a.alternatives.end());
+  return w;
 }
 
 std::map<std::string, FactId> fact_ids(const GroundTask& task) {
@@ -85,18 +92,23 @@ void check_plain_steps(GroundTask& task, const Domain& domain, const Problem& pr
       out.unreachable.emplace_back(q, a.reason);
       continue;
     }
-    if (!add_requirements(op, a, ids, op.ipc_string(), out.conditions)) {
-      out.unreachable.emplace_back(q, a.reason + " (and what it needs can never hold)");
-      continue;
+    bool first = true;
+    for (const StepAlternative& way : ways(a)) {
+      Operator v = op;
+      if (!add_requirements(v, way, ids, op.ipc_string(), out.conditions)) continue;
+      if (!first) out.other_ways.push_back(kept.size());
+      if (!way.details.empty()) out.step_details[kept.size()] = way.details;
+      kept.push_back(std::move(v));
+      first = false;
     }
-    if (!a.details.empty()) out.step_details[op.ipc_string()] = a.details;
-    kept.push_back(std::move(op));
+    if (first) out.unreachable.emplace_back(q, a.reason + " (and what it needs can never hold)");
   }
   task.operators = std::move(kept);
 }
 
 SafeExpansion expand_safe_variants(GroundTask& task, const Domain& domain, const Problem& problem,
-                                   const std::vector<FactId>& uncertain, GroundingPlugin& plugin) {
+                                   const std::vector<FactId>& uncertain, GroundingPlugin& plugin,
+                                   const std::vector<std::size_t>& other_ways) {
   SafeExpansion out;
   if (!domain.uncertainty || uncertain.empty()) return out;
   const UncertaintyDecl& u = *domain.uncertainty;
@@ -136,6 +148,7 @@ SafeExpansion expand_safe_variants(GroundTask& task, const Domain& domain, const
 
   const std::size_t original_count = task.operators.size();
   for (std::size_t i = 0; i < original_count; ++i) {
+    if (std::binary_search(other_ways.begin(), other_ways.end(), i)) continue;
     // A copy: adding variants reallocates task.operators.
     const Operator op = task.operators[i];
     for (const Literal& pre : op.precondition) {
@@ -162,22 +175,25 @@ SafeExpansion expand_safe_variants(GroundTask& task, const Domain& domain, const
         held[static_cast<std::size_t>(u.at_risk_arg)] = q.secured;
         const FactId free_h = fact(atom_name(free_decl.name, {h}));
         const FactId hand_supports = fact(atom_name(pred, held));
-        Operator v = op;
-        if (!add_requirements(v, a, fact_id,
-                              "safe variant of " + op.ipc_string() + " with the " + h +
-                                  " hand securing " + q.secured,
-                              out.conditions)) {
-          out.rejected.emplace_back(q, a.reason + " (and what it needs can never hold)");
-          continue;
+        bool any = false;
+        for (const StepAlternative& way : ways(a)) {
+          Operator v = op;
+          if (!add_requirements(v, way, fact_id,
+                                "safe variant of " + op.ipc_string() + " with the " + h +
+                                    " hand securing " + q.secured,
+                                out.conditions))
+            continue;
+          std::replace(v.precondition.begin(), v.precondition.end(), pre, Literal{pre.fact, true});
+          v.precondition.push_back({free_h, true});
+          v.effects.push_back({{}, {hand_supports, true}});
+          v.effects.push_back({{}, {free_h, false}});
+          v.effects.push_back({{}, {pre.fact, false}});
+          out.variants.push_back(
+              {task.operators.size(), i, pre.fact, acting, h, q.supporter, q.secured, way.details});
+          task.operators.push_back(std::move(v));
+          any = true;
         }
-        std::replace(v.precondition.begin(), v.precondition.end(), pre, Literal{pre.fact, true});
-        v.precondition.push_back({free_h, true});
-        v.effects.push_back({{}, {hand_supports, true}});
-        v.effects.push_back({{}, {free_h, false}});
-        v.effects.push_back({{}, {pre.fact, false}});
-        out.variants.push_back(
-            {task.operators.size(), i, pre.fact, acting, h, q.supporter, q.secured, a.details});
-        task.operators.push_back(std::move(v));
+        if (!any) out.rejected.emplace_back(q, a.reason + " (and what it needs can never hold)");
       }
     }
   }

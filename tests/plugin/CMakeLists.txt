@@ -1,3 +1,3 @@
 pileplan_add_gtest(plugin_tests
-  SOURCES safe_variants_test.cpp deferred_checks_test.cpp
+  SOURCES safe_variants_test.cpp deferred_checks_test.cpp step_ways_test.cpp
   LIBS pileplan::planner)

@@ -25,10 +25,8 @@ class StandsPlugin : public planner::GroundingPlugin {
 
   std::vector<planner::PluginObject> objects() const override;
   std::vector<planner::PluginFact> initial_facts() const override;
-  // The first stand's answer when it is feasible with no conditions; else the first stand's
-  // that is; else the feasible answer with the fewest (away X) conditions (the earlier stand on
-  // a tie); else the first stand's refusal. With more than one stand, a checked step's details
-  // say where it is taken from: "stand": {"index": i, "base": [x, y, z, yaw]}.
+  // merge_stand_answers of the stands' answers, asked in turn until one is feasible with no
+  // conditions.
   planner::StepAnnotation check_safe_step(const planner::SafeStepQuery& query) override;
   planner::StepAnnotation check_step(const planner::StepQuery& query) override;
   // Each stand checks, in parallel as its plugin does, the steps no earlier stand can do.
@@ -46,6 +44,15 @@ class StandsPlugin : public planner::GroundingPlugin {
   MakePlugin make_;
   std::vector<std::unique_ptr<PilePlugin>> plugins_;  // null: not made yet
 };
+
+// One answer from the stands' answers to a step (answers[i] from stands[i]; fewer answers than
+// stands when the last is feasible with no conditions): the first stand's answer that is feasible
+// with no conditions; else the feasible one with the fewest conditions (the earlier stand on a
+// tie), with the other stands' feasible answers as its alternatives, but for those that need
+// all that a kept way needs; else the first stand's refusal. With more than one stand, each
+// way's details say where it is taken from: "stand": {"index": i, "base": [x, y, z, yaw]}.
+planner::StepAnnotation merge_stand_answers(std::vector<planner::StepAnnotation> answers,
+                                            const std::vector<Eigen::Isometry3d>& stands);
 
 // The stand a plan step's details name ("stand".base), nullopt when they name none (the
 // robot's own base) or are no JSON object.

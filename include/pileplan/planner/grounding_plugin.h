@@ -68,6 +68,16 @@ struct StepQuery {
   friend bool operator==(const StepQuery& a, const StepQuery& b) { return a.key() == b.key(); }
 };
 
+// Another way to take a step, on conditions of its own (pileplan's: from another stand of the
+// robot). The planner makes one operator per way, so that a plan can take whichever way its
+// state allows: one way's conditions may close a cycle ("a needs b away, b needs a away") that
+// another's does not.
+struct StepAlternative {
+  std::vector<PluginFact> needs;
+  std::string details;
+  std::string reason;
+};
+
 struct StepAnnotation {
   bool applicable = false;
   std::string reason;   // why not (or a note why yes), for people
@@ -75,6 +85,8 @@ struct StepAnnotation {
   // Facts that must hold for the step to be feasible (e.g. an object in the way put away
   // first), in the domain's vocabulary: the planner adds them to the step's precondition.
   std::vector<PluginFact> needs;
+  // Other ways to take the step when this one has conditions (only when `applicable`).
+  std::vector<StepAlternative> alternatives;
 };
 
 class GroundingPlugin {

@@ -35,9 +35,12 @@ struct SafeExpansion {
   std::vector<std::pair<SafeStepQuery, std::string>> rejected;
   std::size_t candidates = 0;
   // Plain steps the plugin found infeasible (left out of the task), with its reason; and the
-  // plugin's annotation of the plain steps it kept, by their IPC form "(lift a b right)".
+  // plugin's annotation of the plain steps it kept, by operator (each way of a step is an
+  // operator of its own, StepAnnotation::alternatives).
   std::vector<std::pair<StepQuery, std::string>> unreachable;
-  std::map<std::string, std::string> step_details;
+  std::map<std::size_t, std::string> step_details;
+  // Operators that are another way of taking the plain step before them (sorted).
+  std::vector<std::size_t> other_ways;
   // Steps kept on a condition the plugin added (StepAnnotation::needs), for people: "(lift a
   // b right) needs (away c): <the plugin's reason>"; says why a task may have no plan.
   std::vector<std::string> conditions;
@@ -47,16 +50,21 @@ struct SafeExpansion {
 
 // Asks the plugin about every operator with a hand argument (a problem object of the
 // free-hand predicate's type) and removes those it finds infeasible; their queries and reasons
-// go to `out.unreachable`, the kept ones' annotations to `out.step_details`. Run before
-// expand_safe_variants (which adds to the operators). Does nothing without (:uncertain ...).
+// go to `out.unreachable`, the kept ones' annotations to `out.step_details`. A step the plugin
+// can take in more than one way becomes one operator per way, its first way's in its place and
+// the others right after it (`out.other_ways`). Run before expand_safe_variants (which adds to
+// the operators). Does nothing without (:uncertain ...).
 void check_plain_steps(GroundTask& task, const Domain& domain, const Problem& problem,
                        GroundingPlugin& plugin, SafeExpansion& out);
 
 // Adds the safe variants of `task`'s operators. `uncertain` are the facts the plugin labelled
 // uncertain (they must be in the initial state). Does nothing when the domain has no
 // (:uncertain ...) declaration. Throws pileplan::Error when it has one but an uncertain fact is
-// not of the declared predicate.
+// not of the declared predicate. `other_ways` (check_plain_steps' out.other_ways) are not
+// expanded: the safe variants of their step's first way stand for them, as a plain step's
+// conditions and a safe variant's are the plugin's answers to two different questions.
 SafeExpansion expand_safe_variants(GroundTask& task, const Domain& domain, const Problem& problem,
-                                   const std::vector<FactId>& uncertain, GroundingPlugin& plugin);
+                                   const std::vector<FactId>& uncertain, GroundingPlugin& plugin,
+                                   const std::vector<std::size_t>& other_ways = {});
 
 }  // namespace pileplan::planner
