@@ -224,6 +224,34 @@ std::vector<ClearanceObstacle> PilePlugin::obstacles(const Object* acted_on, Han
 
 namespace {
 
+// Of the grasp points' answers (the centre's first), none of them clear: the feasible one with
+// the fewest objects in the way (the earlier on a tie; the centre's when none is feasible), and
+// as its `others` every other feasible one that does not need all that a kept one needs away —
+// a way of its own for the planner, which may clear those objects where it cannot clear these.
+template <class Point, class Feasible>
+Point ways_of_points(std::vector<Point>& points, Feasible feasible) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (feasible(points[i])) order.push_back(i);
+  if (order.empty()) return std::move(points.front());
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return points[a].blockers.size() < points[b].blockers.size();
+  });
+  Point out = std::move(points[order[0]]);
+  std::vector<std::set<std::string>> kept{{out.blockers.begin(), out.blockers.end()}};
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    Point& p = points[order[k]];
+    const std::set<std::string> b(p.blockers.begin(), p.blockers.end());
+    if (std::any_of(kept.begin(), kept.end(), [&](const auto& w) {
+          return std::includes(b.begin(), b.end(), w.begin(), w.end());
+        }))
+      continue;
+    kept.push_back(b);
+    out.others.push_back(std::move(p));
+  }
+  return out;
+}
+
 // "hand_r_base and box_2, -3 mm apart": the closest pair of an IK result, for reasons.
 std::string closest_text(const IkResult& r) {
   if (!r.clearance_checked) return "";
@@ -380,13 +408,17 @@ const PilePlugin::Reached& PilePlugin::reach(const Object& target, Approach appr
     if (approach != Approach::kFromAbove || clear_answer(centre)) return centre;
     // Another point of the top (as for safe steps, solve).
     const auto offsets = grasp_offsets(target);
+    std::vector<Reached> points{std::move(centre)};
     for (std::size_t k = 1; k < offsets.size(); ++k) {
       Reached s = reach_at(static_cast<int>(k), offsets[k]);
       s.points = static_cast<int>(k) + 1;
       if (clear_answer(s)) return s;
+      points.push_back(std::move(s));
     }
-    centre.points = static_cast<int>(offsets.size());
-    return centre;
+    Reached out =
+        ways_of_points(points, [](const Reached& r) { return r.pre.feasible && r.at.feasible; });
+    out.points = static_cast<int>(offsets.size());
+    return out;
   });
 }
 
@@ -460,6 +492,15 @@ void PilePlugin::needs_away(planner::StepAnnotation& a, const std::vector<std::s
   if (!blockers.empty()) a.reason = who + " " + join_ids(blockers) + " now is";
 }
 
+void PilePlugin::add_way(planner::StepAnnotation& a, const std::vector<std::string>& blockers,
+                         std::string details, const std::string& who) const {
+  planner::StepAlternative w;
+  for (const auto& b : blockers) w.needs.push_back({options_.away_predicate, {lower(b)}});
+  w.details = std::move(details);
+  w.reason = who + " " + join_ids(blockers) + " now is";
+  a.alternatives.push_back(std::move(w));
+}
+
 planner::StepAnnotation PilePlugin::check_carry(const planner::StepQuery& q, const Object& target,
                                                 Hand acting, Arms& arms) {
   planner::StepAnnotation a;
@@ -503,17 +544,22 @@ planner::StepAnnotation PilePlugin::answer_step(const planner::StepQuery& q, Arm
     a.reason = unreached(*r, acting, std::string(what) + " of " + q.action + " " + target->id);
     return a;
   }
-  nlohmann::ordered_json d;
-  d["acting_hand"] = to_string(acting);
-  d["target"] = target->id;
-  d["approach"] = it->second == Approach::kFromAbove ? "from-above" : "from-front";
-  d["grasp"] = s.grasp;
-  d["pre_pose"] = pose_json(s.pre_pose);
-  d["target_pose"] = pose_json(s.target_pose);
-  d["clearance"] = {{"pre_pose", clearance_json(s.pre)}, {"target_pose", clearance_json(s.at)}};
-  d["needs_away"] = s.blockers;
-  a.details = d.dump();
+  auto details = [&](const Reached& r) {
+    nlohmann::ordered_json d;
+    d["acting_hand"] = to_string(acting);
+    d["target"] = target->id;
+    d["approach"] = it->second == Approach::kFromAbove ? "from-above" : "from-front";
+    d["grasp"] = r.grasp;
+    d["pre_pose"] = pose_json(r.pre_pose);
+    d["target_pose"] = pose_json(r.target_pose);
+    d["clearance"] = {{"pre_pose", clearance_json(r.pre)}, {"target_pose", clearance_json(r.at)}};
+    d["needs_away"] = r.blockers;
+    return d.dump();
+  };
+  a.details = details(s);
   needs_away(a, s.blockers, "the hand passes where");
+  for (const Reached& other : s.others)
+    add_way(a, other.blockers, details(other), "the hand passes where");
   return a;
 }
 
@@ -542,15 +588,18 @@ const PilePlugin::Solved& PilePlugin::solve(const Object& target, const Object& 
     if (approach != Approach::kFromAbove || (centre.ik.feasible && centre.blockers.empty()))
       return centre;
     // Another point of the top, where the centre has a neighbour in the hand's way; none that
-    // needs nothing away: the centre's answer.
+    // needs nothing away: each point's way (ways_of_points).
     const auto offsets = grasp_offsets(target);
+    std::vector<Solved> points{std::move(centre)};
     for (std::size_t k = 1; k < offsets.size(); ++k) {
       Solved s = solve_at(static_cast<int>(k), offsets[k]);
       s.points = static_cast<int>(k) + 1;
       if (s.ik.feasible && s.blockers.empty()) return s;
+      points.push_back(std::move(s));
     }
-    centre.points = static_cast<int>(offsets.size());
-    return centre;
+    Solved out = ways_of_points(points, [](const Solved& r) { return r.ik.feasible; });
+    out.points = static_cast<int>(offsets.size());
+    return out;
   });
 }
 
@@ -599,30 +648,35 @@ planner::StepAnnotation PilePlugin::answer_safe_step(const planner::SafeStepQuer
     return a;
   }
   a.applicable = true;
-  nlohmann::ordered_json d;
-  d["acting_hand"] = to_string(acting);
-  d["securing_hand"] = to_string(*securing);
-  d["target"] = target->id;
-  d["secured"] = secured->id;
-  d["approach"] = approach == Approach::kFromAbove ? "from-above" : "from-front";
-  d["grasp"] = s.grasp;
-  d["acting_pre_pose"] = pose_json(s.acting_pose);
-  d["secure_pose"] = pose_json(s.securing_pose);
-  nlohmann::ordered_json ik;
-  ik["feasible"] = s.ik.feasible;
-  ik["joint_names"] = s.ik.joint_names;
-  ik["joint_values"] = std::vector<double>(s.ik.joint_values.data(),
-                                           s.ik.joint_values.data() + s.ik.joint_values.size());
-  ik["residuals"] = {
-      {"left", {{"position", s.ik.left.position}, {"orientation", s.ik.left.orientation}}},
-      {"right", {{"position", s.ik.right.position}, {"orientation", s.ik.right.orientation}}}};
-  ik["iterations"] = s.ik.iterations;
-  ik["restarts"] = s.ik.restarts;
-  ik["clearance"] = clearance_json(s.ik);
-  d["ik"] = ik;
-  d["needs_away"] = s.blockers;
-  a.details = d.dump();
+  auto details = [&](const Solved& r) {
+    nlohmann::ordered_json d;
+    d["acting_hand"] = to_string(acting);
+    d["securing_hand"] = to_string(*securing);
+    d["target"] = target->id;
+    d["secured"] = secured->id;
+    d["approach"] = approach == Approach::kFromAbove ? "from-above" : "from-front";
+    d["grasp"] = r.grasp;
+    d["acting_pre_pose"] = pose_json(r.acting_pose);
+    d["secure_pose"] = pose_json(r.securing_pose);
+    nlohmann::ordered_json ik;
+    ik["feasible"] = r.ik.feasible;
+    ik["joint_names"] = r.ik.joint_names;
+    ik["joint_values"] = std::vector<double>(r.ik.joint_values.data(),
+                                             r.ik.joint_values.data() + r.ik.joint_values.size());
+    ik["residuals"] = {
+        {"left", {{"position", r.ik.left.position}, {"orientation", r.ik.left.orientation}}},
+        {"right", {{"position", r.ik.right.position}, {"orientation", r.ik.right.orientation}}}};
+    ik["iterations"] = r.ik.iterations;
+    ik["restarts"] = r.ik.restarts;
+    ik["clearance"] = clearance_json(r.ik);
+    d["ik"] = ik;
+    d["needs_away"] = r.blockers;
+    return d.dump();
+  };
+  a.details = details(s);
   needs_away(a, s.blockers, "the hands pass where");
+  for (const Solved& other : s.others)
+    add_way(a, other.blockers, details(other), "the hands pass where");
   return a;
 }
 

@@ -41,32 +41,44 @@ planner::StepAnnotation merge_stand_answers(std::vector<planner::StepAnnotation>
                                             const std::vector<Eigen::Isometry3d>& stands) {
   if (answers.empty()) throw std::invalid_argument("merge_stand_answers: no answer");
   if (stands.size() == 1) return std::move(answers.front());
-  // Feasible answers by the number of their conditions, the earlier stand first on a tie.
-  std::vector<std::size_t> order;
-  for (std::size_t i = 0; i < answers.size(); ++i)
-    if (answers[i].applicable) order.push_back(i);
-  if (order.empty()) {
+  // Every stand's ways (its answer's and that answer's alternatives), by the number of their
+  // conditions, the earlier stand first on a tie.
+  struct Way {
+    planner::StepAlternative way;
+    std::size_t stand;
+  };
+  std::vector<Way> ways;
+  for (std::size_t i = 0; i < answers.size(); ++i) {
+    planner::StepAnnotation& a = answers[i];
+    if (!a.applicable) continue;
+    ways.push_back({{std::move(a.needs), std::move(a.details), std::move(a.reason)}, i});
+    for (auto& alt : a.alternatives) ways.push_back({std::move(alt), i});
+  }
+  if (ways.empty()) {
     planner::StepAnnotation out = std::move(answers.front());
     out.reason += " (nor from the robot's " + std::to_string(stands.size() - 1) + " other stands)";
     return out;
   }
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return answers[a].needs.size() < answers[b].needs.size();
+  std::stable_sort(ways.begin(), ways.end(), [](const Way& a, const Way& b) {
+    return a.way.needs.size() < b.way.needs.size();
   });
-  planner::StepAnnotation out = std::move(answers[order[0]]);
-  out.details = with_stand(out.details, stands[order[0]], order[0]);
-  // Another stand's way is worth a way of its own unless it needs all that one kept needs.
+  planner::StepAnnotation out;
+  out.applicable = true;
+  out.needs = std::move(ways[0].way.needs);
+  out.reason = std::move(ways[0].way.reason);
+  out.details = with_stand(ways[0].way.details, stands[ways[0].stand], ways[0].stand);
+  // Another way is worth one of its own unless it needs all that a kept one needs.
   std::vector<std::set<std::pair<std::string, std::vector<std::string>>>> kept{fact_set(out.needs)};
-  for (std::size_t k = 1; k < order.size() && !out.needs.empty(); ++k) {
-    planner::StepAnnotation& a = answers[order[k]];
-    const auto facts = fact_set(a.needs);
-    const bool dominated = std::any_of(kept.begin(), kept.end(), [&](const auto& w) {
-      return std::includes(facts.begin(), facts.end(), w.begin(), w.end());
+  for (std::size_t k = 1; k < ways.size() && !out.needs.empty(); ++k) {
+    Way& w = ways[k];
+    const auto facts = fact_set(w.way.needs);
+    const bool dominated = std::any_of(kept.begin(), kept.end(), [&](const auto& x) {
+      return std::includes(facts.begin(), facts.end(), x.begin(), x.end());
     });
     if (dominated) continue;
     kept.push_back(facts);
-    out.alternatives.push_back(
-        {std::move(a.needs), with_stand(a.details, stands[order[k]], order[k]), a.reason});
+    w.way.details = with_stand(w.way.details, stands[w.stand], w.stand);
+    out.alternatives.push_back(std::move(w.way));
   }
   return out;
 }

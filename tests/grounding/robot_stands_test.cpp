@@ -75,3 +75,19 @@ TEST(StandAnswers, OneStandIsTheBasesAnswerAsItIs) {
   EXPECT_EQ(a.details, "{\"grasp\": 1}");
   EXPECT_EQ(away_of(a.needs), std::vector<std::string>{"a"});
 }
+
+// A stand's own other ways (another grasp point) are ways like the other stands' answers.
+TEST(StandAnswers, AStandsOtherWaysAreWaysToo) {
+  StepAnnotation base = feasible({"a", "b"});
+  base.alternatives.push_back({{PluginFact{"away", {"e"}}}, "{\"grasp\": 2}", "in the way"});
+  const auto a = grounding::merge_stand_answers({base, feasible({"c"})}, four_stands());
+  // {e} (the base's grasp 2) and {c} (stand 1) need one object each: the base's first.
+  EXPECT_EQ(away_of(a.needs), std::vector<std::string>{"e"});
+  EXPECT_EQ(stand_of(a.details), 0);
+  EXPECT_EQ(nlohmann::json::parse(a.details)["grasp"], 2);
+  ASSERT_EQ(a.alternatives.size(), 2u);
+  EXPECT_EQ(away_of(a.alternatives[0].needs), std::vector<std::string>{"c"});
+  EXPECT_EQ(stand_of(a.alternatives[0].details), 1);
+  EXPECT_EQ(away_of(a.alternatives[1].needs), (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(stand_of(a.alternatives[1].details), 0);
+}

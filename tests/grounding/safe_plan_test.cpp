@@ -2,6 +2,7 @@
 // container, an unreachable securing pose, clearing a pile, α10S unknown edges.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -693,4 +694,45 @@ TEST(SafePlanCli, AHandTakesTheBarNearItsEndWhereThePostIsNotInTheWay) {
   std::ifstream in(stats);
   const auto st = nlohmann::json::parse(in);
   EXPECT_GE(st["time"]["ik_solves"].get<int>(), 2 * (grasp + 1) + 1) << st.dump();
+}
+
+// Where every point of the bar's top has a post in the hand's way, each point that needs other
+// posts away than the others is a way of its own (StepAnnotation::alternatives), with its grasp
+// point in its details: the planner may clear one post where it cannot clear another.
+TEST(SafePlan, EachGraspPointWithOtherObjectsInTheWayIsAWayOfItsOwn) {
+  const Scene scene = load_scene(source_path("tests/data/scenes/bar_behind_three_posts.json"));
+  const std::string urdf = source_path("examples/robots/armar3_upper_body.urdf");
+  const RobotModel robot = RobotModel::from_urdf_file(urdf);
+  const BimanualConfig config =
+      BimanualConfig::from_json_file(BimanualConfig::default_path_for(urdf));
+  const auto graph = analyse_support(scene, {}).graph;
+  IkOptions ik;
+  ik.hip = HipMode::kFull;
+  PilePlugin plugin(scene, graph, robot, config, ik, Eigen::Isometry3d::Identity(), {});
+  const planner::StepAnnotation a = plugin.check_step({"lift", {"bar", "table", "right"}, "right"});
+  ASSERT_TRUE(a.applicable) << a.reason;
+  ASSERT_FALSE(a.needs.empty()) << a.details;
+  ASSERT_FALSE(a.alternatives.empty()) << a.details;
+  std::set<int> grasps{nlohmann::json::parse(a.details)["grasp"].get<int>()};
+  std::set<std::set<std::string>> needs;
+  auto away = [](const std::vector<planner::PluginFact>& n) {
+    std::set<std::string> out;
+    for (const auto& f : n) out.insert(f.args[0]);
+    return out;
+  };
+  needs.insert(away(a.needs));
+  for (const auto& w : a.alternatives) {
+    const auto d = nlohmann::json::parse(w.details);
+    grasps.insert(d["grasp"].get<int>());
+    // No way needs all that another needs.
+    const auto mine = away(w.needs);
+    for (const auto& n : needs)
+      EXPECT_FALSE(std::includes(mine.begin(), mine.end(), n.begin(), n.end())) << w.details;
+    needs.insert(mine);
+    EXPECT_EQ(d["needs_away"].size(), w.needs.size());
+    EXPECT_EQ(w.reason.rfind("the hand passes where ", 0), 0u) << w.reason;
+  }
+  EXPECT_EQ(grasps.size(), 1 + a.alternatives.size());
+  for (const auto& n : needs)
+    for (const auto& id : n) EXPECT_EQ(id.rfind("post", 0), 0u) << id;
 }

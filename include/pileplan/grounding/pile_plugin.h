@@ -117,6 +117,9 @@ class PilePlugin : public planner::GroundingPlugin {
     HandTarget acting_pose, securing_pose;
     IkResult ik;
     std::vector<std::string> blockers;  // movable objects in the way: put away first
+    // When something is in the way: the other grasp points' feasible answers whose objects in
+    // the way are not all in this one's nor in an earlier one's (ways of their own).
+    std::vector<Solved> others;
   };
   const Solved& solve(const Object& target, const Object& secured, Approach approach, Hand acting,
                       Arms& arms);
@@ -125,6 +128,7 @@ class PilePlugin : public planner::GroundingPlugin {
     HandTarget pre_pose, target_pose;
     IkResult pre, at;                   // the acting hand at the pre-pose and at the target pose
     std::vector<std::string> blockers;  // movable objects in the way: put away first
+    std::vector<Reached> others;        // as Solved's
   };
   // IK for each target pair in `targets` (left, right) among `obstacles`: first around the
   // static ones and `keep` (the objects the step acts on and secures), then, when that
@@ -149,6 +153,9 @@ class PilePlugin : public planner::GroundingPlugin {
   // The step needs `blockers` away first: (away X) conditions, and the reason "<who> X now is".
   void needs_away(planner::StepAnnotation& a, const std::vector<std::string>& blockers,
                   const std::string& who) const;
+  // Another way of the step (another grasp point) that needs `blockers` away.
+  void add_way(planner::StepAnnotation& a, const std::vector<std::string>& blockers,
+               std::string details, const std::string& who) const;
   planner::StepAnnotation check_carry(const planner::StepQuery& query, const Object& target,
                                       Hand acting, Arms& arms);
   // The scene's objects in the base frame, but those `acted_on` holds up (they are gone before
