@@ -164,22 +164,58 @@ std::string step_key(const std::string& ipc, bool safe, const std::string& secur
   return safe ? ipc + " secured by " + securing + " " + secured : ipc;
 }
 
+// The way a step's details name: its grasp point and stand ("" in details that are no JSON).
+std::string way_of(const std::string& details) {
+  const auto d = nlohmann::json::parse(details, nullptr, false);
+  if (d.is_discarded() || !d.is_object()) return "";
+  std::string w;
+  if (d.contains("grasp")) w += "grasp " + d["grasp"].dump();
+  if (d.contains("stand") && d["stand"].is_object() && d["stand"].contains("index"))
+    w += " stand " + d["stand"]["index"].dump();
+  return w;
+}
+
 }  // namespace
 
 bool map_scene_plan_steps(const planner::GroundTask& task, const planner::SafeExpansion& expansion,
                           const std::vector<ScenePlanStep>& steps, std::vector<std::size_t>& ops) {
-  std::map<std::string, std::size_t> index;
+  // A step may have several operators, one per way of taking it (StepAnnotation::alternatives).
+  std::map<std::string, std::vector<std::size_t>> index;
   for (std::size_t i = 0; i < task.operators.size(); ++i) {
     const auto& op = task.operators[i];
     const planner::SafeVariant* v = expansion.find(i);
-    index.emplace(
-        step_key(op.ipc_string(), v != nullptr, v ? v->securing_hand : "", v ? v->secured : ""), i);
+    index[step_key(op.ipc_string(), v != nullptr, v ? v->securing_hand : "", v ? v->secured : "")]
+        .push_back(i);
   }
+  auto details_of = [&](std::size_t i) -> std::string {
+    if (const planner::SafeVariant* v = expansion.find(i)) return v->details;
+    const auto d = expansion.step_details.find(i);
+    return d == expansion.step_details.end() ? "" : d->second;
+  };
   ops.clear();
   for (const auto& s : steps) {
     const auto it = index.find(step_key(s.ipc(), s.safe, s.securing_hand, s.secured));
     if (it == index.end()) return false;
-    ops.push_back(it->second);
+    // Of its ways, one that can run after the steps before it, the step's own way first (the
+    // same grasp point and stand); none, and the first, which the plan's check then refuses.
+    std::size_t chosen = it->second.front();
+    if (it->second.size() > 1) {
+      const std::string way = way_of(s.details);
+      bool found = false;
+      for (int pass = 0; pass < 2 && !found; ++pass)
+        for (std::size_t op : it->second) {
+          if (pass == 0 && way_of(details_of(op)) != way) continue;
+          ops.push_back(op);
+          const bool runs = planner::validate_ground_plan(task, ops).failed_step < 0;
+          ops.pop_back();
+          if (runs) {
+            chosen = op;
+            found = true;
+            break;
+          }
+        }
+    }
+    ops.push_back(chosen);
   }
   return true;
 }
