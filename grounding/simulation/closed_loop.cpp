@@ -47,7 +47,7 @@ std::string step_name(std::size_t index, const ScenePlanStep& s) {
 }
 
 void count(ClosedLoopResult& r, const StepRecord& rec) {
-  if (rec.step.action == "lift") ++r.lifts;
+  if (rec.step.action == "lift" && !rec.hand_over) ++r.lifts;
   if (rec.step.safe) ++r.safe_steps;
   r.unintended_falls += static_cast<int>(rec.unintended_falls.size());
 }

@@ -454,6 +454,7 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   rec.step = step;
   rec.acting_hand = to_string(acting);
   rec.object = w.obj(object).id;
+  rec.hand_over = hand_over;
   const Approach approach = action == Action::kPush ? Approach::kFromFront : Approach::kFromAbove;
   const Object target_now = w.now(object);
   // Where the plan has the robot stand for the step (a robot that walks around the table), and

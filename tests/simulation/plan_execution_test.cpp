@@ -174,8 +174,9 @@ TEST(PlanExecution, AStepTheWorldNoLongerAllowsFails) {
 // in which nothing in the world moves; the other hand is free then.
 TEST(PlanExecution, AHandTakesWhatTheOtherOneCarries) {
   PlanExecutor x(example("fig3a_stack"), Eigen::Isometry3d::Identity());
-  x.execute(lift("box_c", "box_b", "right"), "step 1");
+  EXPECT_FALSE(x.execute(lift("box_c", "box_b", "right"), "step 1").hand_over);
   const StepRecord r = x.execute(lift("box_c", "right", "left"), "step 2");
+  EXPECT_TRUE(r.hand_over);  // not a lift from the pile: the closed loop does not count it
   EXPECT_TRUE(r.exit_path.empty());
   EXPECT_TRUE(r.unintended_falls.empty());
   ScenePlanStep put;

@@ -89,6 +89,9 @@ struct StepRecord {
   // its base.
   std::optional<Eigen::Isometry3d> stand;
   std::optional<MonitorRecord> monitor;  // safe steps
+  // A lift from the other hand, which carried the object: nothing in the world moved (not a
+  // lift from the pile, and not counted as one).
+  bool hand_over = false;
   // lift, put-away of a caught object: the way the hand took the object out, as legs (offsets in
   // the world frame, one after the other; see way_out.h); empty otherwise
   std::vector<Eigen::Vector3d> exit_path;
