@@ -225,9 +225,9 @@ std::vector<ClearanceObstacle> PilePlugin::obstacles(const Object* acted_on, Han
 namespace {
 
 // Of the grasp points' answers (the centre's first), none of them clear: the feasible one with
-// the fewest objects in the way (the earlier on a tie; the centre's when none is feasible), and
-// as its `others` every other feasible one that does not need all that a kept one needs away —
-// a way of its own for the planner, which may clear those objects where it cannot clear these.
+// the fewest objects in the way (the earlier on a tie; the centre's when none is feasible), with
+// the other feasible ones as its `others` — ways of their own for the planner, which may clear
+// their objects where it cannot clear these (the plugin's answer keeps those that need less).
 template <class Point, class Feasible>
 Point ways_of_points(std::vector<Point>& points, Feasible feasible) {
   std::vector<std::size_t> order;
@@ -238,17 +238,7 @@ Point ways_of_points(std::vector<Point>& points, Feasible feasible) {
     return points[a].blockers.size() < points[b].blockers.size();
   });
   Point out = std::move(points[order[0]]);
-  std::vector<std::set<std::string>> kept{{out.blockers.begin(), out.blockers.end()}};
-  for (std::size_t k = 1; k < order.size(); ++k) {
-    Point& p = points[order[k]];
-    const std::set<std::string> b(p.blockers.begin(), p.blockers.end());
-    if (std::any_of(kept.begin(), kept.end(), [&](const auto& w) {
-          return std::includes(b.begin(), b.end(), w.begin(), w.end());
-        }))
-      continue;
-    kept.push_back(b);
-    out.others.push_back(std::move(p));
-  }
+  for (std::size_t k = 1; k < order.size(); ++k) out.others.push_back(std::move(points[order[k]]));
   return out;
 }
 
@@ -560,6 +550,7 @@ planner::StepAnnotation PilePlugin::answer_step(const planner::StepQuery& q, Arm
   needs_away(a, s.blockers, "the hand passes where");
   for (const Reached& other : s.others)
     add_way(a, other.blockers, details(other), "the hand passes where");
+  planner::drop_dominated_ways(a);
   return a;
 }
 
@@ -677,6 +668,7 @@ planner::StepAnnotation PilePlugin::answer_safe_step(const planner::SafeStepQuer
   needs_away(a, s.blockers, "the hands pass where");
   for (const Solved& other : s.others)
     add_way(a, other.blockers, details(other), "the hands pass where");
+  planner::drop_dominated_ways(a);
   return a;
 }
 

@@ -16,14 +16,6 @@ bool unconditional(const planner::StepAnnotation& a) {
   return a.applicable && a.needs.empty();
 }
 
-// The facts of a way's conditions, to compare ways by.
-std::set<std::pair<std::string, std::vector<std::string>>> fact_set(
-    const std::vector<planner::PluginFact>& needs) {
-  std::set<std::pair<std::string, std::vector<std::string>>> out;
-  for (const auto& f : needs) out.insert({f.predicate, f.args});
-  return out;
-}
-
 // The details with the stand they are taken from (details that are no JSON object as they are).
 std::string with_stand(const std::string& details, const Eigen::Isometry3d& base,
                        std::size_t index) {
@@ -67,19 +59,12 @@ planner::StepAnnotation merge_stand_answers(std::vector<planner::StepAnnotation>
   out.needs = std::move(ways[0].way.needs);
   out.reason = std::move(ways[0].way.reason);
   out.details = with_stand(ways[0].way.details, stands[ways[0].stand], ways[0].stand);
-  // Another way is worth one of its own unless it needs all that a kept one needs.
-  std::vector<std::set<std::pair<std::string, std::vector<std::string>>>> kept{fact_set(out.needs)};
-  for (std::size_t k = 1; k < ways.size() && !out.needs.empty(); ++k) {
-    Way& w = ways[k];
-    const auto facts = fact_set(w.way.needs);
-    const bool dominated = std::any_of(kept.begin(), kept.end(), [&](const auto& x) {
-      return std::includes(facts.begin(), facts.end(), x.begin(), x.end());
-    });
-    if (dominated) continue;
-    kept.push_back(facts);
-    w.way.details = with_stand(w.way.details, stands[w.stand], w.stand);
-    out.alternatives.push_back(std::move(w.way));
-  }
+  if (!out.needs.empty())
+    for (std::size_t k = 1; k < ways.size(); ++k) {
+      ways[k].way.details = with_stand(ways[k].way.details, stands[ways[k].stand], ways[k].stand);
+      out.alternatives.push_back(std::move(ways[k].way));
+    }
+  planner::drop_dominated_ways(out);
   return out;
 }
 

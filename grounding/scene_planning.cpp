@@ -198,22 +198,21 @@ bool map_scene_plan_steps(const planner::GroundTask& task, const planner::SafeEx
     if (it == index.end()) return false;
     // Of its ways, one that can run after the steps before it, the step's own way first (the
     // same grasp point and stand); none, and the first, which the plan's check then refuses.
-    std::size_t chosen = it->second.front();
-    if (it->second.size() > 1) {
-      const std::string way = way_of(s.details);
-      bool found = false;
-      for (int pass = 0; pass < 2 && !found; ++pass)
-        for (std::size_t op : it->second) {
-          if (pass == 0 && way_of(details_of(op)) != way) continue;
-          ops.push_back(op);
-          const bool runs = planner::validate_ground_plan(task, ops).failed_step < 0;
-          ops.pop_back();
-          if (runs) {
-            chosen = op;
-            found = true;
-            break;
-          }
+    std::vector<std::size_t> ways = it->second;
+    std::size_t chosen = ways.front();
+    if (ways.size() > 1) {
+      const std::string own = way_of(s.details);
+      std::stable_partition(ways.begin(), ways.end(),
+                            [&](std::size_t op) { return way_of(details_of(op)) == own; });
+      for (std::size_t op : ways) {
+        ops.push_back(op);
+        const bool runs = planner::validate_ground_plan(task, ops).failed_step < 0;
+        ops.pop_back();
+        if (runs) {
+          chosen = op;
+          break;
         }
+      }
     }
     ops.push_back(chosen);
   }

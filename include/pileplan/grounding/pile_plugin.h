@@ -117,8 +117,8 @@ class PilePlugin : public planner::GroundingPlugin {
     HandTarget acting_pose, securing_pose;
     IkResult ik;
     std::vector<std::string> blockers;  // movable objects in the way: put away first
-    // When something is in the way: the other grasp points' feasible answers whose objects in
-    // the way are not all in this one's nor in an earlier one's (ways of their own).
+    // When every point has something in the way: the other points' feasible answers (ways of
+    // their own; the step's answer drops those that need all another needs).
     std::vector<Solved> others;
   };
   const Solved& solve(const Object& target, const Object& secured, Approach approach, Hand acting,

@@ -41,7 +41,7 @@ struct ScenePlanStep {
   // Safe steps only (empty otherwise): the hands, and the uncertain edge secured against:
   // `supporter` may support `secured`, which the securing hand holds while the acting hand acts.
   std::string acting_hand, securing_hand, supporter, secured;
-  std::string details;  // safe steps: the plugin's annotation (JSON: poses, IK); else empty
+  std::string details;  // the plugin's annotation (JSON: poses, IK, grasp point, stand), if any
 
   std::string ipc() const;  // "(lift filters container right)"
 };

@@ -3,7 +3,9 @@
 // plugin for objects and facts, and whether a safe bimanual step is feasible.
 #pragma once
 
+#include <algorithm>
 #include <map>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -88,6 +90,32 @@ struct StepAnnotation {
   // Other ways to take the step when this one has conditions (only when `applicable`).
   std::vector<StepAlternative> alternatives;
 };
+
+// For a plugin that finds several ways: orders `a.alternatives` by their number of conditions
+// (stable) and drops each that needs all that `a` or a kept alternative needs (it adds nothing
+// a plan could use). `a` itself should be a way with the fewest conditions.
+inline void drop_dominated_ways(StepAnnotation& a) {
+  using Facts = std::set<std::pair<std::string, std::vector<std::string>>>;
+  auto facts = [](const std::vector<PluginFact>& needs) {
+    Facts out;
+    for (const auto& f : needs) out.insert({f.predicate, f.args});
+    return out;
+  };
+  std::stable_sort(a.alternatives.begin(), a.alternatives.end(),
+                   [](const auto& x, const auto& y) { return x.needs.size() < y.needs.size(); });
+  std::vector<Facts> kept{facts(a.needs)};
+  std::vector<StepAlternative> out;
+  for (auto& w : a.alternatives) {
+    Facts f = facts(w.needs);
+    if (std::any_of(kept.begin(), kept.end(), [&](const Facts& k) {
+          return std::includes(f.begin(), f.end(), k.begin(), k.end());
+        }))
+      continue;
+    kept.push_back(std::move(f));
+    out.push_back(std::move(w));
+  }
+  a.alternatives = std::move(out);
+}
 
 class GroundingPlugin {
  public:
