@@ -452,15 +452,17 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
     }
   }
   std::vector<double> frictions{params.friction_low};
+  double rest = params.friction_low;
   if (params.friction_high > params.friction_low) {
-    const double rest = rest_friction(scene, out.patches, nominal, params);
+    rest = rest_friction(scene, out.patches, nominal, params);
     if (rest > params.friction_low && rest < params.friction_high) frictions.push_back(rest);
     frictions.push_back(params.friction_high);
   }
   std::vector<std::vector<double>> masses;
   for (const MassCase& mc : mass_cases) masses.push_back(mc.masses);
 
-  // The tilted cases (gravity tilted towards ±x, ±y, at the lowest friction) depend on nothing
+  // The tilted cases (gravity tilted towards ±x, ±y, at the lowest friction the pile rests at:
+  // below it, tilting says nothing the observation has not ruled out) depend on nothing
   // the upright ones find: their removal test runs beside them on a thread of its own, with
   // its own LP solver (CLP instances share no state), and its results join in a fixed order.
   std::vector<const char*> tilt_names;
@@ -475,7 +477,7 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
       tilt_names.push_back(name);
     }
     EquilibriumParams eq = params.equilibrium;
-    eq.friction = frictions.front();
+    eq.friction = rest;
     // It only reads what the upright cases read too (scene, contact patches, pile); deferred
     // (run at the join) where no thread can be had.
     const std::vector<ContactPatch>& patches = out.patches;
@@ -521,7 +523,7 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
     deg << params.tilt_deg;
     for (const char* name : tilt_names)
       out.cases.push_back(
-          {frictions.front(), "nominal", "gravity tilted " + deg.str() + " deg towards " + name});
+          {rest, "nominal", "gravity tilted " + deg.str() + " deg towards " + name});
     for (CaseResult& r : tilted.get()) results.push_back(std::move(r));
   }
   const std::size_t num_cases = results.size();

@@ -676,7 +676,14 @@ TEST(EquilibriumSupport, WhatRestsOnlyAtAHigherFrictionIsTestedWhereItRests) {
   }
   int at_rest_friction = 0;
   for (const EquilibriumCase& c : r.cases) at_rest_friction += std::abs(c.friction - 0.5) < 1e-9;
-  EXPECT_EQ(at_rest_friction, 3);  // the three mass cases
+  // The three mass cases and the four tilted ones: gravity leans at the friction the pile is
+  // seen to rest at, not below it, where box_9 cannot rest at all.
+  EXPECT_EQ(at_rest_friction, 7);
+  for (const EquilibriumCase& c : r.cases) {
+    if (!c.tilt.empty()) {
+      EXPECT_NEAR(c.friction, 0.5, 1e-9) << c.tilt;
+    }
+  }
   EquilibriumSupportParams off;
   off.rest_friction_steps = 0;
   const EquilibriumSupport without = equilibrium_support(s, off);

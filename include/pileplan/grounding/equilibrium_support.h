@@ -32,7 +32,8 @@ struct EquilibriumSupportParams {
   // the other (a pile's ratios, not its scale, decide equilibrium); 0: nominal masses only.
   double mass_perturbation = 0.25;
   // Gravity tilted by this much [deg] towards ±x and ±y (four more cases of the removal test,
-  // lowest friction, nominal masses): what falls without x only then rests only just, and its
+  // nominal masses, at the lowest friction the pile is seen to rest at: friction_low, or the
+  // rest friction step above): what falls without x only then rests only just, and its
   // edge is uncertain. A tilted case never makes an edge uncertain by holding y (leaning
   // gravity can press y onto what is left). 0: upright only.
   double tilt_deg = 2;
