@@ -16,6 +16,7 @@
 #include "pileplan/error.h"
 #include "pileplan/grounding/robot_placement.h"
 #include "pileplan/grounding/scene_frames.h"
+#include "pileplan/grounding/vertical_extent.h"
 
 namespace pileplan::grounding {
 
@@ -561,13 +562,15 @@ const PilePlugin::Solved& PilePlugin::solve(const Object& target, const Object& 
   return solve_once(cache_mutex_, cache_solved_, ik_cache_, ik_busy_, key, [&] {
     const auto obstacles_here = obstacles(&target, acting, &secured);
     const HandTarget at = target_pose(target, approach, base_, options_.manipulation);
-    auto solve_at = [&](int grasp, const Eigen::Vector3d& offset) {
+    const auto secures = secure_poses(secured, base_, options_.manipulation);
+    auto solve_at = [&](int grasp, const Eigen::Vector3d& offset, int secure) {
       Solved s;
       s.grasp = grasp;
+      s.secure = secure;
       HandTarget t = at;
       t.position += offset;
       s.acting_pose = pre_pose(t, options_.manipulation);
-      s.securing_pose = secure_pose(secured, base_, options_.manipulation);
+      s.securing_pose = secures[static_cast<std::size_t>(secure)];
       const IkTarget a = to_ik_target(s.acting_pose, base_),
                      b = to_ik_target(s.securing_pose, base_);
       s.ik = solve_around({acting == Hand::kLeft ? std::pair{a, b} : std::pair{b, a}},
@@ -575,21 +578,32 @@ const PilePlugin::Solved& PilePlugin::solve(const Object& target, const Object& 
                  .front();
       return s;
     };
-    Solved centre = solve_at(0, Eigen::Vector3d::Zero());
-    if (approach != Approach::kFromAbove || (centre.ik.feasible && centre.blockers.empty()))
-      return centre;
-    // Another point of the top, where the centre has a neighbour in the hand's way; none that
-    // needs nothing away: each point's way (ways_of_points).
-    const auto offsets = grasp_offsets(target);
-    std::vector<Solved> points{std::move(centre)};
-    for (std::size_t k = 1; k < offsets.size(); ++k) {
-      Solved s = solve_at(static_cast<int>(k), offsets[k]);
-      s.points = static_cast<int>(k) + 1;
-      if (s.ik.feasible && s.blockers.empty()) return s;
-      points.push_back(std::move(s));
-    }
+    auto clear = [](const Solved& s) { return s.ik.feasible && s.blockers.empty(); };
+    Solved first = solve_at(0, Eigen::Vector3d::Zero(), 0);
+    if (clear(first)) return first;
+    // Another point of the top (from above), where the centre has a neighbour in the hand's
+    // way, and then another place for the securing hand, where the side facing the robot is
+    // behind a neighbour; none that needs nothing away: each pair's way (ways_of_points).
+    const auto offsets = approach == Approach::kFromAbove
+                             ? grasp_offsets(target)
+                             : std::vector<Eigen::Vector3d>{Eigen::Vector3d::Zero()};
+    // Only the side facing the robot for an object that lies on the lifted one (its centre above
+    // the other's top): no hand holds up from above or from a side what is pulled out from under
+    // it (Fig. 1's filters on the container, held from above, hung from the hand).
+    const std::size_t ways =
+        secured.position.z() > vertical_extent(target).second ? 1 : secures.size();
+    std::vector<Solved> points{std::move(first)};
+    for (std::size_t j = 0; j < ways; ++j)
+      for (std::size_t k = 0; k < offsets.size(); ++k) {
+        if (j == 0 && k == 0) continue;
+        Solved s = solve_at(static_cast<int>(k), offsets[k], static_cast<int>(j));
+        s.points = static_cast<int>(points.size()) + 1;
+        if (clear(s)) return s;
+        points.push_back(std::move(s));
+      }
+    const int tried = static_cast<int>(points.size());
     Solved out = ways_of_points(points, [](const Solved& r) { return r.ik.feasible; });
-    out.points = static_cast<int>(offsets.size());
+    out.points = tried;
     return out;
   });
 }
@@ -632,8 +646,16 @@ planner::StepAnnotation PilePlugin::answer_safe_step(const planner::SafeStepQuer
                (reached ? "closest: " + closest_text(s.ik) : s.ik.status) + ")";
     return a;
   }
-  if (options_.prefer_chosen_hands && acting != chosen.acting &&
-      solve(*target, *secured, approach, chosen.acting, arms).ik.feasible) {
+  // The mirrored assignment only where the chosen one has no solution, or only one that needs
+  // objects away that this one does without: a securing hand held elsewhere can make the chosen
+  // hands feasible behind a neighbour that has to wait for this very step.
+  const Solved* c = options_.prefer_chosen_hands && acting != chosen.acting
+                        ? &solve(*target, *secured, approach, chosen.acting, arms)
+                        : nullptr;
+  const std::set<std::string> mine(s.blockers.begin(), s.blockers.end());
+  if (c && c->ik.feasible &&
+      std::all_of(c->blockers.begin(), c->blockers.end(),
+                  [&](const std::string& b) { return mine.count(b) > 0; })) {
     a.reason = "ChooseHands: " + target->id + " lies on the " + to_string(chosen.acting) +
                " side, so the " + to_string(chosen.acting) + " hand acts";
     return a;
@@ -647,6 +669,7 @@ planner::StepAnnotation PilePlugin::answer_safe_step(const planner::SafeStepQuer
     d["secured"] = secured->id;
     d["approach"] = approach == Approach::kFromAbove ? "from-above" : "from-front";
     d["grasp"] = r.grasp;
+    d["secure"] = r.secure;
     d["acting_pre_pose"] = pose_json(r.acting_pose);
     d["secure_pose"] = pose_json(r.securing_pose);
     nlohmann::ordered_json ik;

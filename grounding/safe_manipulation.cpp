@@ -106,6 +106,36 @@ HandTarget secure_pose(const Object& secured, const Eigen::Isometry3d& base_in_w
   return t;
 }
 
+std::vector<HandTarget> secure_poses(const Object& secured, const Eigen::Isometry3d& base_in_world,
+                                     const ManipulationParams& params) {
+  std::vector<HandTarget> out{secure_pose(secured, base_in_world, params)};
+  HandTarget above;
+  above.approach = -Eigen::Vector3d::UnitZ();
+  above.position = secured.position;
+  above.position.z() = vertical_extent(secured).second + params.hand_standoff;
+  out.push_back(above);
+  const Eigen::Vector3d d = away_from_robot(secured, base_in_world);
+  const auto [bottom, top] = vertical_extent(secured);
+  for (double sign : {1.0, -1.0}) {
+    // d turned a quarter turn: from the object's left, then its right, as the robot sees it.
+    const Eigen::Vector3d side =
+        secure_direction(secured, sign * Eigen::Vector3d(d.y(), -d.x(), 0));
+    HandTarget t;
+    t.approach = side;
+    t.position = secured.position - (reach_to_surface(secured, side) + params.hand_standoff) * side;
+    t.position.z() = bottom + params.secure_height * (top - bottom);
+    out.push_back(t);
+  }
+  return out;
+}
+
+HandTarget secure_target(const Object& secured, const Eigen::Isometry3d& base_in_world,
+                         const ManipulationParams& params, int way) {
+  const auto poses = secure_poses(secured, base_in_world, params);
+  return way > 0 && way < static_cast<int>(poses.size()) ? poses[static_cast<std::size_t>(way)]
+                                                         : poses.front();
+}
+
 HandTarget target_pose(const Object& target, Approach approach,
                        const Eigen::Isometry3d& base_in_world, const ManipulationParams& params) {
   params.validate();

@@ -383,7 +383,7 @@ ResolvedStep resolve(const std::map<std::string, int>& by_name, const Scene& sce
 // The joints of the plan's IK solution for a safe step (its details, as the pile plugin writes
 // them: ik.joint_names, ik.joint_values); empty when the details have none.
 // What the step's details say of how it is done (PlannedReach): the IK solution it was
-// checked with, the stand, the grasp point.
+// checked with, the stand, the grasp point, the secure pose.
 PlannedReach planned_reach(const ScenePlanStep& step) {
   PlannedReach out;
   if (step.details.empty()) return out;
@@ -391,6 +391,7 @@ PlannedReach planned_reach(const ScenePlanStep& step) {
   const auto d = nlohmann::json::parse(step.details, nullptr, false);
   if (d.is_discarded() || !d.is_object()) return out;
   if (d.contains("grasp") && d["grasp"].is_number_integer()) out.grasp = d["grasp"].get<int>();
+  if (d.contains("secure") && d["secure"].is_number_integer()) out.secure = d["secure"].get<int>();
   if (!d.contains("ik") || !d["ik"].is_object()) return out;
   const auto& ik = d["ik"];
   if (!ik.contains("joint_names") || !ik.contains("joint_values")) return out;
@@ -470,7 +471,7 @@ StepRecord PlanExecutor::execute(const ScenePlanStep& step, const std::string& n
   std::optional<Object> secured_now;
   if (securing) {
     secured_now = w.now(secured);
-    rec.securing_target = secure_pose(*secured_now, base, w.params.manipulation);
+    rec.securing_target = secure_target(*secured_now, base, w.params.manipulation, planned.secure);
   }
   // An object already in the hand (put-away) needs no reaching.
   if (w.reach && !(action == Action::kPutAway) && !hand_over) {

@@ -58,7 +58,7 @@ std::optional<std::string> ReachCheck::unreachable(Hand acting, const Object& ta
   const IkTarget a = to_ik_target(act, base);
   IkTarget b;
   if (secured) {
-    b = to_ik_target(secure_pose(*secured, base, params_), base);
+    b = to_ik_target(secure_target(*secured, base, params_, planned.secure), base);
   } else {
     // The idle hand stays where the rest posture puts it (position only: it may turn).
     const Eigen::VectorXd& rest = solver_->rest_posture();

@@ -54,6 +54,42 @@ TEST(SafeManipulation, SecurePoseIsOnTheSideFacingTheRobotBelowTheTop) {
   EXPECT_TRUE(t.approach.isApprox(Eigen::Vector3d(0.6, 0.8, 0)));
 }
 
+// Where the securing hand may hold: the side facing the robot first (secure_pose), then from
+// above over the top's centre, then the sides to the object's left and right as the robot sees
+// them, each at the standoff from the surface.
+TEST(SafeManipulation, TheSecuringHandHoldsFromTheFrontThenFromAboveThenFromTheSides) {
+  const Object c = box_at({0.6, 0, 0.9}, {0.2, 0.3, 0.1});
+  const auto base = Eigen::Isometry3d::Identity();
+  const auto poses = secure_poses(c, base);
+  ASSERT_EQ(poses.size(), 4u);
+  const HandTarget front = secure_pose(c, base);
+  EXPECT_TRUE(poses[0].position.isApprox(front.position));
+  EXPECT_TRUE(poses[0].approach.isApprox(front.approach));
+  EXPECT_TRUE(poses[1].position.isApprox(Eigen::Vector3d(0.6, 0, 0.97)));  // top 0.95 + 2 cm
+  EXPECT_TRUE(poses[1].approach.isApprox(-Eigen::Vector3d::UnitZ()));
+  // Left (+y, the robot's left) of the face at y = 0.15, then right, palm towards the object.
+  EXPECT_TRUE(poses[2].position.isApprox(Eigen::Vector3d(0.6, 0.17, 0.9)));
+  EXPECT_TRUE(poses[2].approach.isApprox(-Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE(poses[3].position.isApprox(Eigen::Vector3d(0.6, -0.17, 0.9)));
+  EXPECT_TRUE(poses[3].approach.isApprox(Eigen::Vector3d::UnitY()));
+  // The robot turned to face the object from the other side of the table: its left is -y.
+  const auto behind = secure_poses(c, robot_pose(1.2, 0, 0, std::numbers::pi));
+  EXPECT_TRUE(behind[0].position.isApprox(Eigen::Vector3d(0.72, 0, 0.9)));
+  EXPECT_TRUE(behind[2].position.isApprox(Eigen::Vector3d(0.6, -0.17, 0.9)));
+  for (int way = 0; way < 4; ++way)
+    EXPECT_TRUE(secure_target(c, base, {}, way)
+                    .position.isApprox(poses[static_cast<std::size_t>(way)].position));
+  EXPECT_TRUE(secure_target(c, base, {}, 7).position.isApprox(front.position));  // out of range
+  // A sphere's sides are where the line from the robot, turned a quarter, meets it.
+  Object ball;
+  ball.shape = ShapeType::kSphere;
+  ball.radius = 0.05;
+  ball.position = {0.6, 0, 0.85};
+  const auto round = secure_poses(ball, base);
+  EXPECT_TRUE(round[2].position.isApprox(Eigen::Vector3d(0.6, 0.07, 0.85)));
+  EXPECT_TRUE(round[1].position.isApprox(Eigen::Vector3d(0.6, 0, 0.92)));
+}
+
 TEST(SafeManipulation, LiftFromAbovePushFromTheFront) {
   const Object b = box_at({0.6, 0.1, 0.9}, {0.2, 0.2, 0.1});
   const auto base = Eigen::Isometry3d::Identity();

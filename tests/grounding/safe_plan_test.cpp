@@ -244,8 +244,14 @@ TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {
     if (s["safe"]) {
       ++safe;
       EXPECT_EQ(s["action"], "lift");
-      EXPECT_EQ(s["secured"], "container");
-      EXPECT_EQ(s["securing_hand"], "left");
+      // eq has the container and the filters hold each other up: either is lifted while the
+      // other hand holds the other (the filters from above, the container from the front).
+      const std::string secured = s["secured"], target = s["arguments"][0];
+      EXPECT_TRUE((secured == "container" && target == "filters") ||
+                  (secured == "filters" && target == "container"))
+          << s.dump();
+      EXPECT_NE(s["securing_hand"], s["acting_hand"]);
+      EXPECT_EQ(s["details"]["secure_pose"]["position"].size(), 3u);
       EXPECT_TRUE(s["details"]["ik"]["feasible"]);
       // The clearance the IK kept, and between which links or objects.
       EXPECT_GE(s["details"]["ik"]["clearance"]["distance"].get<double>(), 0.01);
@@ -261,13 +267,15 @@ TEST(SafePlanCli, JsonStepsCarryHandsAndIk) {
   EXPECT_NE(bad.err.find("--goal:1:"), std::string::npos) << bad.err;
 }
 
-// Fig. 4 with a post fixed to the table in front of A: A's only secure pose (palm 2 cm off its
-// front face) is inside the post, which can never be put away, so every safe variant securing
-// A is rejected naming the post, and B (which may hold A) cannot be lifted: no plan. The
-// paper's reach-only check (--no-collision) plans through the post.
+// Fig. 4 with posts fixed to the table in front of A and at its two ends: every pose of the
+// securing hand on A (secure_poses) is inside a post or, from above, in B, and no post can ever
+// be put away, so every safe variant securing A is rejected naming the post (the first pose's
+// reason), and B (which may hold A) cannot be lifted: no plan. The paper's reach-only check
+// (--no-collision) plans through the posts. With the front post only, the hand holds A at its
+// end instead.
 TEST(SafePlanCli, ASecurePoseThroughANeighbourIsRejectedWithTheReason) {
   // α10N+UD: its uncertain edge B -> A is what a safe step secures against.
-  const std::string base = plan_args(source_path("tests/data/scenes/fig4_post_in_front.json")) +
+  const std::string base = plan_args(source_path("tests/data/scenes/fig4_posts_around.json")) +
                            " --clear --strategy a10n";
   const auto strict = pileplan::test::run_cli(base, "safe_cli_post");
   EXPECT_EQ(strict.exit_code, 10) << strict.err;
@@ -280,6 +288,16 @@ TEST(SafePlanCli, ASecurePoseThroughANeighbourIsRejectedWithTheReason) {
       << strict.err;
   const auto paper = pileplan::test::run_cli(base + " --no-collision", "safe_cli_post_paper");
   EXPECT_EQ(paper.exit_code, 0) << paper.err;
+  const auto front =
+      pileplan::test::run_cli(plan_args(source_path("tests/data/scenes/fig4_post_in_front.json")) +
+                                  " --goal '(away b)' --strategy a10n --format json",
+                              "safe_cli_post_front");
+  ASSERT_EQ(front.exit_code, 0) << front.err;
+  const auto steps = nlohmann::json::parse(front.out)["steps"];
+  ASSERT_FALSE(steps.empty());
+  EXPECT_TRUE(steps[0]["safe"]);
+  EXPECT_EQ(steps[0]["secured"], "a");
+  EXPECT_GE(steps[0]["details"]["secure"].get<int>(), 2) << steps[0].dump();  // an end of A
   // Without the post, the hand secures A in front of C (flush with A's face, 2 cm off).
   const auto fig4 = pileplan::test::run_cli(
       plan_args(source_path("examples/scenes/fig4_partial_supporters.json")) + " --clear",
@@ -736,3 +754,50 @@ TEST(SafePlan, EachGraspPointWithOtherObjectsInTheWayIsAWayOfItsOwn) {
   for (const auto& n : needs)
     for (const auto& id : n) EXPECT_EQ(id.rfind("post", 0), 0u) << id;
 }
+
+namespace {
+
+// Where a low post stands right in front of the object to secure, the securing hand cannot
+// hold it from the robot's side (a static object in the way), and holds it from above: the
+// safe step needs nothing away, and its details say where the hand holds. Without the post,
+// the side facing the robot is the first way and is taken.
+TEST(SafePlan, WhereThePostBlocksTheFrontTheSecuringHandHoldsFromAbove) {
+  const Scene scene = load_scene(source_path("tests/data/scenes/held_behind_a_post.json"));
+  const std::string urdf = source_path("examples/robots/armar3_upper_body.urdf");
+  const RobotModel robot = RobotModel::from_urdf_file(urdf);
+  const BimanualConfig config =
+      BimanualConfig::from_json_file(BimanualConfig::default_path_for(urdf));
+  IkOptions ik;
+  ik.hip = HipMode::kFull;
+  auto graph_of = [](const Scene& s) {
+    std::vector<std::string> names;
+    for (const auto& o : s.objects) names.push_back(o.id);
+    SupportGraph g(names);
+    g.add_edge({g.find("table"), g.find("block"), SupportLabel::kCertain, {}});
+    g.add_edge({g.find("table"), g.find("held"), SupportLabel::kCertain, {}});
+    g.add_edge({g.find("block"), g.find("held"), SupportLabel::kUncertain, {}});
+    return g;
+  };
+  const planner::SafeStepQuery q{"lift", {"block", "table", "right"}, "right", "left", "block",
+                                 "held"};
+  PilePlugin plugin(scene, graph_of(scene), robot, config, ik, Eigen::Isometry3d::Identity(), {});
+  const planner::StepAnnotation a = plugin.check_safe_step(q);
+  ASSERT_TRUE(a.applicable) << a.reason;
+  EXPECT_TRUE(a.needs.empty()) << a.details;
+  const auto d = nlohmann::json::parse(a.details);
+  const int secure = d["secure"].get<int>();
+  EXPECT_EQ(secure, 1) << a.details;  // from above
+  const HandTarget expected =
+      secure_poses(scene.objects[static_cast<std::size_t>(scene.find("held"))],
+                   Eigen::Isometry3d::Identity())[static_cast<std::size_t>(secure)];
+  EXPECT_NEAR(d["secure_pose"]["position"][2].get<double>(), expected.position.z(), 1e-9);
+
+  Scene open = scene;
+  open.objects.erase(open.objects.begin() + open.find("post"));
+  PilePlugin without(open, graph_of(open), robot, config, ik, Eigen::Isometry3d::Identity(), {});
+  const planner::StepAnnotation b = without.check_safe_step(q);
+  ASSERT_TRUE(b.applicable) << b.reason;
+  EXPECT_EQ(nlohmann::json::parse(b.details)["secure"].get<int>(), 0) << b.details;
+}
+
+}  // namespace

@@ -222,6 +222,7 @@ TEST(ClosedLoop, TheSecuringHandKeepsClearOfTheObjectLiftedFromAMutualPair) {
         PlannedReach planned;
         planned.joints = joints;
         if (d.contains("grasp")) planned.grasp = d["grasp"];
+        if (d.contains("secure")) planned.secure = d["secure"];
         const auto why = reach.unreachable(h == "left" ? Hand::kLeft : Hand::kRight, target,
                                            Approach::kFromAbove, &held, &world, planned);
         EXPECT_FALSE(why) << *why;
@@ -241,11 +242,17 @@ TEST(ClosedLoop, TheSecuringHandKeepsClearOfTheObjectLiftedFromAMutualPair) {
     if (std::string(file) == "mutual_pair_beside") {
       EXPECT_GT(n, 0);  // the lift that clears this pile
     } else {
-      // The lift of box_11 by the right hand, the left securing box_4, was accepted through it.
+      // The lift of box_11 by the right hand, the left securing box_4, was accepted through it:
+      // the hand at box_4's side facing the robot passes through box_11. Accepted now only
+      // where the hand holds box_4 elsewhere (and the executor's check above agreed).
       const planner::StepAnnotation through = plugin.check_safe_step(
           {"lift", {"box_11", "box_4", "right"}, "right", "left", "box_11", "box_4"});
-      EXPECT_FALSE(through.applicable);
-      EXPECT_NE(through.reason.find("box_11"), std::string::npos) << through.reason;
+      if (through.applicable) {
+        EXPECT_NE(nlohmann::json::parse(through.details)["secure"].get<int>(), 0)
+            << through.details;
+      } else {
+        EXPECT_NE(through.reason.find("box_11"), std::string::npos) << through.reason;
+      }
     }
   }
 }

@@ -7,6 +7,7 @@
 #include "../common/test_paths.h"
 #include "pileplan/error.h"
 #include "pileplan/grounding/plan_execution.h"
+#include "pileplan/grounding/safe_manipulation.h"
 #include "pileplan/grounding/scene.h"
 
 namespace pileplan::grounding {
@@ -87,6 +88,29 @@ TEST(PlanExecution, Fig1ContainerFallsIntoTheSecuringHand) {
   const StepRecord p = x.execute(put, "step 2");
   EXPECT_FALSE(x.world().present(container));
   EXPECT_TRUE(p.unintended_falls.empty());
+}
+
+// The securing hand holds where the step's details say (secure_poses' way "secure"), as the
+// plan checked it, and the object still falls into it.
+TEST(PlanExecution, TheSecuringHandHoldsWhereThePlanSays) {
+  for (int way : {0, 1}) {
+    SCOPED_TRACE(way);
+    PlanExecutor x(example("fig1_coffee_filters"), Eigen::Isometry3d::Identity());
+    const Object container =
+        x.world().scene().objects[static_cast<std::size_t>(x.world().scene().find("container"))];
+    ScenePlanStep step = safe_lift("filters", "container", "right", "left", "container");
+    step.details = "{\"secure\": " + std::to_string(way) + "}";
+    const StepRecord r = x.execute(step, "step 1");
+    ASSERT_TRUE(r.securing_target);
+    const HandTarget expected =
+        secure_poses(container, Eigen::Isometry3d::Identity())[static_cast<std::size_t>(way)];
+    EXPECT_TRUE(r.securing_target->position.isApprox(expected.position, 1e-6));
+    EXPECT_TRUE(r.securing_target->approach.isApprox(expected.approach, 1e-6));
+    ASSERT_TRUE(r.monitor);
+    EXPECT_TRUE(r.monitor->verdict.fell);
+    EXPECT_TRUE(x.world().held(x.world().scene().find("container")));
+    EXPECT_TRUE(r.unintended_falls.empty());
+  }
 }
 
 TEST(PlanExecution, AStableOverhangDoesNotFallAndTheEdgeIsRemoved) {

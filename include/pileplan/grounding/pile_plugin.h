@@ -43,7 +43,7 @@ struct PilePluginOptions {
   std::set<std::string> carried;
   ManipulationParams manipulation;
   // ChooseHands: the hand on the target's side acts; the mirrored assignment is used only when
-  // that one is infeasible.
+  // that one is infeasible or needs objects away that the mirrored one does not.
   bool prefer_chosen_hands = true;
   // Check plain lifts and pushes for reach and clearance too (check_step), at the pre-pose
   // and the target pose, the other hand at rest.
@@ -113,7 +113,8 @@ class PilePlugin : public planner::GroundingPlugin {
   planner::StepAnnotation answer_safe_step(const planner::SafeStepQuery& query, Arms& arms);
   struct Solved {
     int grasp = 0;   // the point of the target's top the acting hand takes (grasp_offsets)
-    int points = 1;  // grasp points tried (each one IK problem)
+    int secure = 0;  // where the securing hand holds the secured object (secure_poses)
+    int points = 1;  // pairs of grasp point and secure pose tried (each one IK problem)
     HandTarget acting_pose, securing_pose;
     IkResult ik;
     std::vector<std::string> blockers;  // movable objects in the way: put away first

@@ -20,11 +20,13 @@ namespace pileplan::grounding {
 // What a plan step's details say of how the step is done: the plan's own IK solution of it
 // (joint name -> value), where the robot stands for it (robot_stands.h; nullopt: the base
 // this check was made with), which point of the target's top the hand takes from above
-// (grasp_offsets; 0 the centre).
+// (grasp_offsets; 0 the centre), and where the securing hand holds (secure_poses; 0 the side
+// facing the robot).
 struct PlannedReach {
   std::map<std::string, double> joints;
   std::optional<Eigen::Isometry3d> stand;
   int grasp = 0;
+  int secure = 0;
 };
 
 class ReachCheck {
@@ -43,9 +45,10 @@ class ReachCheck {
   // position it has in the rest posture. `world` (world frame, may be null): the objects to keep
   // clear of; the acting hand may touch `target`, the other hand `secured`; half the options'
   // min_clearance is kept (the plan kept all of it; objects creep by millimetres between
-  // planning and the step). `planned`: the stand and the grasp point as the plan has them, and
-  // its joints as the first start (objects move by millimetres, and from it a solution is near;
-  // a fresh start can miss one that exists). nullopt when IK finds a solution, else the reason.
+  // planning and the step). `planned`: the stand, the grasp point and the secure pose as the plan
+  // has them, and its joints as the first start (objects move by millimetres, and from it a
+  // solution is near; a fresh start can miss one that exists). nullopt when IK finds a solution,
+  // else the reason.
   std::optional<std::string> unreachable(Hand acting, const Object& target, Approach approach,
                                          const Object* secured = nullptr,
                                          const Scene* world = nullptr,

@@ -61,6 +61,17 @@ struct HandTarget {
 // sphere's points at the object from the robot.
 HandTarget secure_pose(const Object& secured, const Eigen::Isometry3d& base_in_world,
                        const ManipulationParams& params = {});
+// Where a securing hand may hold `secured`, tried in this order: secure_pose (the side that
+// faces the robot); from above, the palm down over the top's centre (`hand_standoff` above its
+// highest point); against the side to its left, then to its right, as the robot sees it (a box's
+// face that faces that way most, at `secure_height`). In a pile the side facing the robot is
+// often behind a neighbour that the hand would have to pass.
+std::vector<HandTarget> secure_poses(const Object& secured, const Eigen::Isometry3d& base_in_world,
+                                     const ManipulationParams& params = {});
+// secure_poses' way `way` (the side facing the robot for an index out of range): where a plan
+// step's securing hand goes on the object as it lies now.
+HandTarget secure_target(const Object& secured, const Eigen::Isometry3d& base_in_world,
+                         const ManipulationParams& params, int way);
 // Where the acting hand executes the action: on top of the object (from above) or against the
 // side facing the robot (from the front).
 HandTarget target_pose(const Object& target, Approach approach,
