@@ -61,8 +61,9 @@ void add_support_options(CLI::App* sub, grounding::SupportParams& p, bool with_s
       ->capture_default_str()
       ->check(CLI::Range(0.0, 10.0));
   sub->add_option("--rest-friction-steps", eq.rest_friction_steps,
-                  "eq: where something cannot rest at --friction-low, test again at the lowest "
-                  "of this many steps up to --friction-high at which it can (0: not)")
+                  "eq: where something cannot rest at --friction-low, the cases start at the "
+                  "lowest of this many steps up to --friction-high at which it can, the pile "
+                  "being seen at rest (0: at --friction-low)")
       ->capture_default_str()
       ->check(CLI::Range(0, 100));
   sub->add_option("--mass-perturbation", eq.mass_perturbation,

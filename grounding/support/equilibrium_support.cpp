@@ -368,8 +368,9 @@ std::vector<std::vector<int>> falls_while_held(const Pile& pile, EquilibriumLp& 
 }
 
 // The lowest friction on the ladder from friction_low to friction_high at which the pile, as
-// seen, can rest (nominal masses): at friction_low when everything rests there; where some
-// object rests at no step, the lowest at which as few cannot rest as at friction_high.
+// seen, can rest (nominal masses): at friction_low when everything rests there, or when no
+// friction lets more rest; where some object rests at no step, the lowest at which as few
+// cannot rest as at friction_high.
 double rest_friction(const Scene& scene, const std::vector<ContactPatch>& patches,
                      const std::vector<double>& masses, const EquilibriumSupportParams& params) {
   const int steps = params.rest_friction_steps;
@@ -382,6 +383,7 @@ double rest_friction(const Scene& scene, const std::vector<ContactPatch>& patche
   const std::size_t low = cannot_rest(params.friction_low);
   if (low == 0 || steps == 0) return params.friction_low;
   const std::size_t high = cannot_rest(params.friction_high);
+  if (high >= low) return params.friction_low;  // what cannot rest, friction does not help
   for (int k = 1; k < steps; ++k) {
     const double mu =
         params.friction_low + (params.friction_high - params.friction_low) * k / steps;
@@ -451,13 +453,14 @@ EquilibriumSupport equilibrium_support(const Scene& scene, const EquilibriumSupp
       mass_cases.push_back(std::move(mc));
     }
   }
-  std::vector<double> frictions{params.friction_low};
+  // The cases start at the lowest friction the pile rests at: the pile is seen at rest, so a
+  // lower one (one coefficient for the pile) is ruled out, and there everything would rest only
+  // just and fall without anything it touches.
   double rest = params.friction_low;
-  if (params.friction_high > params.friction_low) {
+  if (params.friction_high > params.friction_low)
     rest = rest_friction(scene, out.patches, nominal, params);
-    if (rest > params.friction_low && rest < params.friction_high) frictions.push_back(rest);
-    frictions.push_back(params.friction_high);
-  }
+  std::vector<double> frictions{rest};
+  if (params.friction_high > rest) frictions.push_back(params.friction_high);
   std::vector<std::vector<double>> masses;
   for (const MassCase& mc : mass_cases) masses.push_back(mc.masses);
 

@@ -595,6 +595,9 @@ TEST(EquilibriumSupport, AnObjectThatCannotRestLiesUncertainlyOnWhatIsBelowIt) {
                box("floating", {0.05, 0.05, 0.05}, {0.4, 0.3, kTop + 0.2})};
   const EquilibriumSupport r = equilibrium_support(s);
   EXPECT_EQ(r.unstable, (std::vector<int>{2, 3}));
+  // No friction lets them rest, so none is ruled out: the cases start at the lowest.
+  ASSERT_FALSE(r.cases.empty());
+  EXPECT_NEAR(r.cases.front().friction, 0.3, 1e-9);
   ASSERT_TRUE(has(r.graph, "pedestal", "tipping"));
   EXPECT_EQ(label(r.graph, "pedestal", "tipping"), SupportLabel::kUncertain);
   EXPECT_NE(r.graph.edge(1, 2)->reason.find("cannot be at rest"), std::string::npos);
@@ -656,17 +659,18 @@ TEST(EquilibriumSupport, ShapesAFewMillimetresApartCarryNoForce) {
   EXPECT_TRUE(equilibrium_support(s, wide).graph.has_edge(b6, c2));
 }
 
-// box_9 leans on box_1 and box_6 and cannot rest at friction 0.3, so the cases at 0.3 say
-// nothing about it, and at 0.9 it stays without either: no edge to it at all, and the closed
-// loop lifted box_6 plainly and dropped it. It is seen at rest, so the friction is at least what
-// holds it (0.5 on the ladder from 0.3 to 0.9): there it falls without either, and both edges
-// are uncertain.
+// box_9 leans on box_1 and box_6 and cannot rest at friction 0.3, and at 0.9 it stays without
+// either: no edge to it at all, and the closed loop lifted box_6 plainly and dropped it. It is
+// seen at rest, so the friction is at least what holds it (0.5 on the ladder from 0.3 to 0.9):
+// the cases start there, where it falls without either, and both edges are uncertain; 0.3 is
+// ruled out by what is seen.
 TEST(EquilibriumSupport, WhatRestsOnlyAtAHigherFrictionIsTestedWhereItRests) {
   const Scene s =
       load_scene(pileplan::test::source_path("tests/data/scenes/rests_at_higher_friction.json"));
   const EquilibriumSupport r = equilibrium_support(s);
   const int b1 = r.graph.find("box_1"), b6 = r.graph.find("box_6"), b9 = r.graph.find("box_9");
-  EXPECT_EQ(r.unstable, std::vector<int>{b9});  // at the lowest friction, nominal masses
+  EXPECT_TRUE(r.unstable.empty());  // at the lowest friction it can rest at, nominal masses
+  for (const EquilibriumCase& c : r.cases) EXPECT_GE(c.friction, 0.5 - 1e-9);
   for (int x : {b1, b6}) {
     const auto e = r.graph.edge(x, b9);
     ASSERT_TRUE(e) << r.graph.name(x);
@@ -677,7 +681,7 @@ TEST(EquilibriumSupport, WhatRestsOnlyAtAHigherFrictionIsTestedWhereItRests) {
   int at_rest_friction = 0;
   for (const EquilibriumCase& c : r.cases) at_rest_friction += std::abs(c.friction - 0.5) < 1e-9;
   // The three mass cases and the four tilted ones: gravity leans at the friction the pile is
-  // seen to rest at, not below it, where box_9 cannot rest at all.
+  // seen to rest at too.
   EXPECT_EQ(at_rest_friction, 7);
   for (const EquilibriumCase& c : r.cases) {
     if (!c.tilt.empty()) {

@@ -341,15 +341,14 @@ TEST(SupportCli, EquilibriumGroundsWhatRestsOnTheTableOnlyThroughOthers) {
   EXPECT_NE(b.err.find("grounded[0].to"), std::string::npos) << b.err;
 }
 
-// B lies on A, which cannot rest at all at the lowest friction, and on D: only with gravity
-// tilted does B fall without D (upright it stays, held by A), so the edge is uncertain and says
-// in which case it holds. Gravity is tilted at the friction the pile rests at (0.4 here), not
-// below it.
+// B lies on A, which cannot rest at any friction, and on D: only with gravity tilted does B
+// fall without D (upright it stays, held by A), so the edge is uncertain and says in which case
+// it holds. No friction lets A rest, so none is ruled out: the cases start at 0.3.
 TEST(SupportCli, WhatOnlyTiltedGravityFindsIsUncertain) {
   const auto scene = write_temp("fig3b_tilt.json", kFig3b);
   const auto t = run_cli("support " + scene + " --strategy eq", "support_tilt");
   ASSERT_EQ(t.exit_code, 0) << t.err;
-  EXPECT_NE(t.out.find("D -> B  uncertain  (falls without D at friction 0.4, nominal masses, "
+  EXPECT_NE(t.out.find("D -> B  uncertain  (falls without D at friction 0.3, nominal masses, "
                        "gravity tilted 2 deg towards +x;"),
             std::string::npos)
       << t.out;

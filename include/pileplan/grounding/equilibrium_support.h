@@ -24,9 +24,9 @@ struct EquilibriumSupportParams {
   double friction_low = 0.3;
   double friction_high = 0.9;
   // The pile is seen at rest, so its friction is at least what holds it: where some object
-  // cannot rest at friction_low, the removal test runs again at the lowest of these many steps
-  // between friction_low and friction_high at which it can (what such an object needs is then
-  // tested where it is informative, not only at friction_high). 0: no such case.
+  // cannot rest at friction_low, the cases start at the lowest of these many steps between
+  // friction_low and friction_high at which it can (a lower one is ruled out, and there
+  // everything rests only just). 0: at friction_low.
   int rest_friction_steps = 6;
   // Masses scaled by 1 ± this, heavier towards the top in one case and towards the bottom in
   // the other (a pile's ratios, not its scale, decide equilibrium); 0: nominal masses only.
