@@ -17,6 +17,7 @@ add_library(pileplan_planner
   search/ff_heuristic.cpp
   search/lmcut_heuristic.cpp
   search/landmark_graph.cpp
+  search/landmark_rhw.cpp
   search/landmark_count_heuristic.cpp
   search/blind_heuristic.cpp
   search/heuristic_factory.cpp

@@ -73,7 +73,9 @@ PlanResult plan(const GroundTask& task, const SearchOptions& options) {
     for (std::size_t pos = 0; pos <= config.heuristic.size();) {
       std::size_t end = config.heuristic.find('+', pos);
       if (end == std::string::npos) end = config.heuristic.size();
-      hs.push_back(make_heuristic(config.heuristic.substr(pos, end - pos), stask, costs));
+      hs.push_back(make_heuristic(
+          config.heuristic.substr(pos, end - pos), stask, costs,
+          config.landmarks == "rhw" ? LandmarkGenerator::kRHW : LandmarkGenerator::kZhuGivan));
       pos = end + 1;
     }
     Heuristic& h = *hs.front();

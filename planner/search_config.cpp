@@ -122,8 +122,14 @@ SearchConfig parse_search_config(const std::string& text) {
       if (value != "normal" && value != "one" && value != "plusone")
         throw Error("search option costs: expected normal, one or plusone, got '" + value + "'");
       c.costs = value;
+    } else if (key == "landmarks" || key == "lm") {
+      if (c.heuristic.find("lmcount") == std::string::npos)
+        throw Error("search option landmarks: only lmcount (and lama) has landmarks");
+      if (value != "zg" && value != "rhw")
+        throw Error("search option landmarks: expected zg or rhw, got '" + value + "'");
+      c.landmarks = value;
     } else {
-      throw Error("unknown search option '" + key + "' (w, pref, costs, boost, reopen)");
+      throw Error("unknown search option '" + key + "' (w, pref, costs, boost, reopen, landmarks)");
     }
   }
   static const std::map<Engine, std::string> engine_names = {{Engine::kLazyGreedy, "gbfs"},
@@ -136,6 +142,7 @@ SearchConfig parse_search_config(const std::string& text) {
   if (c.engine != Engine::kLazyGreedy)
     c.canonical += std::string(",reopen=") + (c.reopen ? "true" : "false");
   if (c.preferred) c.canonical += ",boost=" + std::to_string(c.boost);
+  if (c.heuristic.find("lmcount") != std::string::npos) c.canonical += ",landmarks=" + c.landmarks;
   return c;
 }
 

@@ -59,8 +59,13 @@ inline std::int64_t adjusted_cost(std::int64_t cost, CostType type) {
   return cost;
 }
 
+// How landmark count finds its landmarks (landmark_graph.h): Zhu-Givan or RHW.
+enum class LandmarkGenerator { kZhuGivan, kRHW };
+
 // Builds a heuristic by name: "ff", "add", "max", "lmcut", "lmcount", "goalcount", "blind".
-std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const SearchTask& task,
-                                          CostType costs);
+// `landmarks` only matters to "lmcount".
+std::unique_ptr<Heuristic> make_heuristic(
+    const std::string& name, const SearchTask& task, CostType costs,
+    LandmarkGenerator landmarks = LandmarkGenerator::kZhuGivan);
 
 }  // namespace pileplan::planner::search

@@ -12,12 +12,12 @@
 namespace pileplan::planner::search {
 
 std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const SearchTask& task,
-                                          CostType costs) {
+                                          CostType costs, LandmarkGenerator landmarks) {
   if (name == "ff") return std::make_unique<FFHeuristic>(task, costs);
   if (name == "add") return std::make_unique<AddHeuristic>(task, costs);
   if (name == "max") return std::make_unique<MaxHeuristic>(task, costs);
   if (name == "lmcut") return std::make_unique<LMCutHeuristic>(task, costs);
-  if (name == "lmcount") return std::make_unique<LandmarkCountHeuristic>(task, costs);
+  if (name == "lmcount") return std::make_unique<LandmarkCountHeuristic>(task, costs, landmarks);
   if (name == "goalcount") return std::make_unique<GoalCountHeuristic>(task);
   if (name == "blind") return std::make_unique<BlindHeuristic>(task, costs);
   throw Error("unknown heuristic '" + name + "'");

@@ -1,16 +1,25 @@
 #include "landmark_count_heuristic.h"
 
 #include <algorithm>
+#include <chrono>
+#include <map>
+#include <string>
 
 namespace pileplan::planner::search {
 
-LandmarkCountHeuristic::LandmarkCountHeuristic(const SearchTask& task, CostType costs)
+LandmarkCountHeuristic::LandmarkCountHeuristic(const SearchTask& task, CostType costs,
+                                               LandmarkGenerator generator)
     : RelaxationHeuristic(task, costs) {
+  const auto t0 = std::chrono::steady_clock::now();
   std::vector<FactId> initial;
   const Word* s0 = task.initial_state().data();
   for (FactId p = 0; p < num_props(); ++p)
     if (prop_holds(s0, p)) initial.push_back(p);
-  graph_ = zhu_givan_landmarks(num_props(), relaxed_, facts_, initial, goal_facts_);
+  graph_ = generator == LandmarkGenerator::kRHW
+               ? rhw_landmarks(num_props(), relaxed_, facts_, initial, goal_facts_, rhw_input())
+               : zhu_givan_landmarks(num_props(), relaxed_, facts_, initial, goal_facts_);
+  generation_seconds_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const Landmark& l : graph_.landmarks) {
     std::int64_t c = l.achievers.empty() ? 0 : kInfinity;
     for (std::uint32_t u : l.achievers) c = std::min(c, relaxed_[u].base_cost);
@@ -18,6 +27,49 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const SearchTask& task, CostType 
   }
   words_ = words_for(graph_.landmarks.size());
   scratch_.assign(words_, 0);
+}
+
+RhwInput LandmarkCountHeuristic::rhw_input() const {
+  const GroundTask& t = task_->task();
+  const std::size_t facts = t.num_facts();
+  RhwInput in;
+  in.complement.assign(num_props(), -1);
+  for (std::size_t k = 0; k < complemented_.size(); ++k) {
+    in.complement[complemented_[k]] = static_cast<std::int64_t>(facts + k);
+    in.complement[facts + k] = complemented_[k];
+  }
+  // Disjunction classes: the predicate of "(on a b)", and "not on" for its complements.
+  std::map<std::string, std::int32_t> classes;
+  auto cls = [&](const std::string& pred) {
+    return classes.emplace(pred, static_cast<std::int32_t>(classes.size())).first->second;
+  };
+  auto predicate = [&](FactId f) {
+    const std::string& n = t.fact_names[f];
+    const std::size_t b = n.empty() || n[0] != '(' ? 0 : 1;
+    return n.substr(b, n.find_first_of(" )", b) - b);
+  };
+  in.disjunction_class.resize(num_props());
+  for (FactId p = 0; p < num_props(); ++p)
+    in.disjunction_class[p] =
+        p < facts ? cls(predicate(p)) : cls("not " + predicate(complemented_[p - facts]));
+  in.falsified.resize(t.operators.size());
+  std::vector<std::uint8_t> added(facts, 0);
+  for (OpId o = 0; o < t.operators.size(); ++o) {
+    auto& f = in.falsified[o];
+    for (const Effect& e : t.operators[o].effects)
+      if (e.conditions.empty() && e.literal.value) added[e.literal.fact] = 1;
+    for (const Effect& e : t.operators[o].effects) {
+      if (!e.conditions.empty()) continue;
+      const FactId x = e.literal.fact;
+      if (!e.literal.value && !added[x]) f.push_back(x);  // the add wins
+      if (e.literal.value && in.complement[x] >= 0)
+        f.push_back(static_cast<FactId>(in.complement[x]));
+    }
+    for (const Effect& e : t.operators[o].effects) added[e.literal.fact] = 0;
+    std::sort(f.begin(), f.end());
+    f.erase(std::unique(f.begin(), f.end()), f.end());
+  }
+  return in;
 }
 
 Word* LandmarkCountHeuristic::reached(StateId id) {
@@ -29,7 +81,7 @@ Word* LandmarkCountHeuristic::reached(StateId id) {
 void LandmarkCountHeuristic::holding(const Word* s, Word* out) const {
   std::fill(out, out + words_, 0);
   for (FactId i = 0; i < graph_.landmarks.size(); ++i)
-    if (prop_holds(s, graph_.landmarks[i].prop)) set_fact(out, i);
+    if (holds(s, graph_.landmarks[i])) set_fact(out, i);
 }
 
 void LandmarkCountHeuristic::reached_initial(StateId id, const Word* s) {
@@ -42,12 +94,16 @@ void LandmarkCountHeuristic::reached_by(StateId parent, OpId, StateId child, con
   Word* c = reached(child);
   std::copy(p, p + words_, c);
   // A landmark counts as reached when it holds and everything ordered before it was reached
-  // on the way: made true too early, it will have to be made true again.
+  // on the way: made true too early, it will have to be made true again. Reasonable orderings
+  // count too: Fast Downward keeps such a landmark "future" until it is made true again after
+  // its reasonable predecessors, which is what not accepting it until then amounts to here.
+  auto all_reached = [&](const std::vector<std::uint32_t>& js) {
+    return std::all_of(js.begin(), js.end(), [&](std::uint32_t j) { return test_fact(p, j); });
+  };
   for (FactId i = 0; i < graph_.landmarks.size(); ++i) {
-    if (test_fact(p, i) || !prop_holds(s, graph_.landmarks[i].prop)) continue;
-    const auto& before = graph_.landmarks[i].before;
-    if (std::all_of(before.begin(), before.end(), [&](std::uint32_t j) { return test_fact(p, j); }))
-      set_fact(c, i);
+    const Landmark& l = graph_.landmarks[i];
+    if (test_fact(p, i) || !holds(s, l)) continue;
+    if (all_reached(l.before) && all_reached(l.reasonable_before)) set_fact(c, i);
   }
 }
 
@@ -70,11 +126,11 @@ std::int64_t LandmarkCountHeuristic::count(const Word* r, const Word* s,
   again.assign(lms.size(), 0);
   for (FactId i = 0; i < lms.size(); ++i) {
     if (test_fact(r, i)) {
-      if (lms[i].goal && !prop_holds(s, lms[i].prop)) again[i] = 1;
+      if (lms[i].goal && !holds(s, lms[i])) again[i] = 1;
       continue;
     }
     for (std::uint32_t j : lms[i].just_before)
-      if (test_fact(r, j) && !prop_holds(s, lms[j].prop)) again[j] = 1;
+      if (test_fact(r, j) && !holds(s, lms[j])) again[j] = 1;
   }
   std::int64_t h = 0;
   for (FactId i = 0; i < lms.size(); ++i) {
@@ -85,9 +141,11 @@ std::int64_t LandmarkCountHeuristic::count(const Word* r, const Word* s,
   }
   if (preferred) {
     for (FactId i = 0; i < lms.size(); ++i) {
+      auto all_reached = [&](const std::vector<std::uint32_t>& js) {
+        return std::all_of(js.begin(), js.end(), [&](std::uint32_t j) { return test_fact(r, j); });
+      };
       const bool due =
-          !test_fact(r, i) && std::all_of(lms[i].before.begin(), lms[i].before.end(),
-                                          [&](std::uint32_t j) { return test_fact(r, j); });
+          !test_fact(r, i) && all_reached(lms[i].before) && all_reached(lms[i].reasonable_before);
       if (!due && !again[i]) continue;
       for (std::uint32_t u : lms[i].achievers) {
         const RelaxedOperator& o = relaxed_[u];

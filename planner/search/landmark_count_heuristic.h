@@ -1,9 +1,9 @@
-// The landmark-count heuristic of LAMA (Richter & Westphal 2010) over the Zhu-Givan landmarks
-// of landmark_graph.h: the cost of the landmarks not yet reached on the path to a state, plus
-// those reached but needed again (a goal that is false again, or one that must be true just
-// before a landmark still to come). Path-dependent: what was reached is kept per state, as the
-// search reports each state's path. Preferred operators: the applicable operators that achieve
-// a landmark due next (all its natural predecessors reached) or needed again.
+// The landmark-count heuristic of LAMA (Richter & Westphal 2010) over the Zhu-Givan or RHW
+// landmarks of landmark_graph.h: the cost of the landmarks not yet reached on the path to a
+// state, plus those reached but needed again (a goal that is false again, or one that must be
+// true just before a landmark still to come). Path-dependent: what was reached is kept per
+// state, as the search reports each state's path. Preferred operators: the applicable operators
+// that achieve a landmark due next (all its predecessors reached) or needed again.
 #pragma once
 
 #include "landmark_graph.h"
@@ -13,7 +13,8 @@ namespace pileplan::planner::search {
 
 class LandmarkCountHeuristic : public RelaxationHeuristic {
  public:
-  LandmarkCountHeuristic(const SearchTask& task, CostType costs);
+  LandmarkCountHeuristic(const SearchTask& task, CostType costs,
+                         LandmarkGenerator generator = LandmarkGenerator::kZhuGivan);
 
   // As if s were the initial state (the landmarks true in s are the ones reached).
   std::int64_t evaluate(const Word* s, std::vector<OpId>* preferred) override;
@@ -25,14 +26,23 @@ class LandmarkCountHeuristic : public RelaxationHeuristic {
   bool supports_preferred() const override { return true; }
   std::string name() const override { return "lmcount"; }
   const LandmarkGraph& graph() const { return graph_; }
+  double generation_seconds() const { return generation_seconds_; }
 
  private:
+  // A landmark holds when one of its propositions does.
+  bool holds(const Word* s, const Landmark& l) const {
+    for (FactId p : l.props)
+      if (prop_holds(s, p)) return true;
+    return false;
+  }
+  RhwInput rhw_input() const;
   Word* reached(StateId id);
   // The landmarks that hold in s, as a reached set: what the initial state starts with.
   void holding(const Word* s, Word* out) const;
   std::int64_t count(const Word* reached, const Word* s, std::vector<OpId>* preferred);
 
   LandmarkGraph graph_;
+  double generation_seconds_ = 0;
   std::vector<std::int64_t> cost_;  // per landmark: its cheapest achiever's (adjusted) cost
   std::size_t words_ = 0;           // of a reached set
   std::vector<Word> reached_;       // words_ per state id

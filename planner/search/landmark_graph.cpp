@@ -97,6 +97,7 @@ LandmarkGraph zhu_givan_landmarks(std::size_t num_props,
     index[p] = static_cast<std::int64_t>(g.landmarks.size());
     Landmark l;
     l.prop = p;
+    l.props = {p};
     g.landmarks.push_back(l);
   }
   for (FactId p : goals) g.landmarks[static_cast<std::size_t>(index[p])].goal = true;

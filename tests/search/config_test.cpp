@@ -43,6 +43,13 @@ TEST(SearchConfigNames, DefaultsPerEngine) {
     EXPECT_EQ(l.costs, "one") << name;
   }
   EXPECT_TRUE(parse_search_config("gbfs-lmcount").preferred);  // its own preferred operators
+  // Landmark generation: Zhu-Givan or RHW, written back out in the canonical form.
+  const SearchConfig rhw = parse_search_config("lama:landmarks=rhw");
+  EXPECT_EQ(rhw.landmarks, "rhw");
+  EXPECT_NE(rhw.canonical.find("landmarks=rhw"), std::string::npos) << rhw.canonical;
+  EXPECT_EQ(parse_search_config(rhw.canonical).landmarks, "rhw");
+  EXPECT_EQ(parse_search_config("gbfs-lmcount:lm=zg").landmarks, "zg");
+  EXPECT_EQ(parse_search_config("gbfs-ff").canonical.find("landmarks"), std::string::npos);
 }
 
 TEST(SearchConfigNames, CanonicalFormParsesToTheSameConfiguration) {
@@ -56,10 +63,11 @@ TEST(SearchConfigNames, CanonicalFormParsesToTheSameConfiguration) {
 }
 
 TEST(SearchConfigNames, BadNamesAreRejected) {
-  for (const char* bad : {"", "dfs-ff", "gbfs-foo", "astar-lmcut:w=2", "wastar-ff:w=0",
-                          "wastar-ff:w=x", "gbfs-ff:pref", "gbfs-ff:pref=maybe",
-                          "gbfs-ff:costs=free", "gbfs-ff:colour=red", "astar-lmcut+max", "gbfs-ff+",
-                          "gbfs-ff+nope", "astar-lmcount", "eager-gbfs-lmcount", "wastar-lmcount"})
+  for (const char* bad :
+       {"", "dfs-ff", "gbfs-foo", "astar-lmcut:w=2", "wastar-ff:w=0", "wastar-ff:w=x",
+        "gbfs-ff:pref", "gbfs-ff:pref=maybe", "gbfs-ff:costs=free", "gbfs-ff:colour=red",
+        "astar-lmcut+max", "gbfs-ff+", "gbfs-ff+nope", "astar-lmcount", "eager-gbfs-lmcount",
+        "wastar-lmcount", "gbfs-ff:landmarks=rhw", "lama:landmarks=hm"})
     EXPECT_THROW(parse_search_config(bad), Error) << bad;
 }
 

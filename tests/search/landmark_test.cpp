@@ -1,5 +1,5 @@
-// Zhu-Givan landmarks and the landmark-count heuristic on hand-made tasks whose landmarks and
-// orderings are known, and the path dependence of what counts as reached.
+// Zhu-Givan and RHW landmarks and the landmark-count heuristic on hand-made tasks whose
+// landmarks and orderings are known, and the path dependence of what counts as reached.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +14,7 @@ namespace {
 
 using search::kInfinity;
 using search::LandmarkCountHeuristic;
+using search::LandmarkGenerator;
 using test::TaskBuilder;
 
 // A package goes from A to B in a truck: load at A, drive, unload at B. A second truck can
@@ -29,13 +30,18 @@ GroundTask delivery() {
   return b.task();
 }
 
+// A landmark's name: its propositions, joined by " | " when it is disjunctive.
 std::vector<std::string> names(const GroundTask& t, const LandmarkCountHeuristic& h,
                                const std::vector<std::uint32_t>& ids) {
   std::vector<std::string> out;
   for (std::uint32_t i : ids) {
-    const FactId p = h.graph().landmarks[i].prop;
-    out.push_back(p < t.num_facts() ? t.fact_names[p]
-                                    : "(not " + t.fact_names[h.complemented_fact(p)] + ")");
+    std::string name;
+    for (FactId p : h.graph().landmarks[i].props) {
+      if (!name.empty()) name += " | ";
+      name += p < t.num_facts() ? t.fact_names[p]
+                                : "(not " + t.fact_names[h.complemented_fact(p)] + ")";
+    }
+    out.push_back(name);
   }
   std::sort(out.begin(), out.end());
   return out;
@@ -50,7 +56,7 @@ std::vector<std::string> all_landmarks(const GroundTask& t, const LandmarkCountH
 const search::Landmark& landmark(const GroundTask& t, const LandmarkCountHeuristic& h,
                                  const std::string& fact) {
   for (const auto& l : h.graph().landmarks)
-    if (l.prop < t.num_facts() && t.fact_names[l.prop] == fact) return l;
+    if (l.props.size() == 1 && l.prop < t.num_facts() && t.fact_names[l.prop] == fact) return l;
   throw std::runtime_error("no landmark " + fact);
 }
 
@@ -166,6 +172,145 @@ TEST(Landmarks, RelaxedUnsolvableIsInfiniteAtTheStart) {
   hc.reached_initial(0, sc.initial_state().data());
   hc.reached_by(0, 0, 1, after.data());
   EXPECT_EQ(hc.evaluate_state(1, after.data(), nullptr), kInfinity);
+}
+
+// RHW back-chains from the goal over the achievers that can apply before it is first true: redo
+// needs (flag), which only (done) itself gives, so it is not one of them. do-x and do-y share
+// (have k), a landmark ordered greedy-necessarily before (done), and each needs the truck at
+// one of x and y: a disjunctive landmark. Zhu-Givan counts redo among the achievers (it can
+// apply in the relaxation), so it finds no greedy-necessary ordering, and no disjunction.
+GroundTask two_ways() {
+  TaskBuilder b;
+  b.init({"at t s"}).goal({"done"});
+  b.op("move-sx", {"at t s"}, {"at t x"}, {"at t s"});
+  b.op("move-sy", {"at t s"}, {"at t y"}, {"at t s"});
+  b.op("take-k", {"at t s"}, {"have k"}, {});
+  b.op("do-x", {"at t x", "have k"}, {"done"}, {});
+  b.op("do-y", {"at t y", "have k"}, {"done"}, {});
+  b.op("mark", {"done"}, {"flag"}, {});
+  b.op("redo", {"flag"}, {"done"}, {});
+  return b.task();
+}
+
+TEST(Landmarks, RhwFindsADisjunctiveLandmarkAndGreedyNecessaryOrderingsZhuGivanMisses) {
+  const GroundTask t = two_ways();
+  const search::SearchTask st(t);
+  const LandmarkCountHeuristic zg(st, search::CostType::kOne, LandmarkGenerator::kZhuGivan);
+  const LandmarkCountHeuristic rhw(st, search::CostType::kOne, LandmarkGenerator::kRHW);
+  EXPECT_EQ(all_landmarks(t, zg), (std::vector<std::string>{"(at t s)", "(done)", "(have k)"}));
+  EXPECT_EQ(all_landmarks(t, rhw),
+            (std::vector<std::string>{"(at t s)", "(at t x) | (at t y)", "(done)", "(have k)"}));
+  EXPECT_TRUE(landmark(t, zg, "(done)").just_before.empty());
+  EXPECT_EQ(names(t, rhw, landmark(t, rhw, "(done)").just_before),
+            (std::vector<std::string>{"(at t x) | (at t y)", "(have k)"}));
+  EXPECT_EQ(names(t, rhw, landmark(t, rhw, "(have k)").just_before),
+            (std::vector<std::string>{"(at t s)"}));
+  // Not yet reached at the start: (done) and (have k), and for RHW the truck at x or y.
+  LandmarkCountHeuristic zg_h(st, search::CostType::kOne, LandmarkGenerator::kZhuGivan);
+  LandmarkCountHeuristic rhw_h(st, search::CostType::kOne, LandmarkGenerator::kRHW);
+  EXPECT_EQ(zg_h.evaluate(st.initial_state().data(), nullptr), 2);
+  EXPECT_EQ(rhw_h.evaluate(st.initial_state().data(), nullptr), 3);
+  // Take the key, then move: (have k) and the disjunction reached, (at t s) false but no longer
+  // needed. Moving first is a dead end: (at t s), needed again just before
+  // (have k), has no achiever.
+  rhw_h.reached_initial(0, st.initial_state().data());
+  std::vector<search::Word> s1(st.num_words()), s2(st.num_words());
+  st.apply(st.initial_state().data(), 2, s1.data());  // take-k
+  rhw_h.reached_by(0, 2, 1, s1.data());
+  st.apply(s1.data(), 1, s2.data());  // move-sy
+  rhw_h.reached_by(1, 1, 2, s2.data());
+  EXPECT_EQ(rhw_h.evaluate_state(2, s2.data(), nullptr), 1);
+  st.apply(st.initial_state().data(), 1, s1.data());  // move-sy first
+  rhw_h.reached_by(0, 1, 3, s1.data());
+  EXPECT_EQ(rhw_h.evaluate_state(3, s1.data(), nullptr), kInfinity);
+}
+
+// Whatever adds b deletes a: reaching goal a before goal b means making a true again later,
+// so a is reasonably after b (Hoffmann et al.'s interference). Made true first, a does not
+// count as reached until b is.
+TEST(Landmarks, RhwOrdersAGoalReasonablyAfterOneWhoseAchieversDeleteIt) {
+  TaskBuilder b;
+  b.init({}).goal({"a", "b"});
+  b.op("op-a", {}, {"a"}, {});
+  b.op("op-b", {}, {"b"}, {"a"});
+  const GroundTask& t = b.task();
+  const search::SearchTask st(t);
+  LandmarkCountHeuristic rhw(st, search::CostType::kOne, LandmarkGenerator::kRHW);
+  LandmarkCountHeuristic zg(st, search::CostType::kOne, LandmarkGenerator::kZhuGivan);
+  EXPECT_EQ(names(t, rhw, landmark(t, rhw, "(a)").reasonable_before),
+            (std::vector<std::string>{"(b)"}));
+  EXPECT_TRUE(landmark(t, rhw, "(b)").reasonable_before.empty());
+  search::StateRegistry reg(st.num_facts());
+  const auto s0 = reg.insert(st.initial_state().data()).first;
+  rhw.reached_initial(s0, reg.lookup(s0));
+  zg.reached_initial(s0, reg.lookup(s0));
+  std::vector<search::Word> buf(st.num_words());
+  auto step = [&](search::StateId from, search::OpId op) {
+    st.apply(reg.lookup(from), op, buf.data());
+    const auto id = reg.insert(buf.data()).first;
+    rhw.reached_by(from, op, id, reg.lookup(id));
+    zg.reached_by(from, op, id, reg.lookup(id));
+    return id;
+  };
+  const auto s1 = step(s0, 0);  // a first: it will be deleted by op-b
+  EXPECT_EQ(zg.evaluate_state(s1, reg.lookup(s1), nullptr), 1);
+  EXPECT_EQ(rhw.evaluate_state(s1, reg.lookup(s1), nullptr), 2);
+  const auto s2 = step(s0, 1);  // b first
+  EXPECT_EQ(rhw.evaluate_state(s2, reg.lookup(s2), nullptr), 1);
+  const auto s3 = step(s2, 0);
+  EXPECT_EQ(rhw.evaluate_state(s3, reg.lookup(s3), nullptr), 0);
+  const PlanResult r = plan(t, [] {
+    SearchOptions o;
+    o.search = "lama:landmarks=rhw";
+    return o;
+  }());
+  ASSERT_EQ(r.status, PlanStatus::kSolved);
+  EXPECT_TRUE(test::plan_solves(t, r.plan));
+}
+
+TEST(Landmarks, RhwAgreesWithZhuGivanOnDelivery) {
+  const GroundTask t = delivery();
+  const search::SearchTask st(t);
+  const LandmarkCountHeuristic zg(st, search::CostType::kOne, LandmarkGenerator::kZhuGivan);
+  const LandmarkCountHeuristic rhw(st, search::CostType::kOne, LandmarkGenerator::kRHW);
+  ASSERT_TRUE(rhw.graph().relaxed_solvable);
+  EXPECT_EQ(all_landmarks(t, rhw), all_landmarks(t, zg));
+  EXPECT_EQ(names(t, rhw, landmark(t, rhw, "(at-p-B)").just_before),
+            (std::vector<std::string>{"(at-t-B)", "(in-p-t)"}));
+  EXPECT_EQ(names(t, rhw, landmark(t, rhw, "(in-p-t)").just_before),
+            (std::vector<std::string>{"(at-p-A)", "(at-t-A)"}));
+  // Driving back to A undoes B, so the truck at A is reasonably before the truck at B; it is
+  // greedy-necessarily before it already, and the stronger ordering stays.
+  EXPECT_EQ(names(t, rhw, landmark(t, rhw, "(at-t-B)").just_before),
+            (std::vector<std::string>{"(at-t-A)"}));
+  for (const auto& l : rhw.graph().landmarks) EXPECT_TRUE(l.reasonable_before.empty());
+}
+
+TEST(Landmarks, RhwRelaxedUnsolvableIsInfiniteAtTheStart) {
+  TaskBuilder b;
+  b.init({"s"}).goal({"never"});
+  b.op("a", {"s"}, {"t"}, {});
+  const search::SearchTask st(b.task());
+  LandmarkCountHeuristic h(st, search::CostType::kOne, LandmarkGenerator::kRHW);
+  EXPECT_FALSE(h.graph().relaxed_solvable);
+  EXPECT_EQ(h.evaluate(st.initial_state().data(), nullptr), kInfinity);
+  // A goal deleted for good: needed again, and nothing makes it true.
+  TaskBuilder c;
+  c.init({"g", "s"}).goal({"g", "h"});
+  c.op("spoil", {"s"}, {"h"}, {"g"});
+  const search::SearchTask sc(c.task());
+  LandmarkCountHeuristic hc(sc, search::CostType::kOne, LandmarkGenerator::kRHW);
+  std::vector<search::Word> after(sc.num_words());
+  sc.apply(sc.initial_state().data(), 0, after.data());
+  hc.reached_initial(0, sc.initial_state().data());
+  hc.reached_by(0, 0, 1, after.data());
+  EXPECT_EQ(hc.evaluate_state(1, after.data(), nullptr), kInfinity);
+  const PlanResult r = plan(c.task(), [] {
+    SearchOptions o;
+    o.search = "lama:landmarks=rhw";
+    return o;
+  }());
+  EXPECT_EQ(r.status, PlanStatus::kUnsolvable);
 }
 
 }  // namespace

@@ -47,12 +47,13 @@ struct SearchConfig {
   std::string costs = "normal";  // heuristic's view of costs: normal, one, plusone
   int boost = 1000;              // priority boost of the preferred queue on progress
   bool reopen = true;            // eager engines: reopen closed states reached more cheaply
+  std::string landmarks = "zg";  // lmcount's landmarks: zg (Zhu-Givan) or rhw (RHW, as LAMA)
   std::string canonical;         // the configuration written back out in full
 };
 
 // Parses "ENGINE-HEURISTIC[+HEURISTIC...][:key=value,...]" or "blind". Engines: gbfs (lazy greedy),
-// lazy-gbfs, eager-gbfs, wastar, astar. Keys: w, pref, costs, boost, reopen. Throws pileplan::Error
-// naming the bad part.
+// lazy-gbfs, eager-gbfs, wastar, astar. Keys: w, pref, costs, boost, reopen, landmarks. Throws
+// pileplan::Error naming the bad part.
 SearchConfig parse_search_config(const std::string& text);
 // The configuration names the program accepts, for help texts.
 std::vector<std::string> search_config_examples();
