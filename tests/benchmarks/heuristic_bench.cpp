@@ -77,18 +77,32 @@ void ff_initial(benchmark::State& state, const std::string& domain, const std::s
   state.counters["h"] = static_cast<double>(h);
 }
 
-// Landmark generation (Zhu-Givan label propagation) for the whole task, and one landmark-count
-// evaluation of the initial state with preferred operators.
-void landmarks(benchmark::State& state, const std::string& domain, const std::string& problem) {
+// Landmark generation (Zhu-Givan label propagation or RHW back-chaining) for the whole task
+// (with the relaxation it reads; "generation_ms" is the generation alone), and one
+// landmark-count evaluation of the initial state with preferred operators.
+void landmarks(benchmark::State& state, const std::string& domain, const std::string& problem,
+               pp::search::LandmarkGenerator generator = pp::search::LandmarkGenerator::kZhuGivan) {
   const Loaded* l = load_or_skip(state, domain, problem);
   if (!l) return;
-  std::size_t n = 0;
+  std::size_t n = 0, disjunctive = 0, orderings = 0, reasonable = 0;
+  double generation = 0;
   for (auto _ : state) {
-    pp::search::LandmarkCountHeuristic h(*l->search, pp::search::CostType::kOne);
+    pp::search::LandmarkCountHeuristic h(*l->search, pp::search::CostType::kOne, generator);
     n = h.graph().landmarks.size();
+    disjunctive = orderings = reasonable = 0;
+    for (const auto& lm : h.graph().landmarks) {
+      disjunctive += lm.props.size() > 1;
+      orderings += lm.before.size() + lm.reasonable_before.size();
+      reasonable += lm.reasonable_before.size();
+    }
+    generation += h.generation_seconds();
     benchmark::DoNotOptimize(n);
   }
   state.counters["landmarks"] = static_cast<double>(n);
+  state.counters["disjunctive"] = static_cast<double>(disjunctive);
+  state.counters["orderings"] = static_cast<double>(orderings);
+  state.counters["reasonable"] = static_cast<double>(reasonable);
+  state.counters["generation_ms"] = 1e3 * generation / static_cast<double>(state.iterations());
 }
 
 void lmcount_initial(benchmark::State& state, const std::string& domain,
@@ -139,6 +153,15 @@ BENCHMARK_CAPTURE(landmarks, satellite_p33, "satellite", "p33-HC-pfile13.pddl")
 BENCHMARK_CAPTURE(landmarks, visitall_problem30, "visitall-sat11-strips", "problem30.pddl")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(landmarks, depot_p10, "depot", "p10.pddl")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(landmarks, rhw_satellite_p33, "satellite", "p33-HC-pfile13.pddl",
+                  pp::search::LandmarkGenerator::kRHW)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(landmarks, rhw_visitall_problem30, "visitall-sat11-strips", "problem30.pddl",
+                  pp::search::LandmarkGenerator::kRHW)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(landmarks, rhw_depot_p10, "depot", "p10.pddl",
+                  pp::search::LandmarkGenerator::kRHW)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(lmcount_initial, satellite_p33, "satellite", "p33-HC-pfile13.pddl")
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(lmcount_initial, visitall_problem30, "visitall-sat11-strips", "problem30.pddl")
