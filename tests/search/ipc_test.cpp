@@ -109,18 +109,20 @@ TEST(IpcDomains, DefaultSearchSolvesTheFirstProblemsWithValidPlans) {
   }
 }
 
-TEST(IpcDomains, RhwLandmarksSolveTheFirstProblemsWithValidPlans) {
-  for (const char* domain : kDomains) {
-    const std::string dir = test::data_path(std::string("pddl/ipc/") + domain);
-    for (const auto& problem : first_problems(dir, 5)) {
-      SCOPED_TRACE(std::string(domain) + "/" + problem);
-      const Solved s = solve_and_validate(dir, problem, "lama:landmarks=rhw");
-      ASSERT_EQ(s.result.status, PlanStatus::kSolved);
-      EXPECT_NE(s.result.config.find("landmarks=rhw"), std::string::npos);
-      EXPECT_TRUE(s.validation.valid) << s.validation.message;
-      EXPECT_EQ(s.validation.cost, s.result.cost);
+// Either landmark generator (RHW is the default's): valid plans for the first problems.
+TEST(IpcDomains, BothLandmarkGeneratorsSolveTheFirstProblemsWithValidPlans) {
+  for (const char* search : {"lama:landmarks=rhw", "lama:landmarks=zg"})
+    for (const char* domain : kDomains) {
+      const std::string dir = test::data_path(std::string("pddl/ipc/") + domain);
+      for (const auto& problem : first_problems(dir, 5)) {
+        SCOPED_TRACE(std::string(domain) + "/" + problem + " " + search);
+        const Solved s = solve_and_validate(dir, problem, search);
+        ASSERT_EQ(s.result.status, PlanStatus::kSolved);
+        EXPECT_NE(s.result.config.find(std::string(search).substr(5)), std::string::npos);
+        EXPECT_TRUE(s.validation.valid) << s.validation.message;
+        EXPECT_EQ(s.validation.cost, s.result.cost);
+      }
     }
-  }
 }
 
 TEST(IpcDomains, OtherConfigurationsGiveValidPlans) {
