@@ -13,6 +13,7 @@ namespace pileplan::planner::search {
 
 class LandmarkCountHeuristic : public RelaxationHeuristic {
  public:
+  // The search passes SearchConfig::landmarks (RHW by default); here Zhu-Givan unless asked.
   LandmarkCountHeuristic(const SearchTask& task, CostType costs,
                          LandmarkGenerator generator = LandmarkGenerator::kZhuGivan);
 
@@ -26,7 +27,7 @@ class LandmarkCountHeuristic : public RelaxationHeuristic {
   bool supports_preferred() const override { return true; }
   std::string name() const override { return "lmcount"; }
   const LandmarkGraph& graph() const { return graph_; }
-  double generation_seconds() const { return generation_seconds_; }
+  double generation_seconds() const { return generation_seconds_; }  // wall clock, for benchmarks
 
  private:
   // A landmark holds when one of its propositions does.

@@ -47,8 +47,9 @@ struct SearchConfig {
   std::string costs = "normal";  // heuristic's view of costs: normal, one, plusone
   int boost = 1000;              // priority boost of the preferred queue on progress
   bool reopen = true;            // eager engines: reopen closed states reached more cheaply
-  std::string landmarks = "rhw";  // lmcount's landmarks: rhw (RHW, as LAMA) or zg (Zhu-Givan)
-  std::string canonical;         // the configuration written back out in full
+  // lmcount's landmarks: rhw (RHW, as LAMA) or zg (Zhu-Givan).
+  std::string landmarks = "rhw";
+  std::string canonical;  // the configuration written back out in full
 };
 
 // Parses "ENGINE-HEURISTIC[+HEURISTIC...][:key=value,...]" or "blind". Engines: gbfs (lazy greedy),
