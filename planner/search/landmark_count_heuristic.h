@@ -13,7 +13,7 @@ namespace pileplan::planner::search {
 
 class LandmarkCountHeuristic : public RelaxationHeuristic {
  public:
-  // The search passes SearchConfig::landmarks (RHW by default); here Zhu-Givan unless asked.
+  // The search passes SearchConfig::landmarks; Zhu-Givan unless asked, as there.
   LandmarkCountHeuristic(const SearchTask& task, CostType costs,
                          LandmarkGenerator generator = LandmarkGenerator::kZhuGivan);
 

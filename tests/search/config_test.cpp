@@ -43,9 +43,9 @@ TEST(SearchConfigNames, DefaultsPerEngine) {
     EXPECT_EQ(l.costs, "one") << name;
   }
   EXPECT_TRUE(parse_search_config("gbfs-lmcount").preferred);  // its own preferred operators
-  // Landmark generation: RHW (the default, as LAMA) or Zhu-Givan, in the canonical form too.
-  EXPECT_EQ(parse_search_config("lama").landmarks, "rhw");
-  EXPECT_NE(parse_search_config("lama").canonical.find("landmarks=rhw"), std::string::npos);
+  // Landmark generation: Zhu-Givan (the default) or RHW, in the canonical form too.
+  EXPECT_EQ(parse_search_config("lama").landmarks, "zg");
+  EXPECT_NE(parse_search_config("lama").canonical.find("landmarks=zg"), std::string::npos);
   const SearchConfig rhw = parse_search_config("lama:landmarks=rhw");
   EXPECT_EQ(rhw.landmarks, "rhw");
   EXPECT_NE(rhw.canonical.find("landmarks=rhw"), std::string::npos) << rhw.canonical;

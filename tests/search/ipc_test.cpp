@@ -109,7 +109,7 @@ TEST(IpcDomains, DefaultSearchSolvesTheFirstProblemsWithValidPlans) {
   }
 }
 
-// Either landmark generator (RHW is the default's): valid plans for the first problems.
+// Either landmark generator (Zhu-Givan is the default's): valid plans for the first problems.
 TEST(IpcDomains, BothLandmarkGeneratorsSolveTheFirstProblemsWithValidPlans) {
   for (const char* search : {"lama:landmarks=rhw", "lama:landmarks=zg"})
     for (const char* domain : kDomains) {

@@ -47,8 +47,8 @@ struct SearchConfig {
   std::string costs = "normal";  // heuristic's view of costs: normal, one, plusone
   int boost = 1000;              // priority boost of the preferred queue on progress
   bool reopen = true;            // eager engines: reopen closed states reached more cheaply
-  // lmcount's landmarks: rhw (RHW, as LAMA) or zg (Zhu-Givan).
-  std::string landmarks = "rhw";
+  // lmcount's landmarks: zg (Zhu-Givan) or rhw (RHW, as LAMA).
+  std::string landmarks = "zg";
   std::string canonical;  // the configuration written back out in full
 };
 
