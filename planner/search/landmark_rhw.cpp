@@ -12,6 +12,7 @@
 // L's achievers can be left out.
 #include <algorithm>
 #include <deque>
+#include <iterator>
 #include <map>
 
 #include "landmark_graph.h"
