@@ -109,13 +109,13 @@ HandTarget secure_pose(const Object& secured, const Eigen::Isometry3d& base_in_w
 std::vector<HandTarget> secure_poses(const Object& secured, const Eigen::Isometry3d& base_in_world,
                                      const ManipulationParams& params) {
   std::vector<HandTarget> out{secure_pose(secured, base_in_world, params)};
+  const auto [bottom, top] = vertical_extent(secured);
   HandTarget above;
   above.approach = -Eigen::Vector3d::UnitZ();
   above.position = secured.position;
-  above.position.z() = vertical_extent(secured).second + params.hand_standoff;
+  above.position.z() = top + params.hand_standoff;
   out.push_back(above);
   const Eigen::Vector3d d = away_from_robot(secured, base_in_world);
-  const auto [bottom, top] = vertical_extent(secured);
   for (double sign : {1.0, -1.0}) {
     // d turned a quarter turn: from the object's left, then its right, as the robot sees it.
     const Eigen::Vector3d side =

@@ -97,13 +97,9 @@ void LandmarkCountHeuristic::reached_by(StateId parent, OpId, StateId child, con
   // on the way: made true too early, it will have to be made true again. Reasonable orderings
   // count too: Fast Downward keeps such a landmark "future" until it is made true again after
   // its reasonable predecessors, which is what not accepting it until then amounts to here.
-  auto all_reached = [&](const std::vector<std::uint32_t>& js) {
-    return std::all_of(js.begin(), js.end(), [&](std::uint32_t j) { return test_fact(p, j); });
-  };
   for (FactId i = 0; i < graph_.landmarks.size(); ++i) {
     const Landmark& l = graph_.landmarks[i];
-    if (test_fact(p, i) || !holds(s, l)) continue;
-    if (all_reached(l.before) && all_reached(l.reasonable_before)) set_fact(c, i);
+    if (!test_fact(p, i) && holds(s, l) && predecessors_reached(p, l)) set_fact(c, i);
   }
 }
 
@@ -141,11 +137,7 @@ std::int64_t LandmarkCountHeuristic::count(const Word* r, const Word* s,
   }
   if (preferred) {
     for (FactId i = 0; i < lms.size(); ++i) {
-      auto all_reached = [&](const std::vector<std::uint32_t>& js) {
-        return std::all_of(js.begin(), js.end(), [&](std::uint32_t j) { return test_fact(r, j); });
-      };
-      const bool due =
-          !test_fact(r, i) && all_reached(lms[i].before) && all_reached(lms[i].reasonable_before);
+      const bool due = !test_fact(r, i) && predecessors_reached(r, lms[i]);
       if (!due && !again[i]) continue;
       for (std::uint32_t u : lms[i].achievers) {
         const RelaxedOperator& o = relaxed_[u];

@@ -6,6 +6,8 @@
 // that achieve a landmark due next (all its predecessors reached) or needed again.
 #pragma once
 
+#include <algorithm>
+
 #include "landmark_graph.h"
 #include "relaxation_heuristic.h"
 
@@ -35,6 +37,13 @@ class LandmarkCountHeuristic : public RelaxationHeuristic {
     for (FactId p : l.props)
       if (prop_holds(s, p)) return true;
     return false;
+  }
+  // Everything ordered naturally or reasonably before l is in the reached set r.
+  static bool predecessors_reached(const Word* r, const Landmark& l) {
+    auto all = [&](const std::vector<std::uint32_t>& js) {
+      return std::all_of(js.begin(), js.end(), [&](std::uint32_t j) { return test_fact(r, j); });
+    };
+    return all(l.before) && all(l.reasonable_before);
   }
   RhwInput rhw_input() const;
   Word* reached(StateId id);

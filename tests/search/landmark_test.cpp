@@ -153,25 +153,34 @@ TEST(Landmarks, AComplementPropositionIsALandmark) {
   EXPECT_EQ(r.plan.size(), 2u);
 }
 
+// A goal nothing achieves: h = ∞ at the start, and the search ends there; a goal deleted for
+// good (true at the start, a landmark with no achiever once gone): ∞ after. Both generators.
 TEST(Landmarks, RelaxedUnsolvableIsInfiniteAtTheStart) {
-  TaskBuilder b;
-  b.init({"s"}).goal({"never"});
-  b.op("a", {"s"}, {"t"}, {});
-  const search::SearchTask st(b.task());
-  LandmarkCountHeuristic h(st, search::CostType::kOne);
-  EXPECT_FALSE(h.graph().relaxed_solvable);
-  EXPECT_EQ(h.evaluate(st.initial_state().data(), nullptr), kInfinity);
-  // A goal deleted for good: true at the start (so a landmark with no achiever), gone after.
-  TaskBuilder c;
-  c.init({"g", "s"}).goal({"g", "h"});
-  c.op("spoil", {"s"}, {"h"}, {"g"});
-  const search::SearchTask sc(c.task());
-  LandmarkCountHeuristic hc(sc, search::CostType::kOne);
-  std::vector<search::Word> after(sc.num_words());
-  sc.apply(sc.initial_state().data(), 0, after.data());
-  hc.reached_initial(0, sc.initial_state().data());
-  hc.reached_by(0, 0, 1, after.data());
-  EXPECT_EQ(hc.evaluate_state(1, after.data(), nullptr), kInfinity);
+  for (const auto& [generator, config] :
+       {std::pair{LandmarkGenerator::kZhuGivan, "lama:landmarks=zg"},
+        std::pair{LandmarkGenerator::kRHW, "lama:landmarks=rhw"}}) {
+    SCOPED_TRACE(config);
+    TaskBuilder b;
+    b.init({"s"}).goal({"never"});
+    b.op("a", {"s"}, {"t"}, {});
+    const search::SearchTask st(b.task());
+    LandmarkCountHeuristic h(st, search::CostType::kOne, generator);
+    EXPECT_FALSE(h.graph().relaxed_solvable);
+    EXPECT_EQ(h.evaluate(st.initial_state().data(), nullptr), kInfinity);
+    TaskBuilder c;
+    c.init({"g", "s"}).goal({"g", "h"});
+    c.op("spoil", {"s"}, {"h"}, {"g"});
+    const search::SearchTask sc(c.task());
+    LandmarkCountHeuristic hc(sc, search::CostType::kOne, generator);
+    std::vector<search::Word> after(sc.num_words());
+    sc.apply(sc.initial_state().data(), 0, after.data());
+    hc.reached_initial(0, sc.initial_state().data());
+    hc.reached_by(0, 0, 1, after.data());
+    EXPECT_EQ(hc.evaluate_state(1, after.data(), nullptr), kInfinity);
+    SearchOptions o;
+    o.search = config;
+    EXPECT_EQ(plan(c.task(), o).status, PlanStatus::kUnsolvable);
+  }
 }
 
 // RHW back-chains from the goal over the achievers that can apply before it is first true: redo
@@ -284,33 +293,6 @@ TEST(Landmarks, RhwAgreesWithZhuGivanOnDelivery) {
   EXPECT_EQ(names(t, rhw, landmark(t, rhw, "(at-t-B)").just_before),
             (std::vector<std::string>{"(at-t-A)"}));
   for (const auto& l : rhw.graph().landmarks) EXPECT_TRUE(l.reasonable_before.empty());
-}
-
-TEST(Landmarks, RhwRelaxedUnsolvableIsInfiniteAtTheStart) {
-  TaskBuilder b;
-  b.init({"s"}).goal({"never"});
-  b.op("a", {"s"}, {"t"}, {});
-  const search::SearchTask st(b.task());
-  LandmarkCountHeuristic h(st, search::CostType::kOne, LandmarkGenerator::kRHW);
-  EXPECT_FALSE(h.graph().relaxed_solvable);
-  EXPECT_EQ(h.evaluate(st.initial_state().data(), nullptr), kInfinity);
-  // A goal deleted for good: needed again, and nothing makes it true.
-  TaskBuilder c;
-  c.init({"g", "s"}).goal({"g", "h"});
-  c.op("spoil", {"s"}, {"h"}, {"g"});
-  const search::SearchTask sc(c.task());
-  LandmarkCountHeuristic hc(sc, search::CostType::kOne, LandmarkGenerator::kRHW);
-  std::vector<search::Word> after(sc.num_words());
-  sc.apply(sc.initial_state().data(), 0, after.data());
-  hc.reached_initial(0, sc.initial_state().data());
-  hc.reached_by(0, 0, 1, after.data());
-  EXPECT_EQ(hc.evaluate_state(1, after.data(), nullptr), kInfinity);
-  const PlanResult r = plan(c.task(), [] {
-    SearchOptions o;
-    o.search = "lama:landmarks=rhw";
-    return o;
-  }());
-  EXPECT_EQ(r.status, PlanStatus::kUnsolvable);
 }
 
 }  // namespace

@@ -55,7 +55,8 @@ struct EquilibriumCase {
 struct EquilibriumSupport {
   SupportGraph graph;  // vertices in scene order; edges certain or uncertain, reduced
   std::vector<EquilibriumCase> cases;
-  // Objects that cannot be at rest even with the whole pile there (in the nominal case).
+  // Objects that cannot be at rest even with the whole pile there (nominal masses, at the lowest
+  // friction of `cases`).
   std::vector<int> unstable;
   // Why an uncertain edge is uncertain, per edge (from, to): the cases in which it holds.
   std::vector<std::pair<std::pair<int, int>, std::string>> reasons;
