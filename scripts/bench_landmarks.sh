@@ -7,9 +7,9 @@
 #   scripts/bench_landmarks.sh [TIME_LIMIT_SECONDS]      (default 30 s)
 #
 # Environment: PILEPLAN (default build/src/pileplan), IPC_DIR (default tests/data/pddl/ipc;
-# for every problem ../shared/data/pddl/ipc beside a development checkout, run from the
-# repository root, or the unpacked ipc-all archive), COUNT (problems per domain, default all),
-# MEMORY_LIMIT (MB, default 4096).
+# for every problem, a folder with the full IPC domains, one folder per domain, e.g. the
+# unpacked ipc-all archive), COUNT (problems per domain, default all), MEMORY_LIMIT (MB,
+# default 4096).
 set -uo pipefail
 
 limit=${1:-30}
